@@ -1,0 +1,110 @@
+# odeatlas: brute-force maps of nonlinear ODE dynamics, one problem per GPU thread or CPU work item.
+cmake_minimum_required(VERSION 3.25)
+project(odeatlas VERSION 0.1.0 LANGUAGES C CXX)
+
+set(ODEATLAS_CUDA "AUTO" CACHE STRING "Build the CUDA backend: AUTO (when nvcc is found), ON or OFF")
+set_property(CACHE ODEATLAS_CUDA PROPERTY STRINGS AUTO ON OFF)
+option(ODEATLAS_TESTS "Build the tests" ON)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# --- CUDA --------------------------------------------------------------------------------------
+set(ODEATLAS_WITH_CUDA OFF)
+if(ODEATLAS_CUDA STREQUAL "AUTO")
+  include(CheckLanguage)
+  check_language(CUDA)
+  if(CMAKE_CUDA_COMPILER)
+    set(ODEATLAS_WITH_CUDA ON)
+  else()
+    message(STATUS "odeatlas: nvcc not found, building the CPU backend only")
+  endif()
+elseif(ODEATLAS_CUDA)
+  set(ODEATLAS_WITH_CUDA ON)
+endif()
+if(ODEATLAS_WITH_CUDA)
+  if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
+    set(CMAKE_CUDA_ARCHITECTURES 90)  # must precede enable_language; Hopper (H100/H200)
+  endif()
+  enable_language(CUDA)
+  set(CMAKE_CUDA_STANDARD 17)
+  set(CMAKE_CUDA_STANDARD_REQUIRED ON)
+  find_package(CUDAToolkit REQUIRED)
+  set(ODEATLAS_CUDA_DESCRIPTION "yes (CUDA ${CUDAToolkit_VERSION}, architectures ${CMAKE_CUDA_ARCHITECTURES})")
+else()
+  set(ODEATLAS_CUDA_DESCRIPTION "no")
+endif()
+
+# --- Dependencies ------------------------------------------------------------------------------
+set(MPI_CXX_SKIP_MPICXX ON)
+find_package(MPI REQUIRED COMPONENTS C CXX)
+set(HDF5_PREFER_PARALLEL TRUE)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(NOT HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "odeatlas needs parallel HDF5, but the HDF5 found (${HDF5_VERSION}) is serial. "
+                      "On Debian: apt-get install libhdf5-openmpi-dev (and remove libhdf5-dev if it shadows it).")
+endif()
+find_package(spdlog REQUIRED CONFIG)
+find_package(fmt REQUIRED CONFIG)
+find_package(CLI11 REQUIRED CONFIG)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
+
+# --- Version -----------------------------------------------------------------------------------
+set(ODEATLAS_GIT_SUFFIX "")
+find_package(Git QUIET)
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --exclude "*"
+                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _git OUTPUT_STRIP_TRAILING_WHITESPACE
+                  ERROR_QUIET RESULT_VARIABLE _git_rc)
+  if(_git_rc EQUAL 0 AND _git)
+    set(ODEATLAS_GIT_SUFFIX "+${_git}")
+  endif()
+endif()
+configure_file(src/util/build_info.cpp.in ${CMAKE_BINARY_DIR}/generated/build_info.cpp @ONLY)
+
+# --- The numerical core (header-only, single source) -------------------------------------------
+add_library(odeatlas_kernels INTERFACE)
+target_include_directories(odeatlas_kernels INTERFACE ${CMAKE_SOURCE_DIR})
+
+set(ODEATLAS_WARNINGS -Wall -Wextra -Wpedantic)
+
+# --- Host code ---------------------------------------------------------------------------------
+add_library(odeatlas_core STATIC
+  src/backends/backend_factory.cpp
+  src/backends/cpu_backend.cpp
+  src/cli/models_command.cpp
+  src/cli/trace_command.cpp
+  src/model_catalog.cpp
+  src/solver_keys.cpp
+  src/util/logging.cpp
+  src/util/parse.cpp
+  ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+target_link_libraries(odeatlas_core PUBLIC odeatlas_kernels MPI::MPI_CXX HDF5::HDF5 spdlog::spdlog fmt::fmt
+                                           CLI11::CLI11 OpenMP::OpenMP_CXX)
+target_compile_options(odeatlas_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${ODEATLAS_WARNINGS}>)
+if(ODEATLAS_WITH_CUDA)
+  target_sources(odeatlas_core PRIVATE src/backends/cuda_backend.cu)
+  target_compile_definitions(odeatlas_core PUBLIC ODEATLAS_HAVE_CUDA=1)
+  target_compile_options(odeatlas_core PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+  target_link_libraries(odeatlas_core PUBLIC CUDA::cudart_static)
+else()
+  target_sources(odeatlas_core PRIVATE src/backends/cuda_backend_unavailable.cpp)
+endif()
+
+add_executable(odeatlas src/main.cpp)
+target_link_libraries(odeatlas PRIVATE odeatlas_core)
+target_compile_options(odeatlas PRIVATE ${ODEATLAS_WARNINGS})
+
+include(GNUInstallDirs)
+install(TARGETS odeatlas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} OPTIONAL)
+
+# --- Tests -------------------------------------------------------------------------------------
+if(ODEATLAS_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

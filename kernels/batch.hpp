@@ -1,0 +1,100 @@
+// One problem of a batch: load it from structure-of-arrays storage, integrate, store results.
+// The CPU backend calls this from a loop over problems, the CUDA kernel from one thread each.
+#pragma once
+
+#include "kernels/integrator.hpp"
+#include <math.h>
+
+#include "kernels/observers.hpp"
+
+namespace odeatlas {
+
+/// Device- or host-resident structure-of-arrays storage of a batch: element (row, problem)
+/// of an array lives at [row * count + problem]. Output pointers may be null (not recorded).
+struct BatchView {
+  long long count = 0;
+  const double* y0 = nullptr;      ///< [component][problem]
+  const double* params = nullptr;  ///< [parameter][problem]
+  double* t = nullptr;             ///< final time
+  double* y = nullptr;             ///< [component][problem] final state
+  int* status = nullptr;
+  long long* accepted = nullptr;
+  long long* rejected = nullptr;
+  long long* rhs_evaluations = nullptr;
+  long long* event_counts = nullptr;  ///< [event][problem]
+  double* samples = nullptr;          ///< [sample][component][problem], recorded sections
+  int sample_capacity = 0;
+  double* maxima = nullptr;           ///< [component][problem] over the recorded part
+  double* minima = nullptr;
+};
+
+template <class Method, class Model>
+ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& p,
+                               const SolverSettings<Model::dimension>& cfg) {
+  constexpr int N = Model::dimension;
+  constexpr int NP = parameter_count_v<Model>;
+  constexpr int NE = event_count_v<Model>;
+  const long long n = v.count;
+  double param_values[NP];
+  ODEATLAS_UNROLL
+  for (int k = 0; k < NP; ++k) param_values[k] = v.params[k * n + i];
+  const Model model(param_values);
+  Vec<N> y0;
+  ODEATLAS_UNROLL
+  for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
+
+  Observers<SectionWriter<N>, RunningExtrema<N>> obs{};
+  obs.head.samples = v.samples;
+  obs.head.stride = n;
+  obs.head.problem = i;
+  obs.head.capacity = v.sample_capacity;
+
+  ProblemState<Model> s;
+  start_problem<Method>(model, s, p, cfg, y0);
+  if (s.status == Status::running) integrate<Method>(model, s, p, cfg, obs);
+
+  if (v.t) v.t[i] = s.t;
+  if (v.y) {
+    ODEATLAS_UNROLL
+    for (int c = 0; c < N; ++c) v.y[c * n + i] = s.y[c];
+  }
+  if (v.status) v.status[i] = static_cast<int>(s.status);
+  if (v.accepted) v.accepted[i] = s.accepted;
+  if (v.rejected) v.rejected[i] = s.rejected;
+  if (v.rhs_evaluations) v.rhs_evaluations[i] = s.rhs_evaluations;
+  if constexpr (NE > 0) {
+    if (v.event_counts) {
+      ODEATLAS_UNROLL
+      for (int e = 0; e < NE; ++e) v.event_counts[e * n + i] = s.event_count[e];
+    }
+  }
+  const RunningExtrema<N>& ext = obs.tail.head;
+  const double nan = NAN;
+  ODEATLAS_UNROLL
+  for (int c = 0; c < N; ++c) {
+    if (v.maxima) v.maxima[c * n + i] = ext.seen ? ext.max[c] : nan;
+    if (v.minima) v.minima[c * n + i] = ext.seen ? ext.min[c] : nan;
+  }
+}
+
+/// One trajectory recorded row by row (odeatlas trace), on any backend.
+template <class Method, class Model>
+ODEATLAS_HD Status trace_problem(const double* param_values, const double* y0_values, const Protocol& p,
+                                 const SolverSettings<Model::dimension>& cfg, TraceRecorder<Model::dimension>& rec,
+                                 long long* counters) {
+  constexpr int N = Model::dimension;
+  const Model model(param_values);
+  Vec<N> y0;
+  ODEATLAS_UNROLL
+  for (int c = 0; c < N; ++c) y0[c] = y0_values[c];
+  ProblemState<Model> s;
+  start_problem<Method>(model, s, p, cfg, y0);
+  if (s.status == Status::running) integrate<Method>(model, s, p, cfg, rec);
+  else rec.on_end(s.status, s.t, s.y);
+  counters[0] = s.accepted;
+  counters[1] = s.rejected;
+  counters[2] = s.rhs_evaluations;
+  return s.status;
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,145 @@
+// Event detection on an accepted step: sign changes of g along the continuous extension,
+// direction filtering, root location, and the side bookkeeping that prevents re-detection.
+#pragma once
+
+#include "kernels/continuous_extension.hpp"
+#include "kernels/model_traits.hpp"
+#include "kernels/problem_state.hpp"
+#include "kernels/root_finder.hpp"
+#include "kernels/settings.hpp"
+
+namespace odeatlas {
+
+/// Does a crossing that ends on `arrival` (+1 / -1) trigger an event of direction `dir`?
+ODEATLAS_HD bool triggers(int dir, int arrival) { return dir == 0 || dir == arrival; }
+
+ODEATLAS_HD signed char sign_of(double g) { return g > 0 ? side_positive : side_negative; }
+
+/// Rate of change of g_e along the flow at (t, y) with f = f(t, y), by a central difference
+/// over a small fraction of the step h: tells which side a trajectory leaves a surface for.
+template <class Model, int N>
+ODEATLAS_HD double departure_rate(const Model& m, int e, double t, const Vec<N>& y, const Vec<N>& f,
+                                  double h) {
+  const double eps = 1e-6 * h;
+  Vec<N> ya, yb;
+  ODEATLAS_UNROLL
+  for (int i = 0; i < N; ++i) {
+    ya[i] = y[i] + eps * f[i];
+    yb[i] = y[i] - eps * f[i];
+  }
+  return (m.event(e, t + eps, ya) - m.event(e, t - eps, yb)) / (2 * eps);
+}
+
+/// The side of surface e for the state (t, y): the sign of g when clearly off the surface;
+/// on it (|g| <= surface_tolerance), the side the flow leaves for, or `undecided`.
+template <class Model>
+ODEATLAS_HD void classify_event(const Model& m, ProblemState<Model>& s, int e, const EventControl& c,
+                                signed char undecided) {
+  const double g = m.event(e, s.t, s.y);
+  s.event_value[e] = g;
+  if (abs_value(g) > c.surface_tolerance) {
+    s.event_side[e] = sign_of(g);
+    return;
+  }
+  const double rate = departure_rate(m, e, s.t, s.y, s.f, s.h);
+  s.event_side[e] = (abs_value(rate) * s.h > c.surface_tolerance) ? sign_of(rate) : undecided;
+}
+
+/// g_e along the continuous extension, as a function of theta in [0, 1].
+template <class Method, class Model, int N>
+struct EventAlongStep {
+  const Model& model;
+  const ContinuousExtension<Method, N>& ext;
+  double t0;
+  double h;
+  int e;
+  ODEATLAS_HD double operator()(double theta) const {
+    Vec<N> y;
+    ext.eval(theta, y);
+    return model.event(e, t0 + theta * h, y);
+  }
+};
+
+/// The triggering crossings found within an accepted step: for each event, the fraction of
+/// the step at which it happens (2 where it does not), and the earliest of them.
+template <int NE>
+struct EventHits {
+  FixedArray<double, NE> theta;
+  int first = -1;
+  double first_theta = 2.0;
+};
+
+/// Scans the accepted step (t0, y0) -> (t0 + h, y1) for crossings at `probes` interior points
+/// of the continuous extension and at the end, up to the first interval that holds a
+/// triggering crossing (every event's crossing in that interval is located). Non-triggering
+/// crossings only flip the tracked side. g_end and side_end describe the end of the step
+/// when nothing triggered.
+template <class Method, class Model, int N>
+ODEATLAS_HD EventHits<event_count_v<Model>> scan_events(const Model& m, const ProblemState<Model>& s,
+                                 const ContinuousExtension<Method, N>& ext, const Vec<N>& y1,
+                                 double h, const EventControl& c,
+                                 FixedArray<double, event_count_v<Model>>& g_end,
+                                 FixedArray<signed char, event_count_v<Model>>& side_end) {
+  constexpr int NE = event_count_v<Model>;
+  constexpr auto directions = event_directions<Model>();
+  FixedArray<double, NE> g_left;
+  FixedArray<double, NE> theta_left;
+  ODEATLAS_UNROLL
+  for (int e = 0; e < NE; ++e) {
+    side_end[e] = s.event_side[e];
+    g_end[e] = s.event_value[e];
+    g_left[e] = s.event_value[e];
+    theta_left[e] = 0.0;
+  }
+  EventHits<NE> hit;
+  ODEATLAS_UNROLL
+  for (int e = 0; e < NE; ++e) hit.theta[e] = 2.0;
+  const double width = c.time_tolerance * max_value(1.0, abs_value(s.t)) / h;
+  const int points = c.probes + 1;
+  for (int j = 1; j <= points && hit.first < 0; ++j) {
+    const bool last = (j == points);
+    const double theta = last ? 1.0 : double(j) / points;
+    Vec<N> yj;
+    if (last) yj = y1;
+    else ext.eval(theta, yj);
+    ODEATLAS_UNROLL
+    for (int e = 0; e < NE; ++e) {
+      const double g = m.event(e, s.t + theta * h, yj);
+      if (last) g_end[e] = g;
+      const signed char side = side_end[e];
+      const bool on_surface = (side == side_unknown || side == side_reentry);
+      if (on_surface && abs_value(g) <= c.surface_tolerance) {
+        // still on the surface: a later crossing can only start from here
+      } else if (on_surface) {
+        const signed char arrival = sign_of(g);
+        if (side == side_reentry && triggers(directions[e], arrival)) {
+          const double ga = arrival > 0 ? -1e-300 : 1e-300;  // the surface, just before
+          const double th = locate_sign_change(EventAlongStep<Method, Model, N>{m, ext, s.t, h, e},
+                                               theta_left[e], theta, ga, g, width);
+          hit.theta[e] = th;
+        }
+        side_end[e] = arrival;
+      } else if (g != 0.0 && sign_of(g) != side) {
+        const signed char arrival = sign_of(g);
+        if (triggers(directions[e], arrival)) {
+          const double th = locate_sign_change(EventAlongStep<Method, Model, N>{m, ext, s.t, h, e},
+                                               theta_left[e], theta, g_left[e], g, width);
+          hit.theta[e] = th;
+        }
+        side_end[e] = arrival;
+      }
+      g_left[e] = g;
+      theta_left[e] = theta;
+    }
+    ODEATLAS_UNROLL
+    for (int e = 0; e < NE; ++e) {
+      if (hit.theta[e] < hit.first_theta) {
+        hit.first_theta = hit.theta[e];
+        hit.first = e;
+      }
+    }
+  }
+  return hit;
+}
+
+}  // namespace odeatlas

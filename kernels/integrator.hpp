@@ -1,0 +1,244 @@
+// The per-problem integration loop: adaptive or fixed steps, exact section landings, events
+// located on the continuous extension and handled in place, and every way a problem can end.
+#pragma once
+
+#include "kernels/continuous_extension.hpp"
+#include "kernels/events.hpp"
+#include "kernels/model_traits.hpp"
+#include "kernels/problem_state.hpp"
+#include "kernels/rk_engine.hpp"
+#include "kernels/settings.hpp"
+#include "kernels/step_control.hpp"
+
+namespace odeatlas {
+
+/// Puts a problem at (t0, y0): evaluates f, sets the first step and classifies every event
+/// surface (a state that starts on a surface leaves it without firing).
+template <class Method, class Model>
+ODEATLAS_HD void start_problem(const Model& m, ProblemState<Model>& s, const Protocol& p,
+                               const SolverSettings<Model::dimension>& cfg,
+                               const Vec<Model::dimension>& y0) {
+  s = ProblemState<Model>{};
+  s.t = p.t0;
+  s.y = y0;
+  s.h = cfg.fixed_step > 0 ? cfg.fixed_step : cfg.control.initial_step;
+  m.rhs(s.t, s.y, s.f);
+  s.rhs_evaluations = 1;
+  if (!all_finite(s.y) || !all_finite(s.f)) {
+    s.status = Status::non_finite;
+    return;
+  }
+  if constexpr (ProblemState<Model>::NE > 0) {
+    ODEATLAS_UNROLL
+    for (int e = 0; e < ProblemState<Model>::NE; ++e) {
+      s.event_count[e] = 0;
+      s.chatter_run[e] = 0;
+      s.last_event_time[e] = s.t;
+      classify_event(m, s, e, cfg.events, side_unknown);
+    }
+  }
+}
+
+namespace detail {
+
+/// Handles the events that fire together at (s.t, s.y) (fires[e]; arrival[e] is the side
+/// each arrived on): reports and counts them, applies the chatter rule and the models'
+/// affects in event order, then decides on which side of each surface the trajectory now
+/// is, and applies the stop-after-N rule. Returns false when the problem ends here.
+template <class Model, class Observer>
+ODEATLAS_HD bool handle_events(const Model& m, ProblemState<Model>& s,
+                               const FixedArray<bool, event_count_v<Model>>& fires,
+                               const FixedArray<signed char, event_count_v<Model>>& arrival,
+                               const Protocol& p, const EventControl& c, Observer& obs) {
+  constexpr int N = Model::dimension;
+  constexpr int NE = event_count_v<Model>;
+  const Vec<N> before = s.y;
+  ODEATLAS_UNROLL
+  for (int e = 0; e < NE; ++e) {
+    if (!fires[e]) continue;
+    obs.on_event(e, s.t, before);
+    const double gap = s.t - s.last_event_time[e];
+    const bool close = s.event_count[e] > 0 && gap < c.chatter_interval * max_value(1.0, abs_value(s.t));
+    s.chatter_run[e] = close ? s.chatter_run[e] + 1 : 0;
+    s.last_event_time[e] = s.t;
+    ++s.event_count[e];
+    if (s.chatter_run[e] >= c.chatter_count) s.status = Status::chatter;
+  }
+  if (s.status != Status::running) return false;
+  ODEATLAS_UNROLL
+  for (int e = 0; e < NE; ++e)
+    if (fires[e]) m.affect(e, s.t, s.y);
+  m.rhs(s.t, s.y, s.f);
+  ++s.rhs_evaluations;
+  if (!all_finite(s.y) || !all_finite(s.f)) {
+    s.status = Status::non_finite;
+    return false;
+  }
+  bool changed = false;
+  ODEATLAS_UNROLL
+  for (int i = 0; i < N; ++i) changed = changed || (s.y[i] != before[i]);
+  ODEATLAS_UNROLL
+  for (int k = 0; k < NE; ++k) {
+    if (!fires[k]) {
+      classify_event(m, s, k, c, side_unknown);
+    } else if (!changed) {
+      s.event_value[k] = m.event(k, s.t, s.y);  // a pure detection: the crossing goes on
+      s.event_side[k] = arrival[k];
+    } else {
+      // An impact law. Moved off the surface (g changed): the side is plain. Left on it (the
+      // located point is on it, whatever the residual of the root finder): unless the flow
+      // leaves away from the side it arrived on, the next arrival there is a new occurrence
+      // (and chatter counting ends Zeno sequences).
+      const double g = m.event(k, s.t, s.y);
+      const double g_before = m.event(k, s.t, before);
+      s.event_value[k] = g;
+      if (abs_value(g - g_before) > c.surface_tolerance) {
+        s.event_side[k] = sign_of(g);
+      } else {
+        const double rate = departure_rate(m, k, s.t, s.y, s.f, s.h);
+        const bool leaves = abs_value(rate) * s.h > c.surface_tolerance && sign_of(rate) != arrival[k];
+        s.event_side[k] = leaves ? sign_of(rate) : static_cast<signed char>(side_reentry);
+      }
+    }
+  }
+  if (p.stop_event >= 0 && fires[p.stop_event] && s.event_count[p.stop_event] >= p.stop_count) {
+    s.status = Status::event_limit;
+    return false;
+  }
+  return true;
+}
+
+}  // namespace detail
+
+/// Integrates a started problem until it ends: at p.t_end (completed, or time_limit when a
+/// stopping event was asked for), at the stopping event, or with a failure status. A problem
+/// that completed one phase continues from where it stopped, with its step size, when called
+/// again with a later t_end.
+template <class Method, class Model, class Observer>
+ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protocol& p,
+                           const SolverSettings<Model::dimension>& cfg, Observer& obs) {
+  constexpr int N = Model::dimension;
+  constexpr int NE = ProblemState<Model>::NE;
+  constexpr bool adaptive_method = Method::adaptive;
+  const bool adaptive = adaptive_method && !(cfg.fixed_step > 0);
+  const StepControl& ctl = cfg.control;
+  if (s.status == Status::completed) s.status = Status::running;
+
+  Stages<Method, N> st;
+  while (s.status == Status::running) {
+    if (!(s.t < p.t_end)) {
+      s.status = p.stop_event >= 0 ? Status::time_limit : Status::completed;
+      break;
+    }
+    if (s.attempts >= cfg.max_steps) {
+      s.status = Status::max_steps;
+      break;
+    }
+    // Where this step must stop: the end, or the next section sample.
+    double target = p.t_end;
+    bool sample_target = false;
+    if (p.section_period > 0) {
+      const double ts = p.section_time(s.samples + 1);
+      if (ts <= target) {
+        target = ts;
+        sample_target = true;
+      }
+    }
+    const double h_proposed = s.h;
+    double h = h_proposed;
+    // A step within a rounding error of the target lands on it (no sliver step after it).
+    const bool clipped = !(h * (1.0 + 1e-12) < target - s.t);
+    if (clipped) h = target - s.t;
+
+    st.k[0] = s.f;
+    Vec<N> y_new, err;
+    s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, h, st, y_new, err);
+    ++s.attempts;
+
+    double h_next = h_proposed;
+    if (adaptive) {
+      const double norm = error_norm(s.y, y_new, err, cfg.tolerances);
+      const bool finite = all_finite(y_new) && is_finite(norm);
+      if (!finite || norm > 1.0) {
+        ++s.rejected;
+        s.h = h * (finite ? step_factor<Method::error_order>(norm, false, ctl) : ctl.min_growth);
+        if (s.h < ctl.min_step) s.status = finite ? Status::step_underflow : Status::non_finite;
+        continue;
+      }
+      const double grown = min_value(h * step_factor<Method::error_order>(norm, true, ctl), ctl.max_step);
+      h_next = clipped ? min_value(max_value(grown, h_proposed), ctl.max_step) : grown;
+    } else if (!all_finite(y_new)) {
+      s.status = Status::non_finite;
+      break;
+    }
+    if (!clipped && !(s.t + h > s.t)) {
+      s.status = Status::step_underflow;
+      break;
+    }
+    const double t_new = clipped ? target : s.t + h;
+    Vec<N> f_new;
+    if constexpr (Method::fsal) {
+      f_new = st.k[Method::stages - 1];
+    } else {
+      m.rhs(t_new, y_new, f_new);
+      ++s.rhs_evaluations;
+    }
+    const bool recording = p.section_period > 0 ? s.samples >= p.transient_periods : true;
+
+    if constexpr (NE > 0) {
+      const ContinuousExtension<Method, N> ext{s.y, y_new, s.f, f_new, st, h};
+      FixedArray<double, NE> g_end;
+      FixedArray<signed char, NE> side_end;
+      const EventHits<NE> hits = scan_events(m, s, ext, y_new, h, cfg.events, g_end, side_end);
+      if (hits.first >= 0) {
+        // Land on the event with a real step of the method from the step's start, so the
+        // state at the event has the method's accuracy, not the interpolant's.
+        const double theta = hits.first_theta;
+        const double t_event = (theta >= 1.0) ? t_new : s.t + theta * h;
+        Vec<N> y_event;
+        if (theta >= 1.0) {
+          y_event = y_new;
+        } else {
+          st.k[0] = s.f;
+          s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, theta * h, st, y_event, err);
+          ++s.attempts;
+        }
+        // Events located within the time tolerance of the first one happen together.
+        const double width = cfg.events.time_tolerance * max_value(1.0, abs_value(s.t)) / h;
+        FixedArray<bool, NE> fires;
+        ODEATLAS_UNROLL
+        for (int e = 0; e < NE; ++e) fires[e] = hits.theta[e] <= theta + width;
+        s.t = t_event;
+        s.y = y_event;
+        s.h = h_next;
+        ++s.accepted;
+        obs.on_step(s.t, s.y, recording);
+        if (!detail::handle_events(m, s, fires, side_end, p, cfg.events, obs)) break;
+        if (sample_target && s.t == target) {
+          ++s.samples;
+          if (s.samples > p.transient_periods) obs.on_sample(int(s.samples - p.transient_periods - 1), s.t, s.y);
+        }
+        continue;
+      }
+      ODEATLAS_UNROLL
+      for (int e = 0; e < NE; ++e) {
+        s.event_side[e] = side_end[e];
+        s.event_value[e] = g_end[e];
+      }
+    }
+
+    s.t = t_new;
+    s.y = y_new;
+    s.f = f_new;
+    s.h = h_next;
+    ++s.accepted;
+    obs.on_step(s.t, s.y, recording);
+    if (sample_target && clipped) {
+      ++s.samples;
+      if (s.samples > p.transient_periods) obs.on_sample(int(s.samples - p.transient_periods - 1), s.t, s.y);
+    }
+  }
+  obs.on_end(s.status, s.t, s.y);
+}
+
+}  // namespace odeatlas

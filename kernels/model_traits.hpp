@@ -1,0 +1,53 @@
+// What the core needs to know about a model type, with defaults for the optional parts.
+#pragma once
+
+#include <type_traits>
+
+#include "kernels/hd.hpp"
+#include "kernels/vec.hpp"
+
+namespace odeatlas {
+
+enum class Direction : int { rising = 1, falling = -1, both = 0 };
+
+/// One named, documented parameter of a model (the order of a model's table is the order of
+/// the values its constructor receives).
+struct ParameterSpec {
+  const char* name;
+  double default_value;
+  const char* unit;
+  const char* description;
+};
+
+/// One event surface g(t, y) = 0 of a model, with the crossing direction that triggers it.
+struct EventSpec {
+  const char* name;
+  Direction direction;
+  const char* description;
+};
+
+namespace detail {
+template <class M, class = void>
+struct event_count : std::integral_constant<int, 0> {};
+template <class M>
+struct event_count<M, std::void_t<decltype(M::events)>>
+    : std::integral_constant<int, int(sizeof(M::events) / sizeof(M::events[0]))> {};
+}  // namespace detail
+
+/// Number of events a model declares through its `static constexpr EventSpec events[]`.
+template <class M>
+constexpr int event_count_v = detail::event_count<M>::value;
+
+template <class M>
+constexpr int parameter_count_v = int(sizeof(M::parameters) / sizeof(M::parameters[0]));
+
+/// The models' event directions as a plain table, built at compile time so that device code
+/// can index it (EventSpec tables themselves hold host strings).
+template <class M>
+ODEATLAS_HD constexpr FixedArray<int, event_count_v<M>> event_directions() {
+  FixedArray<int, event_count_v<M>> table{};
+  for (int e = 0; e < event_count_v<M>; ++e) table[e] = int(M::events[e].direction);
+  return table;
+}
+
+}  // namespace odeatlas

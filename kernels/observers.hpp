@@ -1,0 +1,120 @@
+// Observers: what the integration loop reports to (steps, events, section samples, the end).
+#pragma once
+
+#include "kernels/hd.hpp"
+#include "kernels/status.hpp"
+#include "kernels/vec.hpp"
+
+namespace odeatlas {
+
+// An observer is any type with these four members (all optional through ObserverBase):
+//   on_step(t, y, recording)    after every accepted step (recording: past the transient)
+//   on_event(e, t, y)           at an event occurrence, with the state just before its affect
+//   on_sample(index, t, y)      at a recorded section sample (index 0 .. recorded_periods-1)
+//   on_end(status, t, y)        once, when the problem ends
+// A model-specific accumulator is just another observer type.
+struct ObserverBase {
+  template <int N>
+  ODEATLAS_HD void on_step(double, const Vec<N>&, bool) {}
+  template <int N>
+  ODEATLAS_HD void on_event(int, double, const Vec<N>&) {}
+  template <int N>
+  ODEATLAS_HD void on_sample(int, double, const Vec<N>&) {}
+  template <int N>
+  ODEATLAS_HD void on_end(Status, double, const Vec<N>&) {}
+};
+
+/// Several observers called in order.
+template <class... O>
+struct Observers : ObserverBase {};
+
+template <class Head, class... Tail>
+struct Observers<Head, Tail...> {
+  Head head;
+  Observers<Tail...> tail;
+  template <int N>
+  ODEATLAS_HD void on_step(double t, const Vec<N>& y, bool rec) {
+    head.on_step(t, y, rec);
+    tail.on_step(t, y, rec);
+  }
+  template <int N>
+  ODEATLAS_HD void on_event(int e, double t, const Vec<N>& y) {
+    head.on_event(e, t, y);
+    tail.on_event(e, t, y);
+  }
+  template <int N>
+  ODEATLAS_HD void on_sample(int i, double t, const Vec<N>& y) {
+    head.on_sample(i, t, y);
+    tail.on_sample(i, t, y);
+  }
+  template <int N>
+  ODEATLAS_HD void on_end(Status s, double t, const Vec<N>& y) {
+    head.on_end(s, t, y);
+    tail.on_end(s, t, y);
+  }
+};
+
+/// Running maximum and minimum of every component over the recorded part of the run
+/// (every accepted step and section sample after the transient).
+template <int N>
+struct RunningExtrema : ObserverBase {
+  Vec<N> max;
+  Vec<N> min;
+  bool seen = false;
+  ODEATLAS_HD void on_step(double, const Vec<N>& y, bool recording) {
+    if (!recording) return;
+    ODEATLAS_UNROLL
+    for (int i = 0; i < N; ++i) {
+      max[i] = (!seen || y[i] > max[i]) ? y[i] : max[i];
+      min[i] = (!seen || y[i] < min[i]) ? y[i] : min[i];
+    }
+    seen = true;
+  }
+};
+
+/// Writes recorded section samples straight to structure-of-arrays storage:
+/// samples[(index * N + component) * stride + problem]. Stores only, no loads.
+template <int N>
+struct SectionWriter : ObserverBase {
+  double* samples = nullptr;
+  long long stride = 0;
+  long long problem = 0;
+  int capacity = 0;
+  ODEATLAS_HD void on_sample(int index, double, const Vec<N>& y) {
+    if (samples == nullptr || index >= capacity) return;
+    ODEATLAS_UNROLL
+    for (int i = 0; i < N; ++i) samples[(static_cast<long long>(index) * N + i) * stride + problem] = y[i];
+  }
+};
+
+/// Row kinds of a trace (events use their index, >= 0).
+enum TraceKind : int { trace_step = -1, trace_section = -2, trace_end = -3 };
+
+/// Records every reported point into a row buffer (kinds[r], rows[r * (N + 1) + {t, y...}]),
+/// for `odeatlas trace` on any backend; counts rows past the capacity so overflow is visible.
+template <int N>
+struct TraceRecorder : ObserverBase {
+  int* kinds = nullptr;
+  double* rows = nullptr;
+  long long capacity = 0;
+  long long count = 0;
+  bool steps = false;
+  ODEATLAS_HD void put(int kind, double t, const Vec<N>& y) {
+    if (count < capacity) {
+      kinds[count] = kind;
+      double* r = rows + count * (N + 1);
+      r[0] = t;
+      ODEATLAS_UNROLL
+      for (int i = 0; i < N; ++i) r[1 + i] = y[i];
+    }
+    ++count;
+  }
+  ODEATLAS_HD void on_step(double t, const Vec<N>& y, bool) {
+    if (steps) put(trace_step, t, y);
+  }
+  ODEATLAS_HD void on_event(int e, double t, const Vec<N>& y) { put(e, t, y); }
+  ODEATLAS_HD void on_sample(int, double t, const Vec<N>& y) { put(trace_section, t, y); }
+  ODEATLAS_HD void on_end(Status, double t, const Vec<N>& y) { put(trace_end, t, y); }
+};
+
+}  // namespace odeatlas

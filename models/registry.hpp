@@ -1,0 +1,14 @@
+// The list of models odeatlas knows: adding a model is one header and one line here.
+#pragma once
+
+#include "models/bouncing_ball.hpp"
+#include "models/duffing.hpp"
+#include "models/harmonic.hpp"
+#include "models/lorenz.hpp"
+#include "kernels/type_list.hpp"
+
+namespace odeatlas {
+
+using AllModels = TypeList<models::Harmonic, models::Lorenz, models::Duffing, models::BouncingBall>;
+
+}  // namespace odeatlas

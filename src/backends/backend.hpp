@@ -1,0 +1,86 @@
+// The backend interface: run a batch of problems, or trace one, on the CPU or a GPU.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "kernels/settings.hpp"
+#include "kernels/status.hpp"
+
+namespace odeatlas {
+
+/// Solver choice and settings as given at run time (tolerances per component: one value
+/// applies to every component).
+struct SolverOptions {
+  std::string method = "rkck45";
+  std::vector<double> rtol{1e-8};
+  std::vector<double> atol{1e-8};
+  StepControl control;
+  EventControl events;
+  double fixed_step = 0.0;
+  long long max_steps = 100000000;
+};
+
+/// A batch of problems of one model, in structure-of-arrays layout ([row * count + problem]).
+struct BatchRequest {
+  std::string model;
+  SolverOptions solver;
+  Protocol protocol;
+  long long count = 0;
+  std::vector<double> y0;      ///< dimension rows
+  std::vector<double> params;  ///< parameter rows
+  bool record_samples = false;  ///< keep the recorded section samples
+  bool record_extrema = false;  ///< keep max / min of each component over the recorded part
+};
+
+struct BatchResult {
+  std::vector<double> t;
+  std::vector<double> y;  ///< dimension rows
+  std::vector<int> status;
+  std::vector<long long> accepted, rejected, rhs_evaluations;
+  std::vector<long long> event_counts;  ///< event rows
+  std::vector<double> samples;          ///< [sample][component][problem]
+  std::vector<double> maxima, minima;   ///< dimension rows
+};
+
+struct TraceRequest {
+  std::string model;
+  SolverOptions solver;
+  Protocol protocol;
+  std::vector<double> y0;
+  std::vector<double> params;
+  bool steps = false;            ///< a row per accepted step
+  long long max_rows = 1000000;  ///< rows kept; more is an error the caller reports
+};
+
+struct TraceResult {
+  std::vector<int> kinds;      ///< TraceKind, or the event index
+  std::vector<double> rows;    ///< (t, y1..yn) per row
+  long long rows_produced = 0;  ///< may exceed kinds.size(): the trace was cut
+  int status = 0;
+  long long accepted = 0, rejected = 0, rhs_evaluations = 0;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  virtual void run(const BatchRequest& request, BatchResult& result) = 0;
+  virtual TraceResult trace(const TraceRequest& request) = 0;
+};
+
+std::unique_ptr<Backend> make_cpu_backend();
+/// Throws std::runtime_error when the build has no CUDA or no GPU is usable.
+std::unique_ptr<Backend> make_cuda_backend();
+/// "cpu", "cuda" or "auto" (CUDA when a GPU is usable, else the CPU).
+std::unique_ptr<Backend> make_backend(const std::string& name);
+/// Whether make_cuda_backend() would succeed; `why` says why not.
+bool cuda_usable(std::string* why = nullptr);
+
+/// Trims a trace's buffers to the rows kept and fills in how the trajectory ended
+/// (counters: accepted, rejected, right-hand-side evaluations).
+void finish_trace(TraceResult& out, long long rows_produced, int dimension, Status status,
+                  const long long counters[3]);
+
+}  // namespace odeatlas

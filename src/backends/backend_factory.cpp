@@ -1,0 +1,29 @@
+// Chooses a backend by name.
+#include <stdexcept>
+
+#include "src/backends/backend.hpp"
+
+namespace odeatlas {
+
+std::unique_ptr<Backend> make_backend(const std::string& name) {
+  if (name == "cpu") return make_cpu_backend();
+  if (name == "cuda") return make_cuda_backend();
+  if (name == "auto") return cuda_usable() ? make_cuda_backend() : make_cpu_backend();
+  throw std::invalid_argument("unknown backend '" + name + "' (known: auto, cpu, cuda)");
+}
+
+void finish_trace(TraceResult& out, long long rows_produced, int dimension, Status status,
+                  const long long counters[3]) {
+  const long long kept = rows_produced < static_cast<long long>(out.kinds.size())
+                             ? rows_produced
+                             : static_cast<long long>(out.kinds.size());
+  out.rows_produced = rows_produced;
+  out.kinds.resize(static_cast<std::size_t>(kept));
+  out.rows.resize(static_cast<std::size_t>(kept * (dimension + 1)));
+  out.status = static_cast<int>(status);
+  out.accepted = counters[0];
+  out.rejected = counters[1];
+  out.rhs_evaluations = counters[2];
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,58 @@
+// The CPU backend: the same per-problem kernel code, spread over all cores with OpenMP.
+#include <stdexcept>
+
+#include "src/backends/backend.hpp"
+#include "src/backends/dispatch.hpp"
+
+namespace odeatlas {
+namespace {
+
+class CpuBackend final : public Backend {
+ public:
+  std::string name() const override { return "cpu"; }
+
+  void run(const BatchRequest& rq, BatchResult& r) override {
+    dispatch(rq.model, rq.solver.method, [&](auto method_tag, auto model_tag) {
+      using Method = typename decltype(method_tag)::type;
+      using Model = typename decltype(model_tag)::type;
+      const auto settings = make_settings<Model::dimension>(rq.solver);
+      BatchView v = layout_batch<Model>(rq, r, [](auto& vec, long long size) {
+        vec.assign(static_cast<std::size_t>(size), {});
+        return vec.data();
+      });
+      v.y0 = rq.y0.data();
+      v.params = rq.params.data();
+      const Protocol protocol = rq.protocol;
+      // Dynamic scheduling: chaotic problems cost many times more than periodic ones.
+#pragma omp parallel for schedule(dynamic, 8)
+      for (long long i = 0; i < v.count; ++i) solve_problem<Method, Model>(i, v, protocol, settings);
+    });
+  }
+
+  TraceResult trace(const TraceRequest& rq) override {
+    TraceResult out;
+    dispatch(rq.model, rq.solver.method, [&](auto method_tag, auto model_tag) {
+      using Method = typename decltype(method_tag)::type;
+      using Model = typename decltype(model_tag)::type;
+      constexpr int N = Model::dimension;
+      out.kinds.assign(static_cast<std::size_t>(rq.max_rows), 0);
+      out.rows.assign(static_cast<std::size_t>(rq.max_rows * (N + 1)), 0.0);
+      TraceRecorder<N> rec;
+      rec.kinds = out.kinds.data();
+      rec.rows = out.rows.data();
+      rec.capacity = rq.max_rows;
+      rec.steps = rq.steps;
+      long long counters[3];
+      const Status s = trace_problem<Method, Model>(rq.params.data(), rq.y0.data(), rq.protocol,
+                                                    make_settings<N>(rq.solver), rec, counters);
+      finish_trace(out, rec.count, N, s, counters);
+    });
+    return out;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_cpu_backend() { return std::make_unique<CpuBackend>(); }
+
+}  // namespace odeatlas

@@ -1,0 +1,67 @@
+// From run-time names to template instances, and the batch storage layout both backends share.
+#pragma once
+
+#include <string>
+
+#include "kernels/batch.hpp"
+#include "kernels/methods/all_methods.hpp"
+#include "models/registry.hpp"
+#include "src/backends/backend.hpp"
+
+namespace odeatlas {
+
+/// Calls f(Tag<Method>{}, Tag<Model>{}) for the named pair; throws std::invalid_argument for
+/// unknown names (the CLI has checked them already).
+template <class F>
+void dispatch(const std::string& model, const std::string& method, F&& f) {
+  bool method_found = false;
+  const bool model_found = AllModels::visit(model.c_str(), [&](auto model_tag) {
+    method_found = AllMethods::visit(method.c_str(), [&](auto method_tag) { f(method_tag, model_tag); });
+  });
+  if (!model_found) throw std::invalid_argument("unknown model '" + model + "'");
+  if (!method_found) throw std::invalid_argument("unknown method '" + method + "'");
+}
+
+/// The compile-time settings of a dimension-N model from the run-time options.
+template <int N>
+SolverSettings<N> make_settings(const SolverOptions& o) {
+  SolverSettings<N> s;
+  for (int i = 0; i < N; ++i) {
+    s.tolerances.rtol[i] = o.rtol.size() == 1 ? o.rtol[0] : o.rtol.at(i);
+    s.tolerances.atol[i] = o.atol.size() == 1 ? o.atol[0] : o.atol.at(i);
+  }
+  s.control = o.control;
+  s.events = o.events;
+  s.fixed_step = o.fixed_step;
+  s.max_steps = o.max_steps;
+  return s;
+}
+
+/// Sizes every output of a batch for a model and points a BatchView at storage allocated by
+/// `alloc(vector&, size)` (host vectors directly, or device mirrors of them).
+template <class Model, class Alloc>
+BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
+  constexpr int N = Model::dimension;
+  constexpr int NE = event_count_v<Model>;
+  const long long n = rq.count;
+  BatchView v;
+  v.count = n;
+  v.t = alloc(r.t, n);
+  v.y = alloc(r.y, n * N);
+  v.status = alloc(r.status, n);
+  v.accepted = alloc(r.accepted, n);
+  v.rejected = alloc(r.rejected, n);
+  v.rhs_evaluations = alloc(r.rhs_evaluations, n);
+  v.event_counts = NE > 0 ? alloc(r.event_counts, n * NE) : nullptr;
+  if (rq.record_samples && rq.protocol.section_period > 0 && rq.protocol.recorded_periods > 0) {
+    v.sample_capacity = rq.protocol.recorded_periods;
+    v.samples = alloc(r.samples, n * N * v.sample_capacity);
+  }
+  if (rq.record_extrema) {
+    v.maxima = alloc(r.maxima, n * N);
+    v.minima = alloc(r.minima, n * N);
+  }
+  return v;
+}
+
+}  // namespace odeatlas

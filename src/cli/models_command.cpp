@@ -1,0 +1,27 @@
+// `odeatlas models`: the registered models, their parameters and events.
+#include "src/cli/models_command.hpp"
+
+#include <fmt/format.h>
+
+#include "src/model_catalog.hpp"
+
+namespace odeatlas {
+
+void print_models(std::ostream& out) {
+  for (const ModelInfo& m : model_catalog()) {
+    out << fmt::format("{}  (dimension {}, state y1..y{})\n  {}\n", m.name, m.dimension, m.dimension, m.description);
+    out << "  parameters:\n";
+    for (const ParameterSpec& p : m.parameters)
+      out << fmt::format("    {:<10} default {:<12.10g} [{}]  {}\n", p.name, p.default_value, p.unit, p.description);
+    if (!m.events.empty()) {
+      out << "  events:\n";
+      for (const EventSpec& e : m.events) {
+        const char* dir = e.direction == Direction::rising ? "rising" : e.direction == Direction::falling ? "falling" : "both";
+        out << fmt::format("    {:<10} {:<8} {}\n", e.name, dir, e.description);
+      }
+    }
+    out << "\n";
+  }
+}
+
+}  // namespace odeatlas

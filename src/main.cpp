@@ -1,0 +1,45 @@
+// The odeatlas command line: subcommands, and the one place where errors become exit codes.
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "src/cli/models_command.hpp"
+#include "src/cli/trace_command.hpp"
+#include "src/util/build_info.hpp"
+#include "src/util/errors.hpp"
+#include "src/util/logging.hpp"
+
+int main(int argc, char** argv) {
+  using namespace odeatlas;
+  CLI::App app{"odeatlas: brute-force maps of nonlinear ODE dynamics on CPUs and GPUs"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", build_description());
+  std::string log_level = "info";
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+  CLI::App* models = app.add_subcommand("models", "list the models, their parameters and events");
+  TraceArguments trace_args;
+  CLI::App* trace = add_trace_command(app, trace_args);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "odeatlas: error: " << e.what() << "\n";
+    return 2;
+  }
+  try {
+    init_logging(launcher_rank(), log_level);
+    if (models->parsed()) {
+      print_models(std::cout);
+      return 0;
+    }
+    if (trace->parsed()) return run_trace(trace_args, std::cout, std::cerr);
+  } catch (const InputError& e) {
+    std::cerr << "odeatlas: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "odeatlas: error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

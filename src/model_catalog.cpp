@@ -1,0 +1,64 @@
+// Host-side descriptions of the registered models, built from their static tables.
+#include "src/model_catalog.hpp"
+
+#include "models/registry.hpp"
+#include "src/util/errors.hpp"
+
+namespace odeatlas {
+namespace {
+
+template <class M>
+ModelInfo describe() {
+  ModelInfo info;
+  info.name = M::name;
+  info.description = M::description;
+  info.dimension = M::dimension;
+  for (const ParameterSpec& p : M::parameters) info.parameters.push_back(p);
+  if constexpr (event_count_v<M> > 0)
+    for (const EventSpec& e : M::events) info.events.push_back(e);
+  return info;
+}
+
+template <class Item>
+std::string known_names(const std::vector<Item>& items) {
+  std::string s;
+  for (const Item& i : items) s += (s.empty() ? "" : ", ") + std::string(i.name);
+  return s.empty() ? "none" : s;
+}
+
+}  // namespace
+
+int ModelInfo::parameter_index(const std::string& parameter) const {
+  for (std::size_t i = 0; i < parameters.size(); ++i)
+    if (parameter == parameters[i].name) return int(i);
+  throw InputError("model " + name + " has no parameter '" + parameter + "' (it has: " + known_names(parameters) + ")");
+}
+
+int ModelInfo::event_index(const std::string& event) const {
+  for (std::size_t i = 0; i < events.size(); ++i)
+    if (event == events[i].name) return int(i);
+  throw InputError("model " + name + " has no event '" + event + "' (it has: " + known_names(events) + ")");
+}
+
+std::vector<double> ModelInfo::default_parameters() const {
+  std::vector<double> v;
+  for (const ParameterSpec& p : parameters) v.push_back(p.default_value);
+  return v;
+}
+
+const std::vector<ModelInfo>& model_catalog() {
+  static const std::vector<ModelInfo> catalog = [] {
+    std::vector<ModelInfo> c;
+    AllModels::for_each([&](auto tag) { c.push_back(describe<typename decltype(tag)::type>()); });
+    return c;
+  }();
+  return catalog;
+}
+
+const ModelInfo& find_model(const std::string& name) {
+  for (const ModelInfo& m : model_catalog())
+    if (m.name == name) return m;
+  throw InputError("unknown model '" + name + "' (known: " + known_names(model_catalog()) + ")");
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,30 @@
+# The test suite: gtest binaries mirroring the tree, plus command-line tests against references.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+find_package(Python3 COMPONENTS Interpreter)
+
+add_executable(test_kernels
+  kernels/test_convergence.cpp
+  kernels/test_continuous_extension.cpp
+  kernels/test_events.cpp
+  kernels/test_sections.cpp
+  kernels/test_status.cpp)
+target_link_libraries(test_kernels PRIVATE odeatlas_kernels GTest::gtest_main)
+target_compile_options(test_kernels PRIVATE -Wall -Wextra)
+gtest_discover_tests(test_kernels TEST_PREFIX "kernels.")
+
+add_executable(test_host
+  src/test_backends.cpp
+  src/test_options.cpp)
+target_link_libraries(test_host PRIVATE odeatlas_core GTest::gtest_main)
+gtest_discover_tests(test_host TEST_PREFIX "host.")
+
+# The same cases on the CUDA backend, compared with the CPU; every test skips without a GPU.
+add_executable(test_gpu gpu/test_cuda_backend.cpp)
+target_link_libraries(test_gpu PRIVATE odeatlas_core GTest::gtest_main)
+gtest_discover_tests(test_gpu TEST_PREFIX "gpu." DISCOVERY_MODE PRE_TEST)
+
+# The command line, end to end: references from scipy and the analytic bouncing ball.
+add_test(NAME cli.trace
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_trace_cli.py $<TARGET_FILE:odeatlas>)
+set_tests_properties(cli.trace PROPERTIES TIMEOUT 300)

@@ -1,0 +1,153 @@
+// The CUDA backend against the CPU backend on the same cases; every test skips cleanly when
+// the build has no CUDA or the machine has no usable GPU.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+
+#include "kernels/observers.hpp"
+#include "kernels/status.hpp"
+#include "src/backends/backend.hpp"
+
+namespace odeatlas {
+namespace {
+
+#define SKIP_WITHOUT_GPU()                        \
+  do {                                            \
+    std::string why;                              \
+    if (!cuda_usable(&why)) GTEST_SKIP() << why;  \
+  } while (0)
+
+void run_both(const BatchRequest& rq, BatchResult& cpu, BatchResult& gpu) {
+  make_cpu_backend()->run(rq, cpu);
+  make_cuda_backend()->run(rq, gpu);
+}
+
+void expect_close(const std::vector<double>& a, const std::vector<double>& b, double tol, const char* what) {
+  ASSERT_EQ(a.size(), b.size()) << what;
+  std::size_t bad = 0;
+  double worst = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const double d = std::fabs(a[i] - b[i]) / std::max(1.0, std::fabs(a[i]));
+    if (!(d <= tol) && !(std::isnan(a[i]) && std::isnan(b[i]))) ++bad;
+    if (d > worst) worst = d;
+  }
+  EXPECT_EQ(bad, 0u) << what << ": worst relative difference " << worst;
+}
+
+BatchRequest grid(const std::string& model, const std::string& method, long long n, double tol) {
+  BatchRequest rq;
+  rq.model = model;
+  rq.solver.method = method;
+  rq.solver.rtol = {tol};
+  rq.solver.atol = {tol};
+  rq.count = n;
+  return rq;
+}
+
+TEST(CudaBackend, HarmonicSectionsMatchCpu) {
+  SKIP_WITHOUT_GPU();
+  const long long n = 5000;
+  BatchRequest rq = grid("harmonic", "dopri5", n, 1e-10);
+  rq.protocol.section_period = 0.7;
+  rq.protocol.transient_periods = 3;
+  rq.protocol.recorded_periods = 8;
+  rq.protocol.t_end = rq.protocol.section_time(11);
+  rq.record_samples = rq.record_extrema = true;
+  for (long long i = 0; i < n; ++i) rq.params.push_back(0.2 + 3.0 * double(i) / n);
+  rq.y0.assign(2 * n, 1.0);
+  BatchResult c, g;
+  run_both(rq, c, g);
+  EXPECT_EQ(c.status, g.status);
+  expect_close(c.y, g.y, 1e-8, "final state");
+  expect_close(c.samples, g.samples, 1e-8, "section samples");
+  expect_close(c.maxima, g.maxima, 1e-8, "maxima");
+  for (long long i = 0; i < n; ++i) EXPECT_NEAR(g.y[i], std::cos(rq.params[i] * rq.protocol.t_end) - std::sin(rq.params[i] * rq.protocol.t_end) / rq.params[i], 1e-7);
+}
+
+TEST(CudaBackend, LorenzShortTimeMatchesCpu) {
+  SKIP_WITHOUT_GPU();
+  const long long n = 4096;
+  BatchRequest rq = grid("lorenz", "rkck45", n, 1e-11);
+  rq.protocol.t_end = 1.0;
+  for (long long i = 0; i < n; ++i) rq.params.push_back(10.0);
+  for (long long i = 0; i < n; ++i) rq.params.push_back(20.0 + 10.0 * double(i) / n);
+  for (long long i = 0; i < n; ++i) rq.params.push_back(8.0 / 3.0);
+  rq.y0.assign(3 * n, 1.0);
+  BatchResult c, g;
+  run_both(rq, c, g);
+  EXPECT_EQ(c.status, g.status);
+  expect_close(c.y, g.y, 1e-7, "final state");
+}
+
+TEST(CudaBackend, DuffingRk4FixedStepMatchesCpu) {
+  SKIP_WITHOUT_GPU();
+  const long long n = 2048;
+  BatchRequest rq = grid("duffing", "rk4", n, 1e-8);
+  rq.solver.fixed_step = 0.01;
+  rq.protocol.section_period = 2 * M_PI;
+  rq.protocol.transient_periods = 5;
+  rq.protocol.recorded_periods = 5;
+  rq.protocol.t_end = rq.protocol.section_time(10);
+  rq.record_samples = true;
+  for (double v : {0.2, 1.0, 0.3}) for (long long i = 0; i < n; ++i) rq.params.push_back(v);
+  for (long long i = 0; i < n; ++i) rq.params.push_back(0.5 + double(i) / n);
+  rq.y0.assign(2 * n, 0.1);
+  BatchResult c, g;
+  run_both(rq, c, g);
+  EXPECT_EQ(c.status, g.status);
+  EXPECT_EQ(c.accepted, g.accepted);
+  expect_close(c.samples, g.samples, 1e-9, "section samples");
+}
+
+TEST(CudaBackend, BouncingBallEventsMatchCpu) {
+  SKIP_WITHOUT_GPU();
+  const long long n = 1000;
+  BatchRequest rq = grid("bouncing_ball", "rkck45", n, 1e-10);
+  rq.protocol.t_end = 3.0;
+  for (long long i = 0; i < n; ++i) rq.params.push_back(9.81);
+  for (long long i = 0; i < n; ++i) rq.params.push_back(0.3 + 0.65 * double(i) / n);
+  for (long long i = 0; i < n; ++i) rq.y0.push_back(0.5 + double(i) / n);
+  for (long long i = 0; i < n; ++i) rq.y0.push_back(0.0);
+  BatchResult c, g;
+  run_both(rq, c, g);
+  EXPECT_EQ(c.status, g.status);
+  EXPECT_EQ(c.event_counts, g.event_counts);
+  expect_close(c.y, g.y, 1e-7, "final state");
+}
+
+TEST(CudaBackend, FailureStatusesMatchCpu) {
+  SKIP_WITHOUT_GPU();
+  BatchRequest rq = grid("lorenz", "dopri5", 4, 1e-9);
+  rq.solver.max_steps = 20000;
+  rq.protocol.t_end = 5.0;
+  rq.params = {10, NAN, 10, 10, 28, 28, 1e200, 28, 8.0 / 3, 8.0 / 3, 8.0 / 3, 8.0 / 3};
+  rq.y0 = {1, 1, 1, 1e300, 1, 1, 1, 1e300, 1, 1, 1, 1e300};
+  BatchResult c, g;
+  run_both(rq, c, g);
+  EXPECT_EQ(c.status, g.status);
+  EXPECT_EQ(g.status[0], int(Status::completed));
+  EXPECT_EQ(g.status[1], int(Status::non_finite));
+}
+
+TEST(CudaBackend, TraceMatchesCpu) {
+  SKIP_WITHOUT_GPU();
+  TraceRequest rq;
+  rq.model = "bouncing_ball";
+  rq.params = {9.81, 0.8};
+  rq.y0 = {1.0, 0.0};
+  rq.protocol.t_end = 10.0;  // runs into chatter
+  rq.solver.method = "dopri5";
+  rq.solver.rtol = {1e-11};
+  rq.solver.atol = {1e-11};
+  const TraceResult c = make_cpu_backend()->trace(rq);
+  const TraceResult g = make_cuda_backend()->trace(rq);
+  EXPECT_EQ(g.status, int(Status::chatter));
+  EXPECT_EQ(c.status, g.status);
+  ASSERT_EQ(c.kinds.size(), g.kinds.size());
+  EXPECT_EQ(c.kinds, g.kinds);
+  expect_close(c.rows, g.rows, 1e-8, "trace rows");
+}
+
+}  // namespace
+}  // namespace odeatlas

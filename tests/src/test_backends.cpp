@@ -1,0 +1,140 @@
+// The CPU backend: a batch gives what one-at-a-time integration gives, whatever the thread
+// count, and a bad problem only marks itself.
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+
+#include "kernels/batch.hpp"
+#include "kernels/methods/all_methods.hpp"
+#include "models/registry.hpp"
+#include "src/backends/backend.hpp"
+#include "tests/kernels/test_support.hpp"
+
+namespace odeatlas {
+namespace {
+
+BatchRequest harmonic_batch(long long n) {
+  BatchRequest rq;
+  rq.model = "harmonic";
+  rq.solver.method = "dopri5";
+  rq.solver.rtol = {1e-10};
+  rq.solver.atol = {1e-10};
+  rq.protocol.section_period = 1.0;
+  rq.protocol.transient_periods = 1;
+  rq.protocol.recorded_periods = 3;
+  rq.protocol.t_end = 4.0;
+  rq.count = n;
+  rq.record_samples = true;
+  rq.record_extrema = true;
+  for (long long i = 0; i < n; ++i) rq.params.push_back(0.5 + 0.01 * double(i));
+  rq.y0.assign(static_cast<std::size_t>(2 * n), 0.0);
+  for (long long i = 0; i < n; ++i) rq.y0[static_cast<std::size_t>(i)] = 1.0;  // y1 = 1, y2 = 0
+  return rq;
+}
+
+TEST(CpuBackend, BatchMatchesExactSolutionAndLayout) {
+  const long long n = 300;
+  const BatchRequest rq = harmonic_batch(n);
+  BatchResult r;
+  make_cpu_backend()->run(rq, r);
+  ASSERT_EQ(r.status.size(), std::size_t(n));
+  for (long long i = 0; i < n; ++i) {
+    const double w = rq.params[static_cast<std::size_t>(i)];
+    EXPECT_EQ(r.status[i], int(Status::completed));
+    EXPECT_NEAR(r.y[i], std::cos(4 * w), 1e-8);
+    EXPECT_NEAR(r.y[n + i], -w * std::sin(4 * w), 1e-8);
+    for (int k = 0; k < 3; ++k) {  // samples at t = 2, 3, 4: [sample][component][problem]
+      EXPECT_NEAR(r.samples[(k * 2 + 0) * n + i], std::cos((k + 2) * w), 1e-8);
+      EXPECT_NEAR(r.samples[(k * 2 + 1) * n + i], -w * std::sin((k + 2) * w), 1e-8);
+    }
+    EXPECT_LE(r.maxima[i], 1.0 + 1e-9);
+    EXPECT_GT(r.accepted[i], 0);
+    EXPECT_GE(r.rhs_evaluations[i], 6 * r.accepted[i]);
+  }
+}
+
+TEST(CpuBackend, ResultDoesNotDependOnThreadCount) {
+  const BatchRequest rq = harmonic_batch(97);
+  BatchResult a, b;
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  make_cpu_backend()->run(rq, a);
+  omp_set_num_threads(std::max(2, threads));
+  make_cpu_backend()->run(rq, b);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.accepted, b.accepted);
+}
+
+TEST(CpuBackend, BadProblemsOnlyMarkThemselves) {
+  BatchRequest rq;
+  rq.model = "lorenz";
+  rq.solver.rtol = {1e-9};
+  rq.solver.atol = {1e-9};
+  rq.solver.max_steps = 20000;
+  rq.protocol.t_end = 5.0;
+  rq.count = 4;
+  // sigma, rho, beta rows; problem 1 has a NaN parameter, problem 2 an exploding rho.
+  rq.params = {10, NAN, 10, 10, /**/ 28, 28, 1e200, 28, /**/ 8.0 / 3, 8.0 / 3, 8.0 / 3, 8.0 / 3};
+  rq.y0 = {1, 1, 1, 1e300, /**/ 1, 1, 1, 1e300, /**/ 1, 1, 1, 1e300};
+  BatchResult r;
+  make_cpu_backend()->run(rq, r);
+  EXPECT_EQ(r.status[0], int(Status::completed));
+  EXPECT_NE(r.status[1], int(Status::completed));
+  EXPECT_NE(r.status[2], int(Status::completed));
+  EXPECT_NE(r.status[3], int(Status::completed));
+  EXPECT_EQ(r.status[1], int(Status::non_finite));
+}
+
+TEST(CpuBackend, BatchEqualsDirectIntegrationAndCountsEvents) {
+  BatchRequest rq;
+  rq.model = "bouncing_ball";
+  rq.solver.method = "rkck45";
+  rq.solver.rtol = {1e-10};
+  rq.solver.atol = {1e-10};
+  rq.protocol.t_end = 3.0;
+  rq.count = 5;
+  rq.params = {9.81, 9.81, 9.81, 9.81, 9.81, /**/ 0.5, 0.6, 0.7, 0.8, 0.9};
+  rq.y0 = {1, 1, 1, 1, 1, /**/ 0, 0, 0, 0, 0};
+  BatchResult r;
+  make_cpu_backend()->run(rq, r);
+  for (int i = 0; i < 5; ++i) {
+    const double params[2] = {9.81, rq.params[5 + i]};
+    const auto direct = testing::run<CashKarp45, models::BouncingBall>(
+        {params[0], params[1]}, {1.0, 0.0}, rq.protocol,
+        testing::tolerances<2>(1e-10, 1e-10));
+    EXPECT_EQ(r.y[i], direct.state.y[0]);
+    EXPECT_EQ(r.y[5 + i], direct.state.y[1]);
+    EXPECT_EQ(r.event_counts[i], direct.state.event_count[0]);
+    EXPECT_GT(r.event_counts[i], 1);
+  }
+}
+
+TEST(CpuBackend, TraceRowsAndCut) {
+  TraceRequest rq;
+  rq.model = "bouncing_ball";
+  rq.params = {9.81, 0.8};
+  rq.y0 = {1.0, 0.0};
+  rq.protocol.t_end = HUGE_VAL;
+  rq.protocol.stop_event = 0;
+  rq.protocol.stop_count = 3;
+  rq.solver.rtol = {1e-10};
+  rq.solver.atol = {1e-10};
+  const TraceResult r = make_cpu_backend()->trace(rq);
+  ASSERT_EQ(r.kinds.size(), 4u);  // three impacts and the end
+  EXPECT_EQ(r.kinds[0], 0);
+  EXPECT_EQ(r.kinds[3], int(trace_end));
+  EXPECT_EQ(r.status, int(Status::event_limit));
+  rq.steps = true;
+  rq.max_rows = 5;
+  const TraceResult cut = make_cpu_backend()->trace(rq);
+  EXPECT_EQ(cut.kinds.size(), 5u);
+  EXPECT_GT(cut.rows_produced, 5);
+}
+
+TEST(Backends, UnknownBackendIsRejected) { EXPECT_THROW(make_backend("fpga"), std::invalid_argument); }
+
+}  // namespace
+}  // namespace odeatlas
