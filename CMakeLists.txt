@@ -43,7 +43,7 @@ endif()
 set(MPI_CXX_SKIP_MPICXX ON)
 find_package(MPI REQUIRED COMPONENTS C CXX)
 set(HDF5_PREFER_PARALLEL TRUE)
-find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(HDF5 REQUIRED COMPONENTS C HL)
 if(NOT HDF5_IS_PARALLEL)
   message(FATAL_ERROR "odeatlas needs parallel HDF5, but the HDF5 found (${HDF5_VERSION}) is serial. "
                       "On Debian: apt-get install libhdf5-openmpi-dev (and remove libhdf5-dev if it shadows it).")
@@ -52,6 +52,8 @@ find_package(spdlog REQUIRED CONFIG)
 find_package(fmt REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(tomlplusplus REQUIRED CONFIG)
+find_package(Threads REQUIRED)
 
 # --- Version -----------------------------------------------------------------------------------
 set(ODEATLAS_GIT_SUFFIX "")
@@ -74,17 +76,28 @@ set(ODEATLAS_WARNINGS -Wall -Wextra -Wpedantic)
 
 # --- Host code ---------------------------------------------------------------------------------
 add_library(odeatlas_core STATIC
+  src/atlas/atlas.cpp
+  src/atlas/h5.cpp
+  src/atlas/run_log.cpp
   src/backends/backend_factory.cpp
   src/backends/cpu_backend.cpp
   src/cli/models_command.cpp
+  src/cli/status_command.cpp
   src/cli/trace_command.cpp
+  src/job/job_parser.cpp
   src/model_catalog.cpp
+  src/run/run_command.cpp
+  src/run/signals.cpp
+  src/run/tile_scheduler.cpp
+  src/run/tile_writer.cpp
+  src/scan/scan_space.cpp
   src/solver_keys.cpp
   src/util/logging.cpp
   src/util/parse.cpp
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
-target_link_libraries(odeatlas_core PUBLIC odeatlas_kernels MPI::MPI_CXX HDF5::HDF5 spdlog::spdlog fmt::fmt
-                                           CLI11::CLI11 OpenMP::OpenMP_CXX)
+target_link_libraries(odeatlas_core PUBLIC odeatlas_kernels MPI::MPI_CXX HDF5::HDF5 ${HDF5_HL_LIBRARIES}
+                                           spdlog::spdlog fmt::fmt CLI11::CLI11 OpenMP::OpenMP_CXX
+                                           tomlplusplus::tomlplusplus Threads::Threads)
 target_compile_options(odeatlas_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${ODEATLAS_WARNINGS}>)
 if(ODEATLAS_WITH_CUDA)
   target_sources(odeatlas_core PRIVATE src/backends/cuda_backend.cu)

@@ -5,7 +5,9 @@
 #include <iostream>
 
 #include "src/cli/models_command.hpp"
+#include "src/cli/status_command.hpp"
 #include "src/cli/trace_command.hpp"
+#include "src/run/run_command.hpp"
 #include "src/util/build_info.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/logging.hpp"
@@ -20,6 +22,11 @@ int main(int argc, char** argv) {
   CLI::App* models = app.add_subcommand("models", "list the models, their parameters and events");
   TraceArguments trace_args;
   CLI::App* trace = add_trace_command(app, trace_args);
+  RunArguments run_args;
+  CLI::App* run = add_run_command(app, run_args);
+  std::string status_path;
+  CLI::App* status = app.add_subcommand("status", "progress and status counts of an atlas");
+  status->add_option("atlas", status_path, "atlas file")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -27,6 +34,7 @@ int main(int argc, char** argv) {
     std::cerr << "odeatlas: error: " << e.what() << "\n";
     return 2;
   }
+  if (run->parsed()) return run_scan(run_args, log_level);  // owns MPI and its own error handling
   try {
     init_logging(launcher_rank(), log_level);
     if (models->parsed()) {
@@ -34,6 +42,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (trace->parsed()) return run_trace(trace_args, std::cout, std::cerr);
+    if (status->parsed()) {
+      print_status(status_path, std::cout);
+      return 0;
+    }
   } catch (const InputError& e) {
     std::cerr << "odeatlas: error: " << e.what() << "\n";
     return 2;

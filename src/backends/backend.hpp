@@ -1,6 +1,7 @@
 // The backend interface: run a batch of problems, or trace one, on the CPU or a GPU.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <string>
 #include <vector>
@@ -32,6 +33,9 @@ struct BatchRequest {
   std::vector<double> params;  ///< parameter rows
   bool record_samples = false;  ///< keep the recorded section samples
   bool record_extrema = false;  ///< keep max / min of each component over the recorded part
+  /// When set during a run, the remaining problems are skipped (the result is then unusable):
+  /// how a signal abandons a tile in flight.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 struct BatchResult {
@@ -71,8 +75,11 @@ class Backend {
 };
 
 std::unique_ptr<Backend> make_cpu_backend();
-/// Throws std::runtime_error when the build has no CUDA or no GPU is usable.
-std::unique_ptr<Backend> make_cuda_backend();
+/// The CUDA backend on GPU `device`; throws std::runtime_error when the build has no CUDA or
+/// that GPU is not usable.
+std::unique_ptr<Backend> make_cuda_backend(int device = 0);
+/// GPUs visible to this process (0 without CUDA).
+int cuda_device_count();
 /// "cpu", "cuda" or "auto" (CUDA when a GPU is usable, else the CPU).
 std::unique_ptr<Backend> make_backend(const std::string& name);
 /// Whether make_cuda_backend() would succeed; `why` says why not.

@@ -23,9 +23,11 @@ class CpuBackend final : public Backend {
       v.y0 = rq.y0.data();
       v.params = rq.params.data();
       const Protocol protocol = rq.protocol;
+      const std::atomic<bool>* cancel = rq.cancel;
       // Dynamic scheduling: chaotic problems cost many times more than periodic ones.
 #pragma omp parallel for schedule(dynamic, 8)
-      for (long long i = 0; i < v.count; ++i) solve_problem<Method, Model>(i, v, protocol, settings);
+      for (long long i = 0; i < v.count; ++i)
+        if (!cancel || !cancel->load(std::memory_order_relaxed)) solve_problem<Method, Model>(i, v, protocol, settings);
     });
   }
 

@@ -89,13 +89,18 @@ constexpr int threads_per_block = 128;
 
 class CudaBackend final : public Backend {
  public:
-  CudaBackend() {
+  explicit CudaBackend(int device) : device_(device) {
     std::string why;
     if (!cuda_usable(&why)) throw std::runtime_error("CUDA backend unavailable: " + why);
+    const int n = cuda_device_count();
+    if (device < 0 || device >= n)
+      throw std::runtime_error("CUDA backend: GPU " + std::to_string(device) + " requested, " + std::to_string(n) + " visible");
+    check(cudaSetDevice(device_), "cudaSetDevice");
   }
   std::string name() const override { return "cuda"; }
 
   void run(const BatchRequest& rq, BatchResult& r) override {
+    check(cudaSetDevice(device_), "cudaSetDevice");
     dispatch(rq.model, rq.solver.method, [&](auto method_tag, auto model_tag) {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
@@ -118,6 +123,7 @@ class CudaBackend final : public Backend {
   }
 
   TraceResult trace(const TraceRequest& rq) override {
+    check(cudaSetDevice(device_), "cudaSetDevice");
     TraceResult out;
     dispatch(rq.model, rq.solver.method, [&](auto method_tag, auto model_tag) {
       using Method = typename decltype(method_tag)::type;
@@ -150,6 +156,9 @@ class CudaBackend final : public Backend {
     });
     return out;
   }
+
+ private:
+  int device_;
 };
 
 }  // namespace
@@ -168,6 +177,11 @@ bool cuda_usable(std::string* why) {
   return true;
 }
 
-std::unique_ptr<Backend> make_cuda_backend() { return std::make_unique<CudaBackend>(); }
+int cuda_device_count() {
+  int count = 0;
+  return cudaGetDeviceCount(&count) == cudaSuccess ? count : 0;
+}
+
+std::unique_ptr<Backend> make_cuda_backend(int device) { return std::make_unique<CudaBackend>(device); }
 
 }  // namespace odeatlas

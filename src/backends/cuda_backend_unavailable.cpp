@@ -10,7 +10,9 @@ bool cuda_usable(std::string* why) {
   return false;
 }
 
-std::unique_ptr<Backend> make_cuda_backend() {
+int cuda_device_count() { return 0; }
+
+std::unique_ptr<Backend> make_cuda_backend(int) {
   std::string why;
   cuda_usable(&why);
   throw std::runtime_error("CUDA backend unavailable: " + why);

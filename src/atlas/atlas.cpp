@@ -1,0 +1,368 @@
+// The atlas: creation, identity, parallel tile writes.
+#include "src/atlas/atlas.hpp"
+
+#include <hdf5_hl.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sys/stat.h>
+
+#include "src/atlas/run_log.hpp"
+#include "src/model_catalog.hpp"
+#include "src/util/build_info.hpp"
+
+namespace odeatlas {
+namespace {
+
+struct FieldLayout {
+  Field field;
+  hid_t file_type, mem_type;
+  std::vector<hsize_t> trailing;
+  std::vector<std::string> trailing_dims;  ///< coordinate dataset names under /coords
+  const char* description;
+};
+
+std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
+  const hsize_t nc = job.components.size();
+  const hsize_t ns = static_cast<hsize_t>(job.protocol.recorded_periods);
+  const hsize_t ne = model.events.size();
+  std::vector<FieldLayout> out;
+  for (Field f : job.fields) {
+    switch (f) {
+      case Field::status: out.push_back({f, H5T_STD_I8LE, H5T_NATIVE_SCHAR, {}, {}, "how each problem ended (docs/solver.md); -1: not computed"}); break;
+      case Field::t_end: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "time at which the problem ended"}); break;
+      case Field::y_end: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "final state"}); break;
+      case Field::y0: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "initial state"}); break;
+      case Field::max: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "maximum over the recorded part (accepted steps)"}); break;
+      case Field::min: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "minimum over the recorded part (accepted steps)"}); break;
+      case Field::sections: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {ns, nc}, {"section_time", "component"}, "recorded stroboscopic section points"}); break;
+      case Field::event_counts: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {ne}, {"event"}, "occurrences of each event"}); break;
+      case Field::accepted_steps: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, {}, "accepted steps"}); break;
+      case Field::rejected_steps: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, {}, "rejected steps"}); break;
+      case Field::rhs_evaluations: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, {}, "right-hand-side evaluations"}); break;
+    }
+  }
+  return out;
+}
+
+h5::Handle make_coordinate(hid_t group, const std::string& name, const std::vector<double>& values, const std::string& unit) {
+  h5::Handle space = h5::simple_space({values.size()});
+  h5::Handle d(H5Dcreate2(group, name.c_str(), H5T_IEEE_F64LE, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /coords/" + name);
+  h5::check(H5Dwrite(d, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), "write /coords/" + name);
+  if (!unit.empty()) h5::write_attribute(d, "units", unit);
+  return d;
+}
+
+h5::Handle make_string_coordinate(hid_t group, const std::string& name, const std::vector<std::string>& values) {
+  h5::Handle t = h5::string_type();
+  h5::Handle space = h5::simple_space({values.size()});
+  h5::Handle d(H5Dcreate2(group, name.c_str(), t, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /coords/" + name);
+  std::vector<const char*> p;
+  for (const std::string& s : values) p.push_back(s.c_str());
+  h5::check(H5Dwrite(d, t, H5S_ALL, H5S_ALL, H5P_DEFAULT, p.data()), "write /coords/" + name);
+  return d;
+}
+
+std::string solver_description(const SolverOptions& o) {
+  auto list = [](const std::vector<double>& v) {
+    std::string s;
+    for (double x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
+    return s;
+  };
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "method=%s rtol=%s atol=%s fixed_step=%g safety=%g min_growth=%g max_growth=%g min_step=%g "
+                "max_step=%g initial_step=%g max_steps=%lld event_time_tolerance=%g event_surface_tolerance=%g "
+                "event_probes=%d chatter_interval=%g chatter_count=%d",
+                o.method.c_str(), list(o.rtol).c_str(), list(o.atol).c_str(), o.fixed_step, o.control.safety,
+                o.control.min_growth, o.control.max_growth, o.control.min_step, o.control.max_step,
+                o.control.initial_step, o.max_steps, o.events.time_tolerance, o.events.surface_tolerance,
+                o.events.probes, o.events.chatter_interval, o.events.chatter_count);
+  return buf;
+}
+
+h5::Handle make_progress(hid_t group, const char* name, hid_t type, const std::vector<hsize_t>& dims, const void* fill) {
+  h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
+  h5::check(H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY), "early allocation");
+  h5::check(H5Pset_fill_value(dcpl, type, fill), "fill value");
+  h5::Handle space = h5::simple_space(dims);
+  return h5::Handle(H5Dcreate2(group, name, type, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), std::string("create /progress/") + name);
+}
+
+}  // namespace
+
+AtlasIdentity inspect_atlas(const std::string& path) {
+  AtlasIdentity id;
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0) return id;
+  id.exists = true;
+  h5::quiet_errors();
+  if (H5Fis_hdf5(path.c_str()) <= 0) {
+    id.problem = path + " exists and is not an HDF5 file";
+    return id;
+  }
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (f < 0) {
+    id.problem = path + " is an HDF5 file that cannot be opened (damaged?)";
+    return id;
+  }
+  h5::Handle file(f, "open");
+  if (!h5::has_attribute(file, "odeatlas_format") ||
+      h5::read_string_attribute(file, "odeatlas_format") != atlas_format || !h5::has_attribute(file, "job_hash")) {
+    id.problem = path + " is an HDF5 file but not an odeatlas atlas";
+    return id;
+  }
+  id.is_atlas = true;
+  id.job_hash = h5::read_string_attribute(file, "job_hash");
+  return id;
+}
+
+void create_atlas(const std::string& path, const Job& job, const ScanSpace& space) {
+  h5::quiet_errors();
+  const ModelInfo& model = find_model(job.model);
+  const std::string tmp = path + ".creating-" + std::to_string(getpid());
+  {
+    h5::Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + tmp);
+    h5::write_attribute(file, "odeatlas_format", std::string(atlas_format));
+    h5::write_attribute(file, "job_text", job.text);
+    h5::write_attribute(file, "job_hash", job.hash);
+    h5::write_attribute(file, "job_source", job.source);
+    h5::write_attribute(file, "code_version", build_description());
+    h5::write_attribute(file, "model", job.model);
+    std::vector<std::string> pnames, punits, dnames;
+    for (const ParameterSpec& p : model.parameters) {
+      pnames.push_back(p.name);
+      punits.push_back(p.unit);
+    }
+    h5::write_attribute(file, "parameter_names", pnames);
+    h5::write_attribute(file, "parameter_units", punits);
+    h5::write_attribute(file, "parameter_values", job.parameters);
+    h5::write_attribute(file, "initial_state", job.initial_state);
+    h5::write_attribute(file, "solver", solver_description(job.solver));
+    h5::write_attribute(file, "tile_size", job.tile_size);
+    h5::write_attribute(file, "problem_count", space.problem_count());
+    h5::write_attribute(file, "tile_count", space.tile_count());
+    h5::write_attribute(file, "dimensions", space.dim_names());
+    h5::write_attribute(file, "created", static_cast<double>(std::time(nullptr)));
+
+    // Coordinates, attached as dimension scales below.
+    h5::Handle coords(H5Gcreate2(file, "coords", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /coords");
+    std::vector<std::vector<h5::Handle>> dim_scales;  // per problem dimension
+    for (const Axis& a : job.axes) {
+      std::vector<h5::Handle> scales;
+      for (std::size_t t = 0; t < a.targets.size(); ++t) {
+        const AxisTarget& target = a.targets[t];
+        const std::string unit = target.kind == AxisTarget::parameter ? model.parameters[static_cast<std::size_t>(target.index)].unit : "state";
+        scales.push_back(make_coordinate(coords, target.name, a.values[t], unit));
+      }
+      dim_scales.push_back(std::move(scales));
+    }
+    if (job.ensemble.present) {
+      std::vector<double> m(static_cast<std::size_t>(job.ensemble.count));
+      for (std::size_t i = 0; i < m.size(); ++i) m[i] = double(i);
+      std::vector<h5::Handle> s;
+      s.push_back(make_coordinate(coords, "member", m, ""));
+      dim_scales.push_back(std::move(s));
+    }
+    if (job.axes.empty() && !job.ensemble.present) {
+      std::vector<h5::Handle> s;
+      s.push_back(make_coordinate(coords, "problem", {0.0}, ""));
+      dim_scales.push_back(std::move(s));
+    }
+    std::vector<std::string> comp_names, event_names;
+    for (int c : job.components) comp_names.push_back("y" + std::to_string(c + 1));
+    for (const EventSpec& e : model.events) event_names.push_back(e.name);
+    h5::Handle comp = make_string_coordinate(coords, "component", comp_names);
+    h5::Handle events = event_names.empty() ? h5::Handle() : make_string_coordinate(coords, "event", event_names);
+    h5::Handle times;
+    if (job.protocol.section_period > 0) {
+      std::vector<double> t;
+      for (int k = 0; k < job.protocol.recorded_periods; ++k)
+        t.push_back(job.protocol.section_time(job.protocol.transient_periods + 1 + k));
+      times = make_coordinate(coords, "section_time", t, "time");
+    }
+    for (auto& scales : dim_scales)
+      for (h5::Handle& s : scales) h5::check(H5DSset_scale(s, nullptr), "set scale");
+    h5::check(H5DSset_scale(comp, nullptr), "set scale");
+    if (events.valid()) h5::check(H5DSset_scale(events, nullptr), "set scale");
+    if (times.valid()) h5::check(H5DSset_scale(times, nullptr), "set scale");
+
+    // Fields: problem dimensions first, chunked by tile, allocated and filled at creation so
+    // that parallel writes never touch metadata.
+    for (const FieldLayout& f : field_layouts(job, model)) {
+      std::vector<hsize_t> dims, chunk;
+      for (std::size_t k = 0; k < space.dims().size(); ++k) {
+        dims.push_back(static_cast<hsize_t>(space.dims()[k]));
+        chunk.push_back(static_cast<hsize_t>(space.tile_shape()[k]));
+      }
+      for (hsize_t t : f.trailing) {
+        dims.push_back(t);
+        chunk.push_back(t);
+      }
+      h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
+      h5::check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "chunk");
+      h5::check(H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY), "early allocation");
+      const double nan = NAN;
+      const signed char not_computed = -1;
+      const long long minus_one = -1;
+      const void* fill = f.mem_type == H5T_NATIVE_DOUBLE ? static_cast<const void*>(&nan)
+                         : f.mem_type == H5T_NATIVE_SCHAR ? static_cast<const void*>(&not_computed)
+                                                          : static_cast<const void*>(&minus_one);
+      h5::check(H5Pset_fill_value(dcpl, f.mem_type, fill), "fill value");
+      h5::Handle fspace = h5::simple_space(dims);
+      const char* name = field_name(f.field);
+      h5::Handle d(H5Dcreate2(file, name, f.file_type, fspace, H5P_DEFAULT, dcpl, H5P_DEFAULT), std::string("create /") + name);
+      h5::write_attribute(d, "description", std::string(f.description));
+      std::vector<std::string> dim_labels = space.dim_names();
+      for (const std::string& t : f.trailing_dims) dim_labels.push_back(t);
+      h5::write_attribute(d, "dimensions", dim_labels);
+      for (std::size_t k = 0; k < dim_scales.size(); ++k) {
+        h5::check(H5DSset_label(d, static_cast<unsigned>(k), space.dim_names()[k].c_str()), "label");
+        for (h5::Handle& s : dim_scales[k]) h5::check(H5DSattach_scale(d, s, static_cast<unsigned>(k)), "attach scale");
+      }
+      for (std::size_t t = 0; t < f.trailing_dims.size(); ++t) {
+        const unsigned k = static_cast<unsigned>(dim_scales.size() + t);
+        const std::string& td = f.trailing_dims[t];
+        h5::check(H5DSset_label(d, k, td.c_str()), "label");
+        hid_t s = td == "component" ? comp.get() : td == "event" ? events.get() : times.get();
+        h5::check(H5DSattach_scale(d, s, k), "attach scale");
+      }
+      if (f.field == Field::status)
+        h5::write_attribute(d, "codes", std::string("-1 not computed, 0 completed, 1 event_limit, 2 max_steps, "
+                                                    "3 step_underflow, 4 non_finite, 5 chatter, 6 time_limit"));
+    }
+
+    h5::Handle progress(H5Gcreate2(file, "progress", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /progress");
+    const hsize_t nt = static_cast<hsize_t>(space.tile_count());
+    const unsigned char zero = 0;
+    const long long zero_ll = 0;
+    make_progress(progress, "tile_done", H5T_STD_U8LE, {nt}, &zero);
+    make_progress(progress, "tile_status_counts", H5T_STD_I64LE, {nt, atlas_status_columns}, &zero_ll);
+    h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+  }
+  reset_run_log(path);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error("cannot rename " + tmp + " to " + path);
+  }
+}
+
+std::vector<unsigned char> read_tile_done(const std::string& path) {
+  h5::quiet_errors();
+  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+  return h5::read_all<unsigned char>(file, "/progress/tile_done", H5T_NATIVE_UCHAR);
+}
+
+ParallelAtlas::ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& job, const ScanSpace& space)
+    : path_(path), job_(job), space_(space) {
+  h5::quiet_errors();
+  h5::Handle fapl(H5Pcreate(H5P_FILE_ACCESS), "fapl");
+  h5::check(H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL), "mpio driver");
+  file_ = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl), "open " + path + " for writing");
+  const ModelInfo& model = find_model(job.model);
+  for (const FieldLayout& f : field_layouts(job, model))
+    fields_.push_back({f.field, h5::Handle(H5Dopen2(file_, field_name(f.field), H5P_DEFAULT), "open field"), f.mem_type, f.trailing});
+  done_ = h5::Handle(H5Dopen2(file_, "/progress/tile_done", H5P_DEFAULT), "open progress");
+  counts_ = h5::Handle(H5Dopen2(file_, "/progress/tile_status_counts", H5P_DEFAULT), "open progress");
+}
+
+namespace {
+
+/// Writes `data` (row-major over the box, then the trailing dims) into the box of a dataset.
+void write_box(hid_t dset, const Box& box, const std::vector<hsize_t>& trailing, hid_t mem_type, const void* data) {
+  std::vector<hsize_t> start, count;
+  for (std::size_t k = 0; k < box.start.size(); ++k) {
+    start.push_back(static_cast<hsize_t>(box.start[k]));
+    count.push_back(static_cast<hsize_t>(box.count[k]));
+  }
+  for (hsize_t t : trailing) {
+    start.push_back(0);
+    count.push_back(t);
+  }
+  h5::Handle fspace(H5Dget_space(dset), "dataspace");
+  h5::check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select tile");
+  h5::Handle mspace = h5::simple_space(count);
+  h5::check(H5Dwrite(dset, mem_type, mspace, fspace, H5P_DEFAULT, data), "write tile");
+}
+
+void write_entry(hid_t dset, long long tile, hsize_t width, hid_t mem_type, const void* data) {
+  h5::Handle fspace(H5Dget_space(dset), "dataspace");
+  const int rank = H5Sget_simple_extent_ndims(fspace);
+  hsize_t start[2] = {static_cast<hsize_t>(tile), 0}, count[2] = {1, width};
+  h5::check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr), "select progress");
+  h5::Handle mspace = h5::simple_space(std::vector<hsize_t>(count, count + rank));
+  h5::check(H5Dwrite(dset, mem_type, mspace, fspace, H5P_DEFAULT, data), "write progress");
+}
+
+/// From the batch's [row][problem] layout to [problem][selected rows].
+template <class T>
+std::vector<T> interleave(const std::vector<T>& soa, long long n, const std::vector<int>& rows) {
+  std::vector<T> out(static_cast<std::size_t>(n) * rows.size());
+  for (long long i = 0; i < n; ++i)
+    for (std::size_t r = 0; r < rows.size(); ++r)
+      out[static_cast<std::size_t>(i) * rows.size() + r] = soa[static_cast<std::size_t>(rows[r] * n + i)];
+  return out;
+}
+
+}  // namespace
+
+void ParallelAtlas::write_tile(const TileResult& result, int rank) {
+  const Box box = space_.tile_box(result.tile);
+  const BatchResult& b = result.batch;
+  const long long n = static_cast<long long>(b.status.size());
+  const int dim = static_cast<int>(job_.initial_state.size());
+  for (Dataset& d : fields_) {
+    switch (d.field) {
+      case Field::status: {
+        std::vector<signed char> s(b.status.begin(), b.status.end());
+        write_box(d.id, box, d.trailing, d.mem_type, s.data());
+        break;
+      }
+      case Field::t_end: write_box(d.id, box, d.trailing, d.mem_type, b.t.data()); break;
+      case Field::y_end: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.y, n, job_.components).data()); break;
+      case Field::y0: write_box(d.id, box, d.trailing, d.mem_type, interleave(result.y0, n, job_.components).data()); break;
+      case Field::max: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.maxima, n, job_.components).data()); break;
+      case Field::min: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.minima, n, job_.components).data()); break;
+      case Field::sections: {
+        // batch: [sample][component][problem] -> [problem][sample][selected component]
+        const std::size_t ns = static_cast<std::size_t>(job_.protocol.recorded_periods), nc = job_.components.size();
+        std::vector<double> out(static_cast<std::size_t>(n) * ns * nc);
+        for (long long i = 0; i < n; ++i)
+          for (std::size_t s = 0; s < ns; ++s)
+            for (std::size_t c = 0; c < nc; ++c)
+              out[(static_cast<std::size_t>(i) * ns + s) * nc + c] =
+                  b.samples[(s * static_cast<std::size_t>(dim) + static_cast<std::size_t>(job_.components[c])) * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)];
+        write_box(d.id, box, d.trailing, d.mem_type, out.data());
+        break;
+      }
+      case Field::event_counts: {
+        std::vector<int> rows;
+        for (hsize_t e = 0; e < d.trailing[0]; ++e) rows.push_back(static_cast<int>(e));
+        write_box(d.id, box, d.trailing, d.mem_type, interleave(b.event_counts, n, rows).data());
+        break;
+      }
+      case Field::accepted_steps: write_box(d.id, box, d.trailing, d.mem_type, b.accepted.data()); break;
+      case Field::rejected_steps: write_box(d.id, box, d.trailing, d.mem_type, b.rejected.data()); break;
+      case Field::rhs_evaluations: write_box(d.id, box, d.trailing, d.mem_type, b.rhs_evaluations.data()); break;
+    }
+  }
+  long long counts[atlas_status_columns] = {};
+  for (int s : b.status)
+    if (s >= 0 && s < atlas_status_columns) ++counts[s];
+  const unsigned char one = 1;
+  write_entry(counts_, result.tile, atlas_status_columns, H5T_NATIVE_LLONG, counts);
+  write_entry(done_, result.tile, 1, H5T_NATIVE_UCHAR, &one);  // last: the tile is complete
+  const double finished = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  append_tile_timing(path_, result.tile, TileTiming{result.seconds, finished, rank});
+}
+
+void ParallelAtlas::close() {
+  fields_.clear();
+  done_.reset();
+  counts_.reset();
+  file_.reset();
+}
+
+}  // namespace odeatlas

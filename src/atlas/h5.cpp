@@ -1,0 +1,107 @@
+// Thin RAII over the HDF5 C API.
+#include "src/atlas/h5.hpp"
+
+namespace odeatlas::h5 {
+
+void Handle::reset() {
+  if (id_ < 0) return;
+  switch (H5Iget_type(id_)) {
+    case H5I_FILE: H5Fclose(id_); break;
+    case H5I_GROUP: H5Gclose(id_); break;
+    case H5I_DATASET: H5Dclose(id_); break;
+    case H5I_DATASPACE: H5Sclose(id_); break;
+    case H5I_DATATYPE: H5Tclose(id_); break;
+    case H5I_GENPROP_LST: H5Pclose(id_); break;
+    case H5I_ATTR: H5Aclose(id_); break;
+    default: break;
+  }
+  id_ = -1;
+}
+
+void check(herr_t status, const std::string& what) {
+  if (status < 0) throw std::runtime_error("HDF5: " + what + " failed");
+}
+
+void quiet_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+Handle simple_space(const std::vector<hsize_t>& dims) {
+  return Handle(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), "create dataspace");
+}
+
+Handle string_type() {
+  Handle t(H5Tcopy(H5T_C_S1), "string type");
+  check(H5Tset_size(t, H5T_VARIABLE), "variable-length string");
+  check(H5Tset_cset(t, H5T_CSET_UTF8), "utf-8 string");
+  return t;
+}
+
+namespace {
+void write_raw(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& dims,
+               const void* data) {
+  if (H5Aexists(obj, name.c_str()) > 0) check(H5Adelete(obj, name.c_str()), "replace attribute " + name);
+  Handle space = dims.empty() ? Handle(H5Screate(H5S_SCALAR), "scalar space") : simple_space(dims);
+  Handle a(H5Acreate2(obj, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), "create attribute " + name);
+  check(H5Awrite(a, mem_type, data), "write attribute " + name);
+}
+}  // namespace
+
+void write_attribute(hid_t obj, const std::string& name, const std::string& value) {
+  Handle t = string_type();
+  const char* p = value.c_str();
+  write_raw(obj, name, t, t, {}, &p);
+}
+
+void write_attribute(hid_t obj, const std::string& name, double value) {
+  write_raw(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
+}
+
+void write_attribute(hid_t obj, const std::string& name, long long value) {
+  write_raw(obj, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, &value);
+}
+
+void write_attribute(hid_t obj, const std::string& name, const std::vector<double>& values) {
+  write_raw(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {values.size()}, values.data());
+}
+
+void write_attribute(hid_t obj, const std::string& name, const std::vector<std::string>& values) {
+  Handle t = string_type();
+  std::vector<const char*> p;
+  for (const std::string& s : values) p.push_back(s.c_str());
+  write_raw(obj, name, t, t, {values.size()}, p.data());
+}
+
+bool has_attribute(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }
+
+std::string read_string_attribute(hid_t obj, const std::string& name) {
+  Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "open attribute " + name);
+  Handle t = string_type();
+  char* p = nullptr;
+  check(H5Aread(a, t, &p), "read attribute " + name);
+  std::string s = p ? p : "";
+  if (p) H5free_memory(p);
+  return s;
+}
+
+long long read_long_attribute(hid_t obj, const std::string& name) {
+  Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "open attribute " + name);
+  long long v = 0;
+  check(H5Aread(a, H5T_NATIVE_LLONG, &v), "read attribute " + name);
+  return v;
+}
+
+template <class T>
+std::vector<T> read_all(hid_t file, const std::string& path, hid_t mem_type) {
+  Handle d(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "open dataset " + path);
+  Handle space(H5Dget_space(d), "dataspace of " + path);
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  std::vector<T> v(static_cast<std::size_t>(n));
+  if (n > 0) check(H5Dread(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data()), "read " + path);
+  return v;
+}
+
+template std::vector<unsigned char> read_all<unsigned char>(hid_t, const std::string&, hid_t);
+template std::vector<double> read_all<double>(hid_t, const std::string&, hid_t);
+template std::vector<long long> read_all<long long>(hid_t, const std::string&, hid_t);
+template std::vector<signed char> read_all<signed char>(hid_t, const std::string&, hid_t);
+
+}  // namespace odeatlas::h5

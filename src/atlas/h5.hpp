@@ -1,0 +1,62 @@
+// Thin RAII over the HDF5 C API: every handle closes itself; every failure throws with context.
+#pragma once
+
+#include <hdf5.h>
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace odeatlas::h5 {
+
+/// Owns one HDF5 identifier (file, group, dataset, space, type, property list, attribute).
+class Handle {
+ public:
+  Handle() = default;
+  Handle(hid_t id, const std::string& what) : id_(id) {
+    if (id < 0) throw std::runtime_error("HDF5: " + what + " failed");
+  }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& o) noexcept : id_(o.id_) { o.id_ = -1; }
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      id_ = o.id_;
+      o.id_ = -1;
+    }
+    return *this;
+  }
+  ~Handle() { reset(); }
+  hid_t get() const { return id_; }
+  operator hid_t() const { return id_; }
+  bool valid() const { return id_ >= 0; }
+  void reset();
+
+ private:
+  hid_t id_ = -1;
+};
+
+void check(herr_t status, const std::string& what);
+
+/// Silences HDF5's own error stack printing (errors become exceptions with our messages).
+void quiet_errors();
+
+Handle simple_space(const std::vector<hsize_t>& dims);
+Handle string_type();
+
+void write_attribute(hid_t obj, const std::string& name, const std::string& value);
+void write_attribute(hid_t obj, const std::string& name, double value);
+void write_attribute(hid_t obj, const std::string& name, long long value);
+void write_attribute(hid_t obj, const std::string& name, const std::vector<double>& values);
+void write_attribute(hid_t obj, const std::string& name, const std::vector<std::string>& values);
+
+bool has_attribute(hid_t obj, const std::string& name);
+std::string read_string_attribute(hid_t obj, const std::string& name);
+long long read_long_attribute(hid_t obj, const std::string& name);
+
+/// Reads a whole 1-D or N-D dataset of the given native type into a flat vector.
+template <class T>
+std::vector<T> read_all(hid_t file, const std::string& path, hid_t mem_type);
+
+}  // namespace odeatlas::h5

@@ -1,0 +1,12 @@
+// `odeatlas status ATLAS.h5`: how far a scan is, what its problems did, how fast it went.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+namespace odeatlas {
+
+/// Prints the summary; InputError for a missing, damaged or foreign file.
+void print_status(const std::string& path, std::ostream& out);
+
+}  // namespace odeatlas

@@ -1,0 +1,63 @@
+// A scan job as read from its TOML file: the model, what varies (axes, ensemble), how to
+// integrate, what to record. Pure data; job_parser reads it, scan/ turns it into problems.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "kernels/settings.hpp"
+#include "src/backends/backend.hpp"
+
+namespace odeatlas {
+
+/// What an axis name refers to: a model parameter or an initial-state component.
+struct AxisTarget {
+  enum Kind { parameter, state } kind = parameter;
+  int index = 0;
+  std::string name;
+};
+
+/// One scan axis; a zipped axis walks several targets together (values[t][i] for target t).
+struct Axis {
+  std::string label;  ///< the name, or the names joined by '+'
+  std::vector<AxisTarget> targets;
+  std::vector<std::vector<double>> values;
+  long long size() const { return values.empty() ? 0 : static_cast<long long>(values[0].size()); }
+};
+
+/// Random initial states per grid point, from a counter-based generator keyed by
+/// (seed, problem index, component): the same whatever the rank count or tiling.
+struct Ensemble {
+  bool present = false;
+  long long count = 1;
+  std::uint64_t seed = 0;
+  struct Range {
+    int component;
+    double low, high;
+  };
+  std::vector<Range> ranges;
+};
+
+/// The per-problem results a job may record, and the per-component ones among them.
+enum class Field { status, t_end, y_end, y0, max, min, sections, event_counts, accepted_steps, rejected_steps, rhs_evaluations };
+
+struct Job {
+  std::string source;  ///< the job file's path (for messages)
+  std::string model;
+  std::vector<double> parameters;     ///< every model parameter (defaults filled in)
+  std::vector<double> initial_state;  ///< every component
+  std::vector<Axis> axes;             ///< outermost first
+  Ensemble ensemble;
+  SolverOptions solver;
+  Protocol protocol;
+  std::vector<Field> fields;
+  std::vector<int> components;  ///< components recorded by per-component fields
+  long long tile_size = 4096;
+  std::string text;  ///< the effective job (file + overrides) in canonical TOML
+  std::string hash;  ///< of `text`: an atlas belongs to exactly one job
+};
+
+const char* field_name(Field f);
+
+}  // namespace odeatlas

@@ -1,0 +1,459 @@
+// Reads a job file (TOML, via toml++) with `--set key=value` overrides into a checked Job.
+#include "src/job/job_parser.hpp"
+
+#include <toml++/toml.h>
+
+#include <cmath>
+#include <algorithm>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "src/model_catalog.hpp"
+#include "src/solver_keys.hpp"
+#include "src/util/errors.hpp"
+#include "src/util/hash.hpp"
+
+namespace odeatlas {
+
+const char* field_name(Field f) {
+  switch (f) {
+    case Field::status: return "status";
+    case Field::t_end: return "t_end";
+    case Field::y_end: return "y_end";
+    case Field::y0: return "y0";
+    case Field::max: return "max";
+    case Field::min: return "min";
+    case Field::sections: return "sections";
+    case Field::event_counts: return "event_counts";
+    case Field::accepted_steps: return "accepted_steps";
+    case Field::rejected_steps: return "rejected_steps";
+    case Field::rhs_evaluations: return "rhs_evaluations";
+  }
+  return "?";
+}
+
+namespace {
+
+constexpr Field all_fields[] = {Field::status, Field::t_end, Field::y_end, Field::y0, Field::max, Field::min,
+                                Field::sections, Field::event_counts, Field::accepted_steps,
+                                Field::rejected_steps, Field::rhs_evaluations};
+
+/// Where a node came from: "job.toml:12" or "--set solver.rtol=1e-8".
+std::string origin(const toml::node& n, const std::string& source) {
+  const auto& path = n.source().path;
+  if (path && path->rfind("--set ", 0) == 0) return *path;
+  return source + ":" + std::to_string(n.source().begin.line);
+}
+
+/// Typed, checked access to the job's TOML tree with messages naming key and line.
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) const {
+    throw InputError(origin(n, source_) + ": " + key + ": " + what);
+  }
+
+  double number(const toml::node& n, const std::string& key) const {
+    std::optional<double> v;
+    if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
+    else if (n.is_floating_point()) v = n.as_floating_point()->get();
+    if (!v) fail(n, key, std::string("expected a number, got ") + type_name(n));
+    if (!std::isfinite(*v)) fail(n, key, "must be finite");
+    return *v;
+  }
+
+  long long integer(const toml::node& n, const std::string& key, long long lowest, long long highest) const {
+    if (!n.is_integer()) fail(n, key, std::string("expected an integer, got ") + type_name(n));
+    const long long v = n.as_integer()->get();
+    if (v < lowest || v > highest)
+      fail(n, key, std::to_string(v) + " is out of range [" + std::to_string(lowest) + ", " + std::to_string(highest) + "]");
+    return v;
+  }
+
+  std::string string(const toml::node& n, const std::string& key) const {
+    if (!n.is_string()) fail(n, key, std::string("expected a string, got ") + type_name(n));
+    return n.as_string()->get();
+  }
+
+  const toml::table& table(const toml::node& n, const std::string& key) const {
+    if (!n.is_table()) fail(n, key, std::string("expected a table, got ") + type_name(n));
+    return *n.as_table();
+  }
+
+  const toml::array& array(const toml::node& n, const std::string& key) const {
+    if (!n.is_array()) fail(n, key, std::string("expected an array, got ") + type_name(n));
+    return *n.as_array();
+  }
+
+  std::vector<double> numbers(const toml::node& n, const std::string& key) const {
+    std::vector<double> v;
+    const toml::array& a = array(n, key);
+    for (std::size_t i = 0; i < a.size(); ++i) v.push_back(number(a[i], key + "[" + std::to_string(i) + "]"));
+    return v;
+  }
+
+  /// A number or an array of numbers.
+  std::vector<double> number_or_numbers(const toml::node& n, const std::string& key) const {
+    if (n.is_array()) return numbers(n, key);
+    return {number(n, key)};
+  }
+
+  void only(const toml::table& t, const std::string& prefix, std::initializer_list<const char*> allowed) const {
+    for (const auto& [k, v] : t) {
+      bool ok = false;
+      for (const char* a : allowed) ok = ok || k.str() == a;
+      if (!ok) {
+        std::string list;
+        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+        fail(v, prefix + std::string(k.str()), "unknown key (allowed here: " + list + ")");
+      }
+    }
+  }
+
+  /// Runs f, prefixing an InputError it throws with the node's origin and key.
+  template <class F>
+  auto located(const toml::node& n, const std::string& key, F&& f) const {
+    try {
+      return f();
+    } catch (const InputError& e) {
+      fail(n, key, e.what());
+    }
+  }
+
+  static const char* type_name(const toml::node& n) {
+    switch (n.type()) {
+      case toml::node_type::table: return "a table";
+      case toml::node_type::array: return "an array";
+      case toml::node_type::string: return "a string";
+      case toml::node_type::integer: return "an integer";
+      case toml::node_type::floating_point: return "a float";
+      case toml::node_type::boolean: return "a boolean";
+      default: return "a date or time";
+    }
+  }
+
+ private:
+  std::string source_;
+};
+
+/// Applies one `--set path.to.key=value` to the tree; the value is read as TOML (so
+/// `--set axes.0.linspace=[0,1,5]` works) and, failing that, taken as a string.
+void apply_override(toml::table& root, const std::string& assignment) {
+  const std::size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw InputError("--set " + assignment + ": expected key=value (e.g. solver.rtol=1e-9)");
+  const std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
+  const std::string origin_name = "--set " + assignment;
+  toml::table parsed;
+  try {
+    parsed = toml::parse("value = " + value, origin_name);
+  } catch (const toml::parse_error&) {
+    parsed = toml::parse("value = \"\"", origin_name);  // a bare word: the string itself
+    parsed.get("value")->as_string()->get() = value;
+  }
+  toml::node& v = *parsed.get("value");
+
+  std::vector<std::string> parts;
+  std::stringstream ss(path);
+  for (std::string p; std::getline(ss, p, '.');) {
+    if (p.empty()) throw InputError(origin_name + ": empty component in key '" + path + "'");
+    parts.push_back(p);
+  }
+  toml::node* at = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    if (auto* t = at->as_table()) {
+      if (!t->contains(parts[i])) t->insert(parts[i], toml::table{});
+      at = t->get(parts[i]);
+    } else if (auto* a = at->as_array()) {
+      char* end = nullptr;
+      const long idx = std::strtol(parts[i].c_str(), &end, 10);
+      if (*end != '\0' || idx < 0 || static_cast<std::size_t>(idx) >= a->size())
+        throw InputError(origin_name + ": '" + parts[i] + "' is not an index of " + std::to_string(a->size()) + " entries");
+      at = a->get(static_cast<std::size_t>(idx));
+    } else {
+      throw InputError(origin_name + ": '" + parts[i] + "' is not a table or array");
+    }
+  }
+  const std::string& last = parts.back();
+  v.visit([&](auto&& concrete) {
+    if (auto* t = at->as_table()) {
+      t->insert_or_assign(last, concrete);
+    } else if (auto* a = at->as_array()) {
+      char* end = nullptr;
+      const long idx = std::strtol(last.c_str(), &end, 10);
+      if (*end != '\0' || idx < 0 || static_cast<std::size_t>(idx) >= a->size())
+        throw InputError(origin_name + ": '" + last + "' is not an index of " + std::to_string(a->size()) + " entries");
+      a->replace(a->cbegin() + idx, concrete);
+    } else {
+      throw InputError(origin_name + ": the key's parent is not a table or array");
+    }
+  });
+}
+
+AxisTarget resolve_target(const ModelInfo& model, const std::string& name) {
+  for (int i = 0; i < model.dimension; ++i)
+    if (name == "y" + std::to_string(i + 1)) return {AxisTarget::state, i, name};
+  for (std::size_t i = 0; i < model.parameters.size(); ++i)
+    if (name == model.parameters[i].name) return {AxisTarget::parameter, static_cast<int>(i), name};
+  std::string known;
+  for (const ParameterSpec& p : model.parameters) known += std::string(known.empty() ? "" : ", ") + p.name;
+  throw InputError("'" + name + "' is neither a parameter of " + model.name + " (" + known + ") nor a state component (y1..y" +
+                   std::to_string(model.dimension) + ")");
+}
+
+int component_index(const ModelInfo& model, const std::string& name) {
+  for (int i = 0; i < model.dimension; ++i)
+    if (name == "y" + std::to_string(i + 1)) return i;
+  throw InputError("'" + name + "' is not a state component of " + model.name + " (y1..y" + std::to_string(model.dimension) + ")");
+}
+
+std::vector<double> spaced(const Reader& r, const toml::node& n, const std::string& key, bool logarithmic) {
+  const std::vector<double> v = r.numbers(n, key);
+  if (v.size() != 3) r.fail(n, key, "expected [start, stop, count]");
+  const double count = v[2];
+  if (count < 1 || count != std::floor(count) || count > 1e9) r.fail(n, key, "count must be an integer >= 1");
+  const long long m = static_cast<long long>(count);
+  std::vector<double> out;
+  for (long long i = 0; i < m; ++i) {
+    const double x = m == 1 ? v[0] : v[0] + (v[1] - v[0]) * double(i) / double(m - 1);
+    out.push_back(logarithmic ? std::pow(10.0, x) : x);
+  }
+  if (!out.empty()) out.back() = logarithmic ? std::pow(10.0, m == 1 ? v[0] : v[1]) : (m == 1 ? v[0] : v[1]);
+  return out;
+}
+
+Axis parse_axis(const Reader& r, const toml::table& t, const std::string& key, const ModelInfo& model) {
+  r.only(t, key + ".", {"name", "names", "linspace", "logspace", "values", "unit"});
+  Axis axis;
+  const bool one = t.contains("name"), many = t.contains("names");
+  if (one == many) r.fail(t, key, "give exactly one of name = \"...\" or names = [...] (a zipped axis)");
+  std::vector<std::string> names;
+  if (one) names.push_back(r.string(*t.get("name"), key + ".name"));
+  else
+    for (const auto& n : r.array(*t.get("names"), key + ".names")) names.push_back(r.string(n, key + ".names"));
+  if (names.empty()) r.fail(t, key + ".names", "is empty");
+  const toml::node& name_node = one ? *t.get("name") : *t.get("names");
+  for (const std::string& n : names) {
+    axis.targets.push_back(r.located(name_node, key + (one ? ".name" : ".names"), [&] { return resolve_target(model, n); }));
+    axis.label += (axis.label.empty() ? "" : "+") + n;
+  }
+  const int kinds = int(t.contains("linspace")) + int(t.contains("logspace")) + int(t.contains("values"));
+  if (kinds != 1) r.fail(t, key, "give exactly one of linspace, logspace or values");
+  axis.values.resize(names.size());
+  if (const toml::node* v = t.get("values")) {
+    const toml::array& a = r.array(*v, key + ".values");
+    if (a.empty()) r.fail(*v, key + ".values", "is empty");
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const std::string ik = key + ".values[" + std::to_string(i) + "]";
+      std::vector<double> row = names.size() == 1 && !a[i].is_array() ? std::vector<double>{r.number(a[i], ik)} : r.numbers(a[i], ik);
+      if (row.size() != names.size())
+        r.fail(a[i], ik, "has " + std::to_string(row.size()) + " values for " + std::to_string(names.size()) + " names");
+      for (std::size_t k = 0; k < names.size(); ++k) axis.values[k].push_back(row[k]);
+    }
+  } else {
+    if (names.size() != 1) r.fail(t, key, "a zipped axis takes values = [[...], ...]");
+    const bool lg = t.contains("logspace");
+    const toml::node& n = *t.get(lg ? "logspace" : "linspace");
+    axis.values[0] = spaced(r, n, key + (lg ? ".logspace" : ".linspace"), lg);
+  }
+  return axis;
+}
+
+void parse_solver(const Reader& r, const toml::table& t, SolverOptions& o, const ModelInfo& model) {
+  for (const auto& [k, v] : t) {
+    const std::string key = "solver." + std::string(k.str());
+    if (k == "method") {
+      o.method = r.string(v, key);
+      if (o.method != "rk4" && o.method != "rkck45" && o.method != "dopri5")
+        r.fail(v, key, "'" + o.method + "' is not a method (rk4, rkck45, dopri5)");
+    } else if (k == "rtol") {
+      o.rtol = r.number_or_numbers(v, key);
+    } else if (k == "atol") {
+      o.atol = r.number_or_numbers(v, key);
+    } else if (k == "dt") {
+      o.fixed_step = r.number(v, key);
+      if (!(o.fixed_step > 0)) r.fail(v, key, "must be > 0");
+    } else {
+      const double value = r.number(v, key);
+      r.located(v, key, [&] { set_solver_key(o, std::string(k.str()), value); return 0; });
+    }
+  }
+  r.located(t, "solver", [&] { validate_solver_options(o, model.dimension); return 0; });
+}
+
+void parse_protocol(const Reader& r, const toml::table& t, Protocol& p, const ModelInfo& model) {
+  r.only(t, "protocol.", {"t0", "t_end", "section_period", "transient_periods", "recorded_periods", "stop_event", "stop_count"});
+  if (auto* n = t.get("t0")) p.t0 = r.number(*n, "protocol.t0");
+  if (auto* n = t.get("section_period")) {
+    p.section_period = r.number(*n, "protocol.section_period");
+    if (!(p.section_period > 0)) r.fail(*n, "protocol.section_period", "must be > 0");
+    p.transient_periods = 0;
+    if (auto* m = t.get("transient_periods"))
+      p.transient_periods = static_cast<int>(r.integer(*m, "protocol.transient_periods", 0, 1000000000));
+    const toml::node* m = t.get("recorded_periods");
+    if (!m) r.fail(t, "protocol.recorded_periods", "is required with section_period");
+    p.recorded_periods = static_cast<int>(r.integer(*m, "protocol.recorded_periods", 1, 1000000000));
+    p.t_end = p.section_time(p.transient_periods + p.recorded_periods);
+  } else {
+    for (const char* k : {"transient_periods", "recorded_periods"})
+      if (auto* n = t.get(k)) r.fail(*n, std::string("protocol.") + k, "needs protocol.section_period");
+  }
+  if (auto* n = t.get("stop_event")) {
+    const std::string e = r.string(*n, "protocol.stop_event");
+    p.stop_event = r.located(*n, "protocol.stop_event", [&] { return model.event_index(e); });
+    const toml::node* c = t.get("stop_count");
+    p.stop_count = c ? r.integer(*c, "protocol.stop_count", 1, 1000000000000LL) : 1;
+  } else if (auto* c = t.get("stop_count")) {
+    r.fail(*c, "protocol.stop_count", "needs protocol.stop_event");
+  }
+  if (auto* n = t.get("t_end")) {
+    p.t_end = r.number(*n, "protocol.t_end");
+    if (!(p.t_end > p.t0)) r.fail(*n, "protocol.t_end", "must be greater than t0");
+  } else if (!(p.section_period > 0)) {
+    r.fail(t, "protocol.t_end", "is required (the time limit) unless section_period is given");
+  }
+}
+
+}  // namespace
+
+Job parse_job(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": not valid TOML: " + std::string(e.description()));
+  }
+  for (const std::string& o : overrides) {
+    try {
+      apply_override(root, o);
+    } catch (const toml::parse_error& e) {
+      throw InputError("--set " + o + ": " + std::string(e.description()));
+    }
+  }
+  const Reader r(source);
+  r.only(root, "", {"model", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output"});
+  Job job;
+  job.source = source;
+  for (const char* k : {"title", "description"})
+    if (auto* n = root.get(k)) r.string(*n, k);
+
+  const toml::node* model_node = root.get("model");
+  if (!model_node) throw InputError(source + ": model: is required (see `odeatlas models`)");
+  job.model = r.string(*model_node, "model");
+  const ModelInfo& model = r.located(*model_node, "model", [&]() -> const ModelInfo& { return find_model(job.model); });
+  job.parameters = model.default_parameters();
+  job.initial_state.assign(static_cast<std::size_t>(model.dimension), 0.0);
+
+  if (auto* n = root.get("parameters")) {
+    for (const auto& [k, v] : r.table(*n, "parameters")) {
+      const std::string key = "parameters." + std::string(k.str());
+      const int i = r.located(v, key, [&] { return model.parameter_index(std::string(k.str())); });
+      job.parameters[static_cast<std::size_t>(i)] = r.number(v, key);
+    }
+  }
+  if (auto* n = root.get("initial_state")) {
+    for (const auto& [k, v] : r.table(*n, "initial_state")) {
+      const std::string key = "initial_state." + std::string(k.str());
+      const int i = r.located(v, key, [&] { return component_index(model, std::string(k.str())); });
+      job.initial_state[static_cast<std::size_t>(i)] = r.number(v, key);
+    }
+  }
+  std::set<std::string> varied;
+  if (auto* n = root.get("axes")) {
+    const toml::array& axes = r.array(*n, "axes");
+    for (std::size_t i = 0; i < axes.size(); ++i) {
+      const std::string key = "axes[" + std::to_string(i) + "]";
+      Axis a = parse_axis(r, r.table(axes[i], key), key, model);
+      for (const AxisTarget& t : a.targets)
+        if (!varied.insert(t.name).second) r.fail(axes[i], key, "'" + t.name + "' is already varied by another axis");
+      job.axes.push_back(std::move(a));
+    }
+  }
+  if (auto* n = root.get("ensemble")) {
+    const toml::table& t = r.table(*n, "ensemble");
+    r.only(t, "ensemble.", {"count", "seed", "ranges"});
+    job.ensemble.present = true;
+    const toml::node* c = t.get("count");
+    if (!c) r.fail(t, "ensemble.count", "is required");
+    job.ensemble.count = r.integer(*c, "ensemble.count", 1, 1000000000);
+    if (auto* s = t.get("seed")) job.ensemble.seed = static_cast<std::uint64_t>(r.integer(*s, "ensemble.seed", 0, INT64_MAX));
+    if (auto* rg = t.get("ranges")) {
+      for (const auto& [k, v] : r.table(*rg, "ensemble.ranges")) {
+        const std::string key = "ensemble.ranges." + std::string(k.str());
+        const int comp = r.located(v, key, [&] { return component_index(model, std::string(k.str())); });
+        if (varied.count(std::string(k.str()))) r.fail(v, key, "is already varied by an axis");
+        const std::vector<double> lh = r.numbers(v, key);
+        if (lh.size() != 2 || !(lh[0] <= lh[1])) r.fail(v, key, "expected [low, high] with low <= high");
+        job.ensemble.ranges.push_back({comp, lh[0], lh[1]});
+      }
+    }
+  }
+  if (auto* n = root.get("solver")) parse_solver(r, r.table(*n, "solver"), job.solver, model);
+  else validate_solver_options(job.solver, model.dimension);
+  if (auto* n = root.get("protocol")) parse_protocol(r, r.table(*n, "protocol"), job.protocol, model);
+  else throw InputError(source + ": protocol: is required (t_end, or a section protocol)");
+
+  job.fields = {Field::status, Field::y_end};
+  for (int i = 0; i < model.dimension; ++i) job.components.push_back(i);
+  if (auto* n = root.get("output")) {
+    const toml::table& t = r.table(*n, "output");
+    r.only(t, "output.", {"fields", "components", "tile_size"});
+    if (auto* f = t.get("fields")) {
+      job.fields.clear();
+      for (const auto& item : r.array(*f, "output.fields")) {
+        const std::string name = r.string(item, "output.fields");
+        bool found = false;
+        for (Field candidate : all_fields)
+          if (name == field_name(candidate)) {
+            found = true;
+            if (std::find(job.fields.begin(), job.fields.end(), candidate) != job.fields.end())
+              r.fail(item, "output.fields", "'" + name + "' is listed twice");
+            job.fields.push_back(candidate);
+          }
+        if (!found) {
+          std::string known;
+          for (Field candidate : all_fields) known += std::string(known.empty() ? "" : ", ") + field_name(candidate);
+          r.fail(item, "output.fields", "unknown field '" + name + "' (known: " + known + ")");
+        }
+        if (name == "sections" && !(job.protocol.section_period > 0))
+          r.fail(item, "output.fields", "'sections' needs protocol.section_period");
+        if (name == "event_counts" && model.events.empty())
+          r.fail(item, "output.fields", "model " + model.name + " has no events");
+      }
+      if (job.fields.empty()) r.fail(*f, "output.fields", "is empty");
+    }
+    if (auto* c = t.get("components")) {
+      job.components.clear();
+      for (const auto& item : r.array(*c, "output.components")) {
+        const std::string name = r.string(item, "output.components");
+        job.components.push_back(r.located(item, "output.components", [&] { return component_index(model, name); }));
+      }
+      if (job.components.empty()) r.fail(*c, "output.components", "is empty");
+    }
+    if (auto* s = t.get("tile_size")) job.tile_size = r.integer(*s, "output.tile_size", 1, 100000000);
+  }
+  if (std::find(job.fields.begin(), job.fields.end(), Field::status) == job.fields.end())
+    job.fields.insert(job.fields.begin(), Field::status);  // the atlas always says how each problem ended
+
+  long double total = static_cast<long double>(job.ensemble.count);
+  for (const Axis& a : job.axes) total *= static_cast<long double>(a.size());
+  if (total > 4e18L) throw InputError(source + ": the scan has more than 4e18 problems");
+
+  std::ostringstream canonical;
+  canonical << root;
+  job.text = canonical.str();
+  job.hash = fnv1a_hex(job.text);
+  return job;
+}
+
+Job load_job(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the job file");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return parse_job(s.str(), path, overrides);
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,250 @@
+// `odeatlas run`: job -> scan space -> tiles handed out over MPI ranks -> backend -> atlas.
+#include "src/run/run_command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <mpi.h>
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <thread>
+
+#include "src/atlas/atlas.hpp"
+#include "src/backends/backend.hpp"
+#include "src/job/job_parser.hpp"
+#include "src/model_catalog.hpp"
+#include "src/run/signals.hpp"
+#include "src/run/tile_scheduler.hpp"
+#include "src/run/tile_writer.hpp"
+#include "src/scan/scan_space.hpp"
+#include "src/util/errors.hpp"
+#include "src/util/logging.hpp"
+
+namespace odeatlas {
+
+CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
+  CLI::App* c = app.add_subcommand("run", "run a scan job into an atlas (resumes an unfinished atlas of the same job)");
+  c->add_option("job", a.job, "job file (TOML, see docs/jobs.md)")->required();
+  c->add_option("--out", a.out, "atlas file (HDF5)")->required();
+  c->add_option("--set", a.sets, "override a job key: --set solver.rtol=1e-9 (repeatable)");
+  c->add_option("--backend", a.backend, "auto | cpu | cuda (auto: a GPU per rank when there are enough)")
+      ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  c->add_flag("--restart", a.restart, "start over: replace an atlas of a different (or the same) job");
+  c->add_option("--progress-interval", a.progress_seconds, "seconds between progress lines (0: none)");
+  return c;
+}
+
+namespace {
+
+/// Decided by rank 0 and shared: what to do with the atlas path.
+enum class AtlasAction : int { create = 0, resume = 1, refuse = 2 };
+
+struct Ranks {
+  MPI_Comm world = MPI_COMM_WORLD;
+  int rank = 0, size = 1, local_rank = 0, local_size = 1;
+};
+
+Ranks discover_ranks() {
+  Ranks r;
+  MPI_Comm_rank(r.world, &r.rank);
+  MPI_Comm_size(r.world, &r.size);
+  MPI_Comm node;
+  MPI_Comm_split_type(r.world, MPI_COMM_TYPE_SHARED, r.rank, MPI_INFO_NULL, &node);
+  MPI_Comm_rank(node, &r.local_rank);
+  MPI_Comm_size(node, &r.local_size);
+  MPI_Comm_free(&node);
+  return r;
+}
+
+void broadcast_string(std::string& s, MPI_Comm comm) {
+  long long n = static_cast<long long>(s.size());
+  MPI_Bcast(&n, 1, MPI_LONG_LONG, 0, comm);
+  s.resize(static_cast<std::size_t>(n));
+  if (n) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, comm);
+}
+
+/// One backend per rank: a GPU per rank by node-local rank, or the CPU with this rank's share
+/// of the node's cores.
+std::unique_ptr<Backend> choose_backend(const std::string& wanted, const Ranks& r) {
+  const int gpus = cuda_device_count();
+  if (wanted == "cuda" || (wanted == "auto" && gpus > 0 && r.local_size <= gpus)) {
+    if (r.local_size > gpus)
+      throw InputError(std::to_string(r.local_size) + " ranks on this node but " + std::to_string(gpus) +
+                       " GPU(s) visible: start one rank per GPU, or choose --backend cpu");
+    return make_cuda_backend(r.local_rank);
+  }
+  if (!std::getenv("OMP_NUM_THREADS")) {
+    const int cores = static_cast<int>(std::thread::hardware_concurrency());
+    omp_set_num_threads(std::max(1, cores / std::max(1, r.local_size)));
+  }
+  return make_cpu_backend();
+}
+
+BatchRequest tile_request(const Job& job) {
+  BatchRequest rq;
+  rq.model = job.model;
+  rq.solver = job.solver;
+  rq.protocol = job.protocol;
+  for (Field f : job.fields) {
+    if (f == Field::sections) rq.record_samples = true;
+    if (f == Field::max || f == Field::min) rq.record_extrema = true;
+  }
+  rq.cancel = &stop_requested();
+  return rq;
+}
+
+int scan(const RunArguments& a, const Ranks& r) {
+  const Job job = load_job(a.job, a.sets);
+  const ScanSpace space(job);
+
+  // Rank 0 decides what happens to the atlas; every rank learns it.
+  int action = static_cast<int>(AtlasAction::create);
+  std::string refusal;
+  if (r.rank == 0) {
+    const AtlasIdentity id = inspect_atlas(a.out);
+    if (id.exists && !id.is_atlas) {
+      action = static_cast<int>(AtlasAction::refuse);
+      refusal = "refusing to touch " + id.problem;
+    } else if (id.is_atlas && id.job_hash != job.hash && !a.restart) {
+      action = static_cast<int>(AtlasAction::refuse);
+      refusal = a.out + " belongs to a different job (job hash " + id.job_hash + ", this job " + job.hash +
+                "); use --restart to replace it, or another --out";
+    } else if (id.is_atlas && !a.restart) {
+      action = static_cast<int>(AtlasAction::resume);
+    }
+  }
+  MPI_Bcast(&action, 1, MPI_INT, 0, r.world);
+  broadcast_string(refusal, r.world);
+  if (action == static_cast<int>(AtlasAction::refuse)) throw InputError(refusal);
+
+  auto backend = choose_backend(a.backend, r);
+
+  std::string creation_error;
+  if (r.rank == 0 && action == static_cast<int>(AtlasAction::create)) {
+    try {
+      create_atlas(a.out, job, space);
+      spdlog::info("created {}: {} problems in {} tiles of up to {} (dimensions {})", a.out, space.problem_count(),
+                   space.tile_count(), job.tile_size, fmt::join(space.dim_names(), " x "));
+    } catch (const std::exception& e) {
+      creation_error = e.what();
+    }
+  }
+  broadcast_string(creation_error, r.world);
+  if (!creation_error.empty()) throw std::runtime_error(creation_error);
+
+  std::vector<unsigned char> done(static_cast<std::size_t>(space.tile_count()), 0);
+  if (r.rank == 0 && action == static_cast<int>(AtlasAction::resume)) done = read_tile_done(a.out);
+  if (static_cast<long long>(done.size()) != space.tile_count()) throw std::runtime_error(a.out + ": progress table has the wrong size");
+  MPI_Bcast(done.data(), static_cast<int>(done.size()), MPI_UNSIGNED_CHAR, 0, r.world);
+  std::vector<long long> pending, sizes;
+  for (long long t = 0; t < space.tile_count(); ++t)
+    if (!done[static_cast<std::size_t>(t)]) {
+      pending.push_back(t);
+      sizes.push_back(space.tile_box(t).size());
+    }
+  if (r.rank == 0 && action == static_cast<int>(AtlasAction::resume))
+    spdlog::info("resuming {}: {} of {} tiles done, {} to go", a.out, space.tile_count() - static_cast<long long>(pending.size()),
+                 space.tile_count(), pending.size());
+  if (pending.empty()) {
+    if (r.rank == 0) spdlog::info("{} is complete; nothing to do", a.out);
+    return 0;
+  }
+  spdlog::debug("backend {} on rank {} (local rank {} of {})", backend->name(), r.rank, r.local_rank, r.local_size);
+
+  const auto start = std::chrono::steady_clock::now();
+  ParallelAtlas atlas(a.out, r.world, job, space);
+  long long my_problems = 0, abandoned = 0, written = 0;
+  long long counts[atlas_status_columns] = {};
+  std::string failure;
+  {
+    TileScheduler scheduler(r.world, pending, sizes, a.progress_seconds);
+    TileWriter writer(atlas, r.rank);
+    long long finished = 0;
+    try {
+      while (true) {
+        const long long tile = scheduler.next(finished, stop_requested().load());
+        finished = 0;
+        if (tile < 0) break;
+        TileResult result;
+        result.tile = tile;
+        BatchRequest rq = tile_request(job);
+        space.fill(space.tile_problems(tile), rq);
+        const auto t0 = std::chrono::steady_clock::now();
+        backend->run(rq, result.batch);
+        result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (stop_requested().load()) {  // possibly cut short: recomputed on resume
+          ++abandoned;
+          scheduler.next(0, true);
+          break;
+        }
+        finished = rq.count;
+        my_problems += rq.count;
+        result.y0 = std::move(rq.y0);
+        writer.push(std::move(result));
+      }
+    } catch (const std::exception& e) {
+      failure = e.what();
+      stop_requested() = true;
+      scheduler.next(0, true);
+    }
+    try {
+      writer.finish();
+    } catch (const std::exception& e) {
+      if (failure.empty()) failure = e.what();
+    }
+    written = writer.tiles_written();
+    for (int s = 0; s < atlas_status_columns; ++s) counts[s] = writer.status_counts()[s];
+    scheduler.finish();
+  }
+  atlas.close();
+
+  long long totals[3 + atlas_status_columns] = {written, my_problems, abandoned};
+  for (int s = 0; s < atlas_status_columns; ++s) totals[3 + s] = counts[s];
+  long long sums[3 + atlas_status_columns];
+  MPI_Allreduce(totals, sums, 3 + atlas_status_columns, MPI_LONG_LONG, MPI_SUM, r.world);
+  int local_flags[2] = {stop_requested().load() ? 1 : 0, failure.empty() ? 0 : 1}, flags[2];
+  MPI_Allreduce(local_flags, flags, 2, MPI_INT, MPI_MAX, r.world);
+  if (!failure.empty()) spdlog::error("{}", failure);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const bool complete = sums[0] == static_cast<long long>(pending.size());
+  if (r.rank == 0) {
+    std::string status_text;
+    for (int s = 0; s < atlas_status_columns; ++s)
+      if (sums[3 + s]) status_text += fmt::format("{}{} {}", status_text.empty() ? "" : ", ", status_name(static_cast<Status>(s)), sums[3 + s]);
+    spdlog::info("{}: {} tiles ({} problems) in {:.3g} s on {} rank(s), {:.4g} problems/s; {}{}",
+                 complete ? "scan complete" : flags[1] ? "scan FAILED" : "scan interrupted", sums[0], sums[1], seconds,
+                 r.size, seconds > 0 ? sums[1] / seconds : 0.0, status_text.empty() ? "no problems" : status_text,
+                 complete ? "" : fmt::format("; {} tiles left, run again to resume", static_cast<long long>(pending.size()) - sums[0]));
+  }
+  if (complete) return 0;
+  if (flags[1]) return 1;
+  return exit_interrupted;
+}
+
+}  // namespace
+
+int run_scan(const RunArguments& a, const std::string& log_level) {
+  int provided = 0;
+  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);
+  const Ranks r = discover_ranks();
+  int code = 0;
+  try {
+    init_logging(r.rank, log_level);
+    if (provided < MPI_THREAD_MULTIPLE && r.size > 1)
+      throw std::runtime_error("the MPI library does not provide MPI_THREAD_MULTIPLE, which scans over several ranks need");
+    install_stop_handlers();
+    code = scan(a, r);
+  } catch (const InputError& e) {
+    if (r.rank == 0) std::fprintf(stderr, "odeatlas: error: %s\n", e.what());
+    code = 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "odeatlas: error (rank %d): %s\n", r.rank, e.what());
+    code = 1;
+    if (r.size > 1) MPI_Abort(r.world, 1);
+  }
+  MPI_Finalize();
+  return code;
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,28 @@
+// `odeatlas run JOB.toml --out ATLAS.h5`: a scan over all MPI ranks into one atlas, resumable.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace odeatlas {
+
+struct RunArguments {
+  std::string job;
+  std::string out;
+  std::vector<std::string> sets;
+  std::string backend = "auto";
+  bool restart = false;
+  double progress_seconds = 10;
+};
+
+CLI::App* add_run_command(CLI::App& app, RunArguments& args);
+
+/// Runs the scan (initialising and finalising MPI); returns the exit code: 0 complete,
+/// 2 bad input (nothing written), 75 stopped by a signal (resumable), 1 other failures.
+int run_scan(const RunArguments& args, const std::string& log_level);
+
+}  // namespace odeatlas

@@ -1,0 +1,103 @@
+// The problem index space of a job, its tiles, and each problem's parameters and state.
+#include "src/scan/scan_space.hpp"
+
+#include "src/scan/counter_rng.hpp"
+
+namespace odeatlas {
+
+long long Box::size() const {
+  long long n = 1;
+  for (long long c : count) n *= c;
+  return n;
+}
+
+ScanSpace::ScanSpace(const Job& job) : job_(job) {
+  for (const Axis& a : job.axes) {
+    dims_.push_back(a.size());
+    dim_names_.push_back(a.label);
+  }
+  if (job.ensemble.present) {
+    dims_.push_back(job.ensemble.count);
+    dim_names_.push_back("member");
+  }
+  if (dims_.empty()) {
+    dims_.push_back(1);
+    dim_names_.push_back("problem");
+  }
+  for (long long d : dims_) problems_ *= d;
+  tile_shape_.assign(dims_.size(), 1);
+  long long room = job.tile_size;
+  for (std::size_t k = dims_.size(); k-- > 0;) {
+    tile_shape_[k] = std::min(dims_[k], std::max(1LL, room));
+    room = std::max(1LL, room / tile_shape_[k]);
+    if (tile_shape_[k] < dims_[k]) room = 1;  // a partial dimension: the outer ones stay 1
+  }
+  tiles_ = 1;
+  for (std::size_t k = 0; k < dims_.size(); ++k) {
+    tiles_per_dim_.push_back((dims_[k] + tile_shape_[k] - 1) / tile_shape_[k]);
+    tiles_ *= tiles_per_dim_.back();
+  }
+}
+
+Box ScanSpace::tile_box(long long tile) const {
+  Box b;
+  b.start.resize(dims_.size());
+  b.count.resize(dims_.size());
+  for (std::size_t k = dims_.size(); k-- > 0;) {
+    const long long i = tile % tiles_per_dim_[k];
+    tile /= tiles_per_dim_[k];
+    b.start[k] = i * tile_shape_[k];
+    b.count[k] = std::min(tile_shape_[k], dims_[k] - b.start[k]);
+  }
+  return b;
+}
+
+std::vector<long long> ScanSpace::tile_problems(long long tile) const {
+  const Box b = tile_box(tile);
+  const std::size_t nd = dims_.size();
+  std::vector<long long> out;
+  out.reserve(static_cast<std::size_t>(b.size()));
+  std::vector<long long> idx(nd, 0);
+  for (long long n = 0; n < b.size(); ++n) {
+    long long flat = 0;
+    for (std::size_t k = 0; k < nd; ++k) flat = flat * dims_[k] + b.start[k] + idx[k];
+    out.push_back(flat);
+    for (std::size_t k = nd; k-- > 0;) {
+      if (++idx[k] < b.count[k]) break;
+      idx[k] = 0;
+    }
+  }
+  return out;
+}
+
+void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch) const {
+  const long long n = static_cast<long long>(problems.size());
+  const std::size_t np = job_.parameters.size(), nc = job_.initial_state.size();
+  batch.count = n;
+  batch.params.assign(np * static_cast<std::size_t>(n), 0.0);
+  batch.y0.assign(nc * static_cast<std::size_t>(n), 0.0);
+  const long long members = job_.ensemble.present ? job_.ensemble.count : 1;
+  for (long long i = 0; i < n; ++i) {
+    const long long problem = problems[static_cast<std::size_t>(i)];
+    std::vector<double> p = job_.parameters, y = job_.initial_state;
+    long long point = problem / members;  // grid point, row-major over the axes
+    for (std::size_t a = job_.axes.size(); a-- > 0;) {
+      const Axis& axis = job_.axes[a];
+      const long long j = point % axis.size();
+      point /= axis.size();
+      for (std::size_t t = 0; t < axis.targets.size(); ++t) {
+        const AxisTarget& target = axis.targets[t];
+        (target.kind == AxisTarget::parameter ? p : y)[static_cast<std::size_t>(target.index)] =
+            axis.values[t][static_cast<std::size_t>(j)];
+      }
+    }
+    for (const Ensemble::Range& r : job_.ensemble.ranges)
+      y[static_cast<std::size_t>(r.component)] =
+          r.low + (r.high - r.low) * counter_uniform(job_.ensemble.seed, static_cast<std::uint64_t>(problem),
+                                                     static_cast<std::uint64_t>(r.component));
+    for (std::size_t k = 0; k < np; ++k) batch.params[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)] = p[k];
+    for (std::size_t k = 0; k < nc; ++k) batch.y0[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)] = y[k];
+  }
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,47 @@
+// The problem index space of a job: the grid of axes (outermost first) times the ensemble
+// members, its tiles (boxes of whole atlas chunks), and each problem's parameters and state.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "src/backends/backend.hpp"
+#include "src/job/job.hpp"
+
+namespace odeatlas {
+
+/// A box of the problem grid: start and count per dimension.
+struct Box {
+  std::vector<long long> start, count;
+  long long size() const;
+};
+
+class ScanSpace {
+ public:
+  explicit ScanSpace(const Job& job);
+
+  /// Dimensions of the problem grid: one per axis, then the ensemble member when there is an
+  /// ensemble; a single dimension of size 1 for a job with neither.
+  const std::vector<long long>& dims() const { return dims_; }
+  const std::vector<std::string>& dim_names() const { return dim_names_; }
+  long long problem_count() const { return problems_; }
+
+  /// Tiles are the chunks of the atlas: a box of at most tile_size problems, filled from the
+  /// innermost dimension outwards, so a tile is written by one rank into whole chunks.
+  const std::vector<long long>& tile_shape() const { return tile_shape_; }
+  long long tile_count() const { return tiles_; }
+  Box tile_box(long long tile) const;
+  /// Flat (row-major) problem indices of a tile's box, in the box's own row-major order.
+  std::vector<long long> tile_problems(long long tile) const;
+
+  /// Fills a batch with the given problems' parameters and initial states (structure of arrays).
+  void fill(const std::vector<long long>& problems, BatchRequest& batch) const;
+
+ private:
+  const Job& job_;
+  std::vector<long long> dims_, tile_shape_, tiles_per_dim_;
+  std::vector<std::string> dim_names_;
+  long long problems_ = 1, tiles_ = 1;
+};
+
+}  // namespace odeatlas
