@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   using namespace odeatlas;
   CLI::App app{"odeatlas: brute-force maps of nonlinear ODE dynamics on CPUs and GPUs"};
   app.require_subcommand(1);
+  app.fallthrough();  // --log-level may follow the subcommand
   app.set_version_flag("--version", build_description());
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");

@@ -15,6 +15,7 @@ gtest_discover_tests(test_kernels TEST_PREFIX "kernels.")
 
 add_executable(test_host
   src/test_backends.cpp
+  src/test_jobs.cpp
   src/test_options.cpp)
 target_link_libraries(test_host PRIVATE odeatlas_core GTest::gtest_main)
 gtest_discover_tests(test_host TEST_PREFIX "host.")
@@ -28,3 +29,9 @@ gtest_discover_tests(test_gpu TEST_PREFIX "gpu." DISCOVERY_MODE PRE_TEST)
 add_test(NAME cli.trace
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_trace_cli.py $<TARGET_FILE:odeatlas>)
 set_tests_properties(cli.trace PROPERTIES TIMEOUT 300)
+
+# Scans under mpirun: rank counts, tile sizes, kill -9 / SIGTERM / SIGUSR1 and resume, changed
+# and malformed jobs, the atlas through h5py. Timing-sensitive (signals mid-run): run alone.
+add_test(NAME scan.mpi
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scan/test_scans.py $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(scan.mpi PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE LABELS mpi)

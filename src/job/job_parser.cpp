@@ -6,6 +6,7 @@
 #include <cmath>
 #include <algorithm>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -39,20 +40,24 @@ constexpr Field all_fields[] = {Field::status, Field::t_end, Field::y_end, Field
                                 Field::sections, Field::event_counts, Field::accepted_steps,
                                 Field::rejected_steps, Field::rhs_evaluations};
 
+/// Nodes put in by `--set`, with the override that did it (copies lose their source).
+using OverrideOrigins = std::map<const toml::node*, std::string>;
+
 /// Where a node came from: "job.toml:12" or "--set solver.rtol=1e-8".
-std::string origin(const toml::node& n, const std::string& source) {
-  const auto& path = n.source().path;
-  if (path && path->rfind("--set ", 0) == 0) return *path;
+std::string origin(const toml::node& n, const std::string& source, const OverrideOrigins& overrides) {
+  const auto it = overrides.find(&n);
+  if (it != overrides.end()) return it->second;
+  if (!n.source().path) return "--set";
   return source + ":" + std::to_string(n.source().begin.line);
 }
 
 /// Typed, checked access to the job's TOML tree with messages naming key and line.
 class Reader {
  public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
+  Reader(std::string source, const OverrideOrigins& overrides) : source_(std::move(source)), overrides_(overrides) {}
 
   [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) const {
-    throw InputError(origin(n, source_) + ": " + key + ": " + what);
+    throw InputError(origin(n, source_, overrides_) + ": " + key + ": " + what);
   }
 
   double number(const toml::node& n, const std::string& key) const {
@@ -136,11 +141,12 @@ class Reader {
 
  private:
   std::string source_;
+  const OverrideOrigins& overrides_;
 };
 
 /// Applies one `--set path.to.key=value` to the tree; the value is read as TOML (so
 /// `--set axes.0.linspace=[0,1,5]` works) and, failing that, taken as a string.
-void apply_override(toml::table& root, const std::string& assignment) {
+const toml::node* apply_override(toml::table& root, const std::string& assignment) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)
     throw InputError("--set " + assignment + ": expected key=value (e.g. solver.rtol=1e-9)");
@@ -177,19 +183,23 @@ void apply_override(toml::table& root, const std::string& assignment) {
     }
   }
   const std::string& last = parts.back();
+  const toml::node* placed = nullptr;
   v.visit([&](auto&& concrete) {
     if (auto* t = at->as_table()) {
       t->insert_or_assign(last, concrete);
+      placed = t->get(last);
     } else if (auto* a = at->as_array()) {
       char* end = nullptr;
       const long idx = std::strtol(last.c_str(), &end, 10);
       if (*end != '\0' || idx < 0 || static_cast<std::size_t>(idx) >= a->size())
         throw InputError(origin_name + ": '" + last + "' is not an index of " + std::to_string(a->size()) + " entries");
       a->replace(a->cbegin() + idx, concrete);
+      placed = a->get(static_cast<std::size_t>(idx));
     } else {
       throw InputError(origin_name + ": the key's parent is not a table or array");
     }
   });
+  return placed;
 }
 
 AxisTarget resolve_target(const ModelInfo& model, const std::string& name) {
@@ -268,10 +278,13 @@ void parse_solver(const Reader& r, const toml::table& t, SolverOptions& o, const
       o.method = r.string(v, key);
       if (o.method != "rk4" && o.method != "rkck45" && o.method != "dopri5")
         r.fail(v, key, "'" + o.method + "' is not a method (rk4, rkck45, dopri5)");
-    } else if (k == "rtol") {
-      o.rtol = r.number_or_numbers(v, key);
-    } else if (k == "atol") {
-      o.atol = r.number_or_numbers(v, key);
+    } else if (k == "rtol" || k == "atol") {
+      const std::vector<double> tol = r.number_or_numbers(v, key);
+      for (double x : tol)
+        if (x < 0) r.fail(v, key, "tolerances must be >= 0");
+      if (tol.size() != 1 && static_cast<int>(tol.size()) != model.dimension)
+        r.fail(v, key, "give one value or " + std::to_string(model.dimension) + " (one per component)");
+      (k == "rtol" ? o.rtol : o.atol) = tol;
     } else if (k == "dt") {
       o.fixed_step = r.number(v, key);
       if (!(o.fixed_step > 0)) r.fail(v, key, "must be > 0");
@@ -325,14 +338,15 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
   } catch (const toml::parse_error& e) {
     throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": not valid TOML: " + std::string(e.description()));
   }
+  OverrideOrigins origins;
   for (const std::string& o : overrides) {
     try {
-      apply_override(root, o);
+      origins[apply_override(root, o)] = "--set " + o;
     } catch (const toml::parse_error& e) {
       throw InputError("--set " + o + ": " + std::string(e.description()));
     }
   }
-  const Reader r(source);
+  const Reader r(source, origins);
   r.only(root, "", {"model", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output"});
   Job job;
   job.source = source;

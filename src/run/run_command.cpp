@@ -28,7 +28,7 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
   c->add_option("job", a.job, "job file (TOML, see docs/jobs.md)")->required();
   c->add_option("--out", a.out, "atlas file (HDF5)")->required();
   c->add_option("--set", a.sets, "override a job key: --set solver.rtol=1e-9 (repeatable)");
-  c->add_option("--backend", a.backend, "auto | cpu | cuda (auto: a GPU per rank when there are enough)")
+  c->add_option("--backend", a.backend, "auto | cpu | cuda (auto: a GPU per rank when the machine has GPUs, else the CPU)")
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   c->add_flag("--restart", a.restart, "start over: replace an atlas of a different (or the same) job");
   c->add_option("--progress-interval", a.progress_seconds, "seconds between progress lines (0: none)");
@@ -68,7 +68,7 @@ void broadcast_string(std::string& s, MPI_Comm comm) {
 /// of the node's cores.
 std::unique_ptr<Backend> choose_backend(const std::string& wanted, const Ranks& r) {
   const int gpus = cuda_device_count();
-  if (wanted == "cuda" || (wanted == "auto" && gpus > 0 && r.local_size <= gpus)) {
+  if (wanted == "cuda" || (wanted == "auto" && gpus > 0)) {
     if (r.local_size > gpus)
       throw InputError(std::to_string(r.local_size) + " ranks on this node but " + std::to_string(gpus) +
                        " GPU(s) visible: start one rank per GPU, or choose --backend cpu");

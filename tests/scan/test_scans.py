@@ -1,0 +1,280 @@
+#!/usr/bin/python3
+"""`odeatlas run` and `odeatlas status` end to end under mpirun: rank-count and tile-size
+independence, kill -9 / SIGTERM / SIGUSR1 and resume to a bit-identical atlas, refusal of a
+changed job, malformed jobs, and the atlas as h5py users see it (values against closed forms).
+Usage: test_scans.py ODEATLAS MPIEXEC"""
+import math
+import os
+import random
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+import unittest
+
+import h5py
+import numpy as np
+
+BIN, MPIEXEC = sys.argv.pop(1), sys.argv.pop(1)
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+LONG = os.path.join(HERE, "long_job.toml")
+HARMONIC = os.path.join(HERE, "harmonic_job.toml")
+BALL = os.path.join(ROOT, "jobs", "demo_bouncing_ball.toml")
+for k, v in {"OMPI_ALLOW_RUN_AS_ROOT": "1", "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM": "1",
+             "OMPI_MCA_rmaps_base_oversubscribe": "1", "OMP_NUM_THREADS": "1"}.items():
+    os.environ.setdefault(k, v)
+
+
+def cmd(np_, job, out, *extra):
+    base = [BIN, "run", job, "--out", out, "--backend", "cpu", "--progress-interval", "0", *extra]
+    return base if np_ == 0 else [MPIEXEC, "-n", str(np_), *base]
+
+
+def run(np_, job, out, *extra, expect=0):
+    p = subprocess.run(cmd(np_, job, out, *extra), capture_output=True, text=True, timeout=600)
+    if expect is not None and p.returncode != expect:
+        raise AssertionError(f"exit {p.returncode} (wanted {expect}): {p.stderr[-2000:]}")
+    return p
+
+
+def datasets(path):
+    out = {}
+    with h5py.File(path, "r") as f:
+        f.visititems(lambda n, o: out.__setitem__(n, o[()]) if isinstance(o, h5py.Dataset) else None)
+    return out
+
+
+def assert_same(tc, a, b, skip=()):
+    da, db = datasets(a), datasets(b)
+    keys = [k for k in sorted(set(da) | set(db)) if not any(s in k for s in skip)]
+    tc.assertTrue(keys)
+    for k in keys:
+        tc.assertIn(k, da, k)
+        tc.assertIn(k, db, k)
+        x, y = np.asarray(da[k]), np.asarray(db[k])
+        tc.assertEqual(x.shape, y.shape, k)
+        if x.dtype.kind == "f":
+            tc.assertTrue(np.array_equal(x.view(np.uint8), y.view(np.uint8)), f"{k} differs bitwise")
+        else:
+            tc.assertTrue(np.array_equal(x, y), f"{k} differs")
+
+
+class Scans(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="odeatlas-scans-")
+        cls.clean = os.path.join(cls.dir, "clean.h5")
+        t0 = time.time()
+        run(1, LONG, cls.clean)
+        cls.clean_seconds = time.time() - t0
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir, ignore_errors=True)
+
+    def path(self, name):
+        p = os.path.join(self.dir, name)
+        for f in (p, p + ".runlog"):
+            if os.path.exists(f):
+                os.remove(f)
+        return p
+
+    def test_rank_count_and_tile_size_do_not_change_the_atlas(self):
+        for np_ in (0, 2, 3):
+            out = self.path(f"np{np_}.h5")
+            run(np_, LONG, out)
+            assert_same(self, self.clean, out)
+        out = self.path("tiles.h5")
+        run(2, LONG, out, "--set", "output.tile_size=50")
+        assert_same(self, self.clean, out, skip=("progress",))
+
+    def start_then_signal(self, out, np_, sig, delay, target="ranks"):
+        p = subprocess.Popen(cmd(np_, LONG, out), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        time.sleep(delay)
+        if target == "launcher" or np_ == 0:
+            p.send_signal(sig)
+        else:
+            kids = subprocess.run(["pgrep", "-P", str(p.pid)], capture_output=True, text=True).stdout.split()
+            if target == "one":
+                kids = [random.choice(kids)] if kids else []
+            for k in kids:
+                os.kill(int(k), sig)
+        _, err = p.communicate(timeout=300)
+        return p.returncode, err
+
+    def test_kill9_of_one_rank_at_random_moments_resumes_identically(self):
+        for seed in (1, 2, 3):
+            random.seed(seed)
+            out = self.path(f"kill{seed}.h5")
+            delay = random.uniform(0.3, max(0.4, 0.9 * self.clean_seconds))
+            self.start_then_signal(out, 2, signal.SIGKILL, delay, target="one")
+            if os.path.exists(out):  # killed after creation: readable, and status works
+                with h5py.File(out, "r") as f:
+                    self.assertIn("status", f)
+                s = subprocess.run([BIN, "status", out], capture_output=True, text=True)
+                self.assertEqual(s.returncode, 0, s.stderr)
+            run(2, LONG, out)
+            assert_same(self, self.clean, out)
+
+    def test_sigterm_to_every_rank_stops_cleanly_and_resumes(self):
+        out = self.path("term.h5")
+        code, err = self.start_then_signal(out, 2, signal.SIGTERM, 0.5 * self.clean_seconds + 0.3)
+        self.assertEqual(code, 75, err[-1500:])
+        self.assertIn("interrupted", err)
+        s = subprocess.run([BIN, "status", out], capture_output=True, text=True, check=True).stdout
+        self.assertIn("incomplete", s)
+        p = run(3, LONG, out)
+        self.assertIn("resuming", p.stderr)
+        assert_same(self, self.clean, out)
+
+    def test_sigusr1_to_the_launcher_and_sigint_to_a_plain_process(self):
+        out = self.path("usr1.h5")
+        code, err = self.start_then_signal(out, 2, signal.SIGUSR1, 0.5 * self.clean_seconds + 0.3, target="launcher")
+        self.assertEqual(code, 75, err[-1500:])
+        run(2, LONG, out)
+        assert_same(self, self.clean, out)
+        out = self.path("int.h5")
+        code, err = self.start_then_signal(out, 0, signal.SIGINT, 0.4 * self.clean_seconds + 0.2)
+        self.assertEqual(code, 75, err[-1500:])
+        run(0, LONG, out)
+        assert_same(self, self.clean, out)
+
+    def test_completed_atlas_is_left_alone(self):
+        out = self.path("again.h5")
+        shutil.copy(self.clean, out)
+        p = run(2, LONG, out)
+        self.assertIn("complete; nothing to do", p.stderr)
+        assert_same(self, self.clean, out)
+
+    def test_a_changed_job_is_refused_unless_restarted(self):
+        out = self.path("changed.h5")
+        shutil.copy(self.clean, out)
+        p = run(2, LONG, out, "--set", "solver.rtol=1e-8", expect=2)
+        self.assertIn("different job", p.stderr)
+        self.assertIn("--restart", p.stderr)
+        assert_same(self, self.clean, out)
+        run(2, LONG, out, "--set", "protocol.transient_periods=2", "--restart")
+        with h5py.File(out, "r") as f:
+            self.assertIn("transient_periods = 2", f.attrs["job_text"])
+            self.assertTrue((f["status"][()] == 0).all())
+
+    def test_malformed_jobs_exit_2_and_touch_nothing(self):
+        out = self.path("keep.h5")
+        shutil.copy(self.clean, out)
+        with open(LONG) as f:
+            good = f.read()
+        cases = [("this is [not toml\n", "not valid TOML"),
+                 (good.replace("k = 0.1", "kk = 0.1"), "parameters.kk"),
+                 (good.replace("rtol = 1e-9", "rtol = -1"), "solver.rtol"),
+                 (good.replace("linspace = [0.5, 2.0, 32]", "values = []"), "axes[1].values: is empty"),
+                 (good.replace("tile_size = 16", "tile_size = -3"), "output.tile_size"),
+                 (good.replace('model = "duffing"', 'model = "duff"'), "unknown model")]
+        for text, needle in cases:
+            job = os.path.join(self.dir, "bad.toml")
+            with open(job, "w") as f:
+                f.write(text)
+            for np_ in (0, 2):
+                p = run(np_, job, out, expect=2)
+                self.assertIn(needle, p.stderr)
+                self.assertEqual(p.stderr.count("odeatlas: error"), 1, p.stderr)  # one line, from rank 0
+        p = run(0, LONG, out, "--set", "solver.rtol=-1", expect=2)
+        self.assertIn("--set solver.rtol=-1", p.stderr)
+        assert_same(self, self.clean, out)
+        foreign = self.path("foreign.h5")
+        with open(foreign, "w") as f:
+            f.write("not an atlas\n")
+        p = run(0, LONG, foreign, expect=2)
+        self.assertIn("not an HDF5 file", p.stderr)
+        with open(foreign) as f:
+            self.assertEqual(f.read(), "not an atlas\n")
+
+    def test_status_reports_and_rejects_foreign_or_damaged_files(self):
+        s = subprocess.run([BIN, "status", self.clean], capture_output=True, text=True, check=True).stdout
+        self.assertIn("tiles:      64 of 64 done", s)
+        self.assertIn("problems:   1024 of 1024 done (32 x 32)", s)
+        self.assertIn("statuses:   completed 1024", s)
+        self.assertIn("problems/s", s)
+        damaged = self.path("damaged.h5")
+        with open(self.clean, "rb") as f:
+            data = f.read()
+        with open(damaged, "wb") as f:
+            f.write(data[: len(data) // 3])
+        for path, needle in ((damaged, "damaged"), (LONG, "not an HDF5 file"), (self.path("none.h5"), "no such file")):
+            p = subprocess.run([BIN, "status", path], capture_output=True, text=True)
+            self.assertEqual(p.returncode, 2, p.stdout)
+            self.assertIn(needle, p.stderr)
+
+
+class AtlasContent(unittest.TestCase):
+    def test_every_shipped_job_runs(self):
+        d = tempfile.mkdtemp(prefix="odeatlas-jobs-")
+        jobs = sorted(f for f in os.listdir(os.path.join(ROOT, "jobs")) if f.endswith(".toml"))
+        self.assertGreaterEqual(len(jobs), 4)
+        for j in jobs:
+            out = os.path.join(d, j + ".h5")
+            run(2, os.path.join(ROOT, "jobs", j), out)
+            s = subprocess.run([BIN, "status", out], capture_output=True, text=True, check=True).stdout
+            self.assertIn("complete", s)
+        shutil.rmtree(d)
+
+    def test_harmonic_values_coordinates_and_attributes(self):
+        d = tempfile.mkdtemp(prefix="odeatlas-h5-")
+        out = os.path.join(d, "h.h5")
+        run(2, HARMONIC, out)
+        with h5py.File(out, "r") as f:
+            omega = f["coords/omega"][()]
+            y1 = f["coords/y1"][()]
+            self.assertTrue(np.allclose(omega, 10 ** np.linspace(-1, 1, 17), rtol=1e-15))
+            self.assertEqual(f["coords/omega"].attrs["units"], "rad/time")
+            sec = f["sections"]
+            self.assertEqual(sec.shape, (17, 5, 4, 2))
+            self.assertEqual(sec.dims[0][0].name, "/coords/omega")   # dimension scales, as h5py sees them
+            self.assertEqual(sec.dims[1][0].name, "/coords/y1")
+            self.assertEqual(sec.dims[2][0].name, "/coords/section_time")
+            self.assertEqual([c.decode() if isinstance(c, bytes) else c for c in sec.dims[3][0][()]], ["y1", "y2"])
+            times = f["coords/section_time"][()]
+            self.assertTrue(np.array_equal(times, 0.75 * np.arange(3, 7)))
+            w = omega[:, None, None]
+            x0 = y1[None, :, None]
+            t = times[None, None, :]
+            exact = x0 * np.cos(w * t) + 0.5 / w * np.sin(w * t)
+            self.assertLess(np.max(np.abs(sec[..., 0] - exact)), 1e-8)
+            self.assertTrue(np.array_equal(f["y0"][..., 0], np.broadcast_to(y1[None, :], (17, 5))))
+            self.assertTrue((f["status"][()] == 0).all())
+            self.assertTrue(np.all(f["t_end"][()] == 4.5))
+            for attr in ("job_text", "job_hash", "code_version", "solver", "parameter_values", "parameter_names", "model"):
+                self.assertIn(attr, f.attrs)
+            self.assertIn("dopri5", f.attrs["solver"])
+        shutil.rmtree(d)
+
+    def test_bouncing_ball_ensemble_against_the_analytic_impact_times(self):
+        d = tempfile.mkdtemp(prefix="odeatlas-h5-")
+        out = os.path.join(d, "b.h5")
+        run(3, BALL, out)
+        with h5py.File(out, "r") as f:
+            r = f["coords/r"][()]
+            h = f["y0"][..., 0]
+            self.assertEqual(h.shape, (40, 25))
+            self.assertTrue(((h >= 0.5) & (h < 2.0)).all())
+            self.assertGreater(np.unique(h).size, 900)
+            status, t_end, counts = f["status"][()], f["t_end"][()], f["event_counts"][..., 0]
+            g = 9.81
+            for i in range(40):
+                for m in range(25):
+                    v, t, k = math.sqrt(2 * g * h[i, m]), math.sqrt(2 * h[i, m] / g), 1
+                    while k < 5:
+                        v *= r[i]
+                        t += 2 * v / g
+                        k += 1
+                    if t < 10:
+                        self.assertEqual(status[i, m], 1)        # event_limit
+                        self.assertEqual(counts[i, m], 5)
+                        self.assertAlmostEqual(t_end[i, m], t, delta=1e-8)
+        shutil.rmtree(d)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)

@@ -1,0 +1,195 @@
+// Job files: every malformed case names the key and its line; overrides; the scan space's
+// tiles cover every problem once; axes and ensembles map to the right parameters and states.
+#include <gtest/gtest.h>
+
+#include <functional>
+#include <set>
+
+#include "src/job/job_parser.hpp"
+#include "src/scan/counter_rng.hpp"
+#include "src/scan/scan_space.hpp"
+#include "src/util/errors.hpp"
+
+namespace odeatlas {
+namespace {
+
+const std::string base = R"(model = "duffing"
+[parameters]
+k = 0.1
+[[axes]]
+name = "a"
+linspace = [0.0, 1.0, 5]
+[[axes]]
+name = "omega"
+values = [0.5, 1.0, 2.0]
+[solver]
+rtol = 1e-9
+[protocol]
+section_period = 6.0
+transient_periods = 2
+recorded_periods = 3
+[output]
+fields = ["status", "sections"]
+tile_size = 4
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_job(text, "job.toml", sets);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replace(std::string s, const std::string& from, const std::string& to) {
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return s.replace(at, from.size(), to);
+}
+
+TEST(Jobs, ParsesTheBaseJob) {
+  const Job j = parse_job(base, "job.toml");
+  EXPECT_EQ(j.model, "duffing");
+  EXPECT_DOUBLE_EQ(j.parameters[0], 0.1);  // k
+  EXPECT_DOUBLE_EQ(j.parameters[1], 1.0);  // b: the model's default
+  ASSERT_EQ(j.axes.size(), 2u);
+  EXPECT_EQ(j.axes[0].values[0], (std::vector<double>{0.0, 0.25, 0.5, 0.75, 1.0}));
+  EXPECT_EQ(j.protocol.t_end, 30.0);
+  EXPECT_EQ(j.tile_size, 4);
+  EXPECT_EQ(j.hash.size(), 16u);
+}
+
+struct BadCase {
+  std::string from, to, needle;
+};
+
+TEST(Jobs, MalformedJobsNameKeyAndLine) {
+  const std::vector<BadCase> cases = {
+      {"model = \"duffing\"", "model = \"duffin\"", "job.toml:1: model: unknown model 'duffin'"},
+      {"k = 0.1", "kk = 0.1", "job.toml:3: parameters.kk: model duffing has no parameter 'kk'"},
+      {"k = 0.1", "k = \"x\"", "job.toml:3: parameters.k: expected a number, got a string"},
+      {"k = 0.1", "k = nan", "job.toml:3: parameters.k: must be finite"},
+      {"linspace = [0.0, 1.0, 5]", "linspace = [0.0, 1.0, 0]", "job.toml:6: axes[0].linspace: count must be an integer >= 1"},
+      {"values = [0.5, 1.0, 2.0]", "values = []", "job.toml:9: axes[1].values: is empty"},
+      {"name = \"omega\"", "name = \"omegaa\"", "job.toml:8: axes[1].name: 'omegaa' is neither a parameter"},
+      {"name = \"omega\"", "name = \"a\"", "job.toml:7: axes[1]: 'a' is already varied by another axis"},
+      {"rtol = 1e-9", "rtol = -1e-9", "job.toml:11: solver.rtol: tolerances must be >= 0"},
+      {"rtol = 1e-9", "rtol = [1e-9, 1e-9, 1e-9]", "job.toml:11: solver.rtol: give one value or 2"},
+      {"rtol = 1e-9", "rtoll = 1e-9", "job.toml:11: solver.rtoll: unknown solver setting"},
+      {"rtol = 1e-9", "safety = 7", "job.toml:11: solver.safety"},
+      {"transient_periods = 2", "transient_periods = -2", "job.toml:14: protocol.transient_periods: -2 is out of range"},
+      {"transient_periods = 2", "transient = 2", "job.toml:14: protocol.transient: unknown key"},
+      {"recorded_periods = 3\n", "", "protocol.recorded_periods: is required with section_period"},
+      {"fields = [\"status\", \"sections\"]", "fields = [\"status\", \"poincare\"]", "job.toml:17: output.fields: unknown field 'poincare'"},
+      {"fields = [\"status\", \"sections\"]", "fields = [\"event_counts\"]", "has no events"},
+      {"tile_size = 4", "tile_size = 0", "job.toml:18: output.tile_size: 0 is out of range"},
+      {"tile_size = 4", "tile_size = 4.5", "output.tile_size: expected an integer, got a float"},
+      {"[output]", "[outptu]", "job.toml:16: outptu: unknown key"},
+      {"section_period = 6.0", "section_period = [", "job.toml:14: not valid TOML"},
+      {"section_period = 6.0", "section_period = 0", "protocol.section_period: must be > 0"},
+  };
+  for (const BadCase& c : cases) {
+    const std::string msg = error_of(replace(base, c.from, c.to));
+    EXPECT_NE(msg.find(c.needle), std::string::npos) << "case '" << c.to << "' gave: " << msg;
+  }
+  EXPECT_NE(error_of("model = \"lorenz\"\n[protocol]\nt0 = 0\n").find("protocol.t_end: is required"), std::string::npos);
+  EXPECT_NE(error_of("[protocol]\nt_end = 1\n").find("model: is required"), std::string::npos);
+  EXPECT_NE(error_of("model = \"bouncing_ball\"\n[protocol]\nt_end = 1\nstop_event = \"bounce\"\n").find("protocol.stop_event"),
+            std::string::npos);
+  EXPECT_NE(error_of("model = \"harmonic\"\n[protocol]\nt_end = 1\n[ensemble]\ncount = 3\n[ensemble.ranges]\ny1 = [1, 0]\n")
+                .find("ensemble.ranges.y1: expected [low, high]"),
+            std::string::npos);
+}
+
+TEST(Jobs, OverridesReplaceCreateAndReportThemselves) {
+  const Job j = parse_job(base, "job.toml", {"solver.method=dopri5", "parameters.b=2.5", "axes.0.linspace=[0, 2, 3]",
+                                              "output.tile_size=7", "protocol.recorded_periods=1"});
+  EXPECT_EQ(j.solver.method, "dopri5");
+  EXPECT_DOUBLE_EQ(j.parameters[1], 2.5);
+  EXPECT_EQ(j.axes[0].values[0], (std::vector<double>{0.0, 1.0, 2.0}));
+  EXPECT_EQ(j.tile_size, 7);
+  EXPECT_NE(j.hash, parse_job(base, "job.toml").hash);
+  EXPECT_NE(error_of(base, {"solver.rtol=-1"}).find("--set solver.rtol=-1"), std::string::npos);
+  EXPECT_NE(error_of(base, {"axes.5.name=\"a\""}).find("not an index"), std::string::npos);
+  EXPECT_NE(error_of(base, {"noequals"}).find("key=value"), std::string::npos);
+}
+
+TEST(Jobs, SameJobSameHashWhateverTheFormatting) {
+  const std::string reformatted = replace(replace(base, "k = 0.1", "k=0.1   # damping"), "rtol = 1e-9", "rtol = 1.0e-9");
+  EXPECT_EQ(parse_job(base, "a.toml").hash, parse_job(reformatted, "b.toml").hash);
+}
+
+TEST(ScanSpace, TilesCoverEveryProblemOnce) {
+  for (long long tile_size : {1LL, 4LL, 7LL, 15LL, 100LL}) {
+    Job j = parse_job(base, "job.toml", {"output.tile_size=" + std::to_string(tile_size)});
+    const ScanSpace s(j);
+    EXPECT_EQ(s.problem_count(), 15);
+    std::multiset<long long> seen;
+    for (long long t = 0; t < s.tile_count(); ++t) {
+      const auto p = s.tile_problems(t);
+      EXPECT_LE(static_cast<long long>(p.size()), tile_size);
+      seen.insert(p.begin(), p.end());
+    }
+    ASSERT_EQ(seen.size(), 15u) << tile_size;
+    for (long long i = 0; i < 15; ++i) EXPECT_EQ(seen.count(i), 1u);
+  }
+}
+
+TEST(ScanSpace, AxesAndEnsembleMapToParametersAndStates) {
+  const Job j = parse_job(R"(model = "bouncing_ball"
+[[axes]]
+name = "r"
+values = [0.1, 0.2]
+[[axes]]
+names = ["g", "y2"]
+values = [[9.0, 1.0], [10.0, 2.0], [11.0, 3.0]]
+[ensemble]
+count = 4
+seed = 7
+[ensemble.ranges]
+y1 = [1.0, 3.0]
+[protocol]
+t_end = 1
+)", "zip.toml");
+  const ScanSpace s(j);
+  EXPECT_EQ(s.dims(), (std::vector<long long>{2, 3, 4}));
+  EXPECT_EQ(s.dim_names(), (std::vector<std::string>{"r", "g+y2", "member"}));
+  std::vector<long long> all(24);
+  for (long long i = 0; i < 24; ++i) all[static_cast<std::size_t>(i)] = i;
+  BatchRequest b;
+  s.fill(all, b);
+  for (long long i = 0; i < 24; ++i) {
+    const long long member = i % 4, pair = (i / 4) % 3, r = i / 12;
+    EXPECT_DOUBLE_EQ(b.params[24 + i], r == 0 ? 0.1 : 0.2);          // r
+    EXPECT_DOUBLE_EQ(b.params[i], 9.0 + double(pair));               // g, zipped with y2
+    EXPECT_DOUBLE_EQ(b.y0[24 + i], 1.0 + double(pair));              // y2
+    const double y1 = b.y0[i];
+    EXPECT_GE(y1, 1.0);
+    EXPECT_LT(y1, 3.0);
+    EXPECT_DOUBLE_EQ(y1, 1.0 + 2.0 * counter_uniform(7, static_cast<std::uint64_t>(i), 0));
+    (void)member;
+  }
+  // A different subset gives the same values for the same problems (tiling independence).
+  BatchRequest part;
+  s.fill({5, 17}, part);
+  EXPECT_EQ(part.y0[0], b.y0[5]);
+  EXPECT_EQ(part.y0[1], b.y0[17]);
+}
+
+TEST(CounterRng, UniformAndIndependentOfOrder) {
+  double sum = 0;
+  for (std::uint64_t i = 0; i < 100000; ++i) {
+    const double u = counter_uniform(42, i, 1);
+    ASSERT_GE(u, 0.0);
+    ASSERT_LT(u, 1.0);
+    sum += u;
+  }
+  EXPECT_NEAR(sum / 100000, 0.5, 0.005);
+  EXPECT_NE(counter_uniform(42, 1, 0), counter_uniform(43, 1, 0));
+  EXPECT_NE(counter_uniform(42, 1, 0), counter_uniform(42, 1, 1));
+  EXPECT_EQ(counter_uniform(42, 123, 2), counter_uniform(42, 123, 2));
+}
+
+}  // namespace
+}  // namespace odeatlas
