@@ -211,6 +211,10 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
                          : f.mem_type == H5T_NATIVE_SCHAR ? static_cast<const void*>(&not_computed)
                                                           : static_cast<const void*>(&minus_one);
       h5::check(H5Pset_fill_value(dcpl, f.mem_type, fill), "fill value");
+      // Only `status` is filled at creation (-1: not computed); the bulky fields are allocated
+      // but not written, so creating a campaign-sized atlas costs metadata, not a pass over
+      // the file (their values for problems not yet computed are unspecified, usually 0).
+      if (f.field != Field::status) h5::check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "fill time");
       h5::Handle fspace = h5::simple_space(dims);
       const char* name = field_name(f.field);
       h5::Handle d(H5Dcreate2(file, name, f.file_type, fspace, H5P_DEFAULT, dcpl, H5P_DEFAULT), std::string("create /") + name);
