@@ -26,6 +26,8 @@ struct BatchView {
   int sample_capacity = 0;
   double* maxima = nullptr;           ///< [component][problem] over the recorded part
   double* minima = nullptr;
+  double* event_t = nullptr;          ///< time of the last (stopping) event occurrence
+  double* event_y = nullptr;          ///< [component][problem] state just before its affect
 };
 
 template <class Method, class Model>
@@ -43,11 +45,12 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
 
-  Observers<SectionWriter<N>, RunningExtrema<N>> obs{};
+  Observers<SectionWriter<N>, RunningExtrema<N>, LastEvent<N>> obs{};
   obs.head.samples = v.samples;
   obs.head.stride = n;
   obs.head.problem = i;
   obs.head.capacity = v.sample_capacity;
+  obs.tail.tail.head.event = p.stop_event;
 
   ProblemState<Model> s;
   start_problem<Method>(model, s, p, cfg, y0);
@@ -69,12 +72,15 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
     }
   }
   const RunningExtrema<N>& ext = obs.tail.head;
+  const LastEvent<N>& last = obs.tail.tail.head;
   const double nan = NAN;
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) {
     if (v.maxima) v.maxima[c * n + i] = ext.seen ? ext.max[c] : nan;
     if (v.minima) v.minima[c * n + i] = ext.seen ? ext.min[c] : nan;
+    if (v.event_y) v.event_y[c * n + i] = last.seen ? last.y[c] : nan;
   }
+  if (v.event_t) v.event_t[i] = last.seen ? last.t : nan;
 }
 
 /// One trajectory recorded row by row (odeatlas trace), on any backend.

@@ -194,14 +194,35 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
         // Land on the event with a real step of the method from the step's start, so the
         // state at the event has the method's accuracy, not the interpolant's.
         const double theta = hits.first_theta;
-        const double t_event = (theta >= 1.0) ? t_new : s.t + theta * h;
+        double t_event = (theta >= 1.0) ? t_new : s.t + theta * h;
         Vec<N> y_event;
         if (theta >= 1.0) {
           y_event = y_new;
         } else {
+          double h_event = theta * h;
           st.k[0] = s.f;
-          s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, theta * h, st, y_event, err);
+          s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, h_event, st, y_event, err);
           ++s.attempts;
+          // One Newton correction on real steps: the interpolant's location error (O(h^4) for
+          // the Hermite cubic) becomes second order in itself.
+          const double g_event = m.event(hits.first, t_event, y_event);
+          if (g_event != 0.0) {
+            Vec<N> f_event;
+            if constexpr (Method::fsal) {
+              f_event = st.k[Method::stages - 1];
+            } else {
+              m.rhs(t_event, y_event, f_event);
+              ++s.rhs_evaluations;
+            }
+            const double dt = -g_event / departure_rate(m, hits.first, t_event, y_event, f_event, h_event);
+            if (is_finite(dt) && abs_value(dt) < 0.1 * h_event && h_event + dt <= h) {
+              h_event += dt;
+              t_event = s.t + h_event;
+              st.k[0] = s.f;
+              s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, h_event, st, y_event, err);
+              ++s.attempts;
+            }
+          }
         }
         // Events located within the time tolerance of the first one happen together.
         const double width = cfg.events.time_tolerance * max_value(1.0, abs_value(s.t)) / h;

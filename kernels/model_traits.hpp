@@ -1,6 +1,8 @@
 // What the core needs to know about a model type, with defaults for the optional parts.
 #pragma once
 
+#include <math.h>
+
 #include <type_traits>
 
 #include "kernels/hd.hpp"
@@ -17,6 +19,12 @@ struct ParameterSpec {
   double default_value;
   const char* unit;
   const char* description;
+  /// Physically meaningful values lie between these bounds (a job or --set outside them is an
+  /// error naming the parameter); an exclusive bound itself is not allowed.
+  double lower = -HUGE_VAL;
+  double upper = HUGE_VAL;
+  bool lower_exclusive = false;
+  bool upper_exclusive = false;
 };
 
 /// One event surface g(t, y) = 0 of a model, with the crossing direction that triggers it.

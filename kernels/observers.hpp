@@ -72,6 +72,23 @@ struct RunningExtrema : ObserverBase {
   }
 };
 
+/// The time and state (just before its affect) of the latest occurrence of one event (or of
+/// any event when `event` < 0): with a stop-after-N protocol, the N-th occurrence (the
+/// grazing protocol's y2E).
+template <int N>
+struct LastEvent : ObserverBase {
+  int event = -1;
+  bool seen = false;
+  double t = 0;
+  Vec<N> y;
+  ODEATLAS_HD void on_event(int e, double te, const Vec<N>& ye) {
+    if (event >= 0 && e != event) return;
+    seen = true;
+    t = te;
+    y = ye;
+  }
+};
+
 /// Writes recorded section samples straight to structure-of-arrays storage:
 /// samples[(index * N + component) * stride + problem]. Stores only, no loads.
 template <int N>

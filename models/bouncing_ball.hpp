@@ -12,7 +12,7 @@ struct BouncingBall {
   static constexpr int dimension = 2;
   static constexpr ParameterSpec parameters[] = {
       {"g", 9.81, "m/s^2", "gravitational acceleration"},
-      {"r", 0.8, "1", "coefficient of restitution"},
+      {"r", 0.8, "1", "coefficient of restitution", 0.0, 1.0},
   };
   static constexpr EventSpec events[] = {
       {"impact", Direction::falling, "y1 falls through 0; affect y2 -> -r y2"},

@@ -5,10 +5,12 @@
 #include "models/duffing.hpp"
 #include "models/harmonic.hpp"
 #include "models/lorenz.hpp"
+#include "models/pressure_relief_valve.hpp"
 #include "kernels/type_list.hpp"
 
 namespace odeatlas {
 
-using AllModels = TypeList<models::Harmonic, models::Lorenz, models::Duffing, models::BouncingBall>;
+using AllModels =
+    TypeList<models::Harmonic, models::Lorenz, models::Duffing, models::BouncingBall, models::PressureReliefValve>;
 
 }  // namespace odeatlas

@@ -1,6 +1,10 @@
 // Host-side descriptions of the registered models, built from their static tables.
 #include "src/model_catalog.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
+
 #include "models/registry.hpp"
 #include "src/util/errors.hpp"
 
@@ -38,6 +42,17 @@ int ModelInfo::event_index(const std::string& event) const {
   for (std::size_t i = 0; i < events.size(); ++i)
     if (event == events[i].name) return int(i);
   throw InputError("model " + name + " has no event '" + event + "' (it has: " + known_names(events) + ")");
+}
+
+void ModelInfo::check_parameter(int index, double value) const {
+  const ParameterSpec& p = parameters.at(static_cast<std::size_t>(index));
+  const bool low_ok = p.lower_exclusive ? value > p.lower : value >= p.lower;
+  const bool high_ok = p.upper_exclusive ? value < p.upper : value <= p.upper;
+  if (low_ok && high_ok) return;
+  auto bound = [](double v) { return std::isinf(v) ? std::string(v < 0 ? "-inf" : "inf") : fmt::format("{:g}", v); };
+  throw InputError(fmt::format("{} = {:g} is outside the physical range {}{}, {}{} of {} ({})", p.name, value,
+                               p.lower_exclusive ? "(" : "[", bound(p.lower), bound(p.upper), p.upper_exclusive ? ")" : "]",
+                               name, p.description));
 }
 
 std::vector<double> ModelInfo::default_parameters() const {

@@ -20,6 +20,8 @@ struct ModelInfo {
   /// Index of the named event; InputError listing the known ones otherwise.
   int event_index(const std::string& event) const;
   std::vector<double> default_parameters() const;
+  /// InputError naming the parameter when `value` is outside its physical range.
+  void check_parameter(int index, double value) const;
 };
 
 const std::vector<ModelInfo>& model_catalog();

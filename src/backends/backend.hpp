@@ -33,6 +33,7 @@ struct BatchRequest {
   std::vector<double> params;  ///< parameter rows
   bool record_samples = false;  ///< keep the recorded section samples
   bool record_extrema = false;  ///< keep max / min of each component over the recorded part
+  bool record_last_event = false;  ///< keep time and state of the last (stopping) event
   /// When set during a run, the remaining problems are skipped (the result is then unusable):
   /// how a signal abandons a tile in flight.
   const std::atomic<bool>* cancel = nullptr;
@@ -46,6 +47,8 @@ struct BatchResult {
   std::vector<long long> event_counts;  ///< event rows
   std::vector<double> samples;          ///< [sample][component][problem]
   std::vector<double> maxima, minima;   ///< dimension rows
+  std::vector<double> event_t;          ///< time of the last (stopping) event occurrence
+  std::vector<double> event_y;          ///< dimension rows: the state just before its affect
 };
 
 struct TraceRequest {

@@ -61,6 +61,10 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
     v.maxima = alloc(r.maxima, n * N);
     v.minima = alloc(r.minima, n * N);
   }
+  if (rq.record_last_event && NE > 0) {
+    v.event_t = alloc(r.event_t, n);
+    v.event_y = alloc(r.event_y, n * N);
+  }
   return v;
 }
 

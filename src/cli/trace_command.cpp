@@ -55,7 +55,9 @@ TraceRequest build_request(const TraceArguments& a, const ModelInfo& model) {
   rq.params = model.default_parameters();
   for (const std::string& s : a.sets) {
     const auto [name, value] = split_assignment(s, "--set");
-    rq.params[static_cast<std::size_t>(model.parameter_index(name))] = parse_finite(value, "--set " + name);
+    const int index = model.parameter_index(name);
+    rq.params[static_cast<std::size_t>(index)] = parse_finite(value, "--set " + name);
+    model.check_parameter(index, rq.params[static_cast<std::size_t>(index)]);
   }
 
   SolverOptions& o = rq.solver;

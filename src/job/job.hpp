@@ -40,7 +40,10 @@ struct Ensemble {
 };
 
 /// The per-problem results a job may record, and the per-component ones among them.
-enum class Field { status, t_end, y_end, y0, max, min, sections, event_counts, accepted_steps, rejected_steps, rhs_evaluations };
+enum class Field {
+  status, t_end, y_end, y0, max, min, sections, event_counts, event_time, event_state,
+  accepted_steps, rejected_steps, rhs_evaluations
+};
 
 struct Job {
   std::string source;  ///< the job file's path (for messages)

@@ -27,6 +27,8 @@ const char* field_name(Field f) {
     case Field::min: return "min";
     case Field::sections: return "sections";
     case Field::event_counts: return "event_counts";
+    case Field::event_time: return "event_time";
+    case Field::event_state: return "event_state";
     case Field::accepted_steps: return "accepted_steps";
     case Field::rejected_steps: return "rejected_steps";
     case Field::rhs_evaluations: return "rhs_evaluations";
@@ -36,8 +38,9 @@ const char* field_name(Field f) {
 
 namespace {
 
-constexpr Field all_fields[] = {Field::status, Field::t_end, Field::y_end, Field::y0, Field::max, Field::min,
-                                Field::sections, Field::event_counts, Field::accepted_steps,
+constexpr Field all_fields[] = {Field::status,         Field::t_end,          Field::y_end,      Field::y0,
+                                Field::max,            Field::min,            Field::sections,   Field::event_counts,
+                                Field::event_time,     Field::event_state,    Field::accepted_steps,
                                 Field::rejected_steps, Field::rhs_evaluations};
 
 /// Nodes put in by `--set`, with the override that did it (copies lose their source).
@@ -268,6 +271,10 @@ Axis parse_axis(const Reader& r, const toml::table& t, const std::string& key, c
     const toml::node& n = *t.get(lg ? "logspace" : "linspace");
     axis.values[0] = spaced(r, n, key + (lg ? ".logspace" : ".linspace"), lg);
   }
+  for (std::size_t k = 0; k < axis.targets.size(); ++k)
+    if (axis.targets[k].kind == AxisTarget::parameter)
+      for (double v : axis.values[k])
+        r.located(t, key, [&] { model.check_parameter(axis.targets[k].index, v); return 0; });
   return axis;
 }
 
@@ -365,6 +372,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
       const std::string key = "parameters." + std::string(k.str());
       const int i = r.located(v, key, [&] { return model.parameter_index(std::string(k.str())); });
       job.parameters[static_cast<std::size_t>(i)] = r.number(v, key);
+      r.located(v, key, [&] { model.check_parameter(i, job.parameters[static_cast<std::size_t>(i)]); return 0; });
     }
   }
   if (auto* n = root.get("initial_state")) {
@@ -433,7 +441,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
         }
         if (name == "sections" && !(job.protocol.section_period > 0))
           r.fail(item, "output.fields", "'sections' needs protocol.section_period");
-        if (name == "event_counts" && model.events.empty())
+        if ((name == "event_counts" || name == "event_time" || name == "event_state") && model.events.empty())
           r.fail(item, "output.fields", "model " + model.name + " has no events");
       }
       if (job.fields.empty()) r.fail(*f, "output.fields", "is empty");

@@ -89,6 +89,7 @@ BatchRequest tile_request(const Job& job) {
   for (Field f : job.fields) {
     if (f == Field::sections) rq.record_samples = true;
     if (f == Field::max || f == Field::min) rq.record_extrema = true;
+    if (f == Field::event_time || f == Field::event_state) rq.record_last_event = true;
   }
   rq.cancel = &stop_requested();
   return rq;

@@ -86,6 +86,20 @@ class Trace(unittest.TestCase):
         for x, y in zip(a, b):
             self.assertAlmostEqual(x, y, delta=1e-7)
 
+    def test_figure3_g0_and_g2(self):
+        # The founding paper's Fig. 3: y30 = 8.66 grazes at its first return to the seat (G^0);
+        # y30 = 8.58 grazes after two transversal impacts (G^2).
+        def events(y30):
+            p = trace("pressure_relief_valve", "--y0", f"0,0.4,{y30}", "--max-events", "impact=3",
+                      "--method", "dopri5", "--rtol", "1e-12", "--atol", "1e-12")
+            return [(k, y) for k, y in rows(p.stdout)[1] if k in ("impact", "turn")]
+        first = events(8.66)
+        self.assertEqual(first[0][0], "impact")
+        self.assertLess(abs(first[0][1][2]), 0.1)
+        second = events(8.58)
+        self.assertEqual([k for k, _ in second[:3]], ["impact", "impact", "turn"])
+        self.assertLess(second[2][1][1], 0.01)  # y1 at the turn: touching the seat
+
     def test_chatter_status(self):
         p = trace("bouncing_ball", "--y0", "1,0", "--t-end", "10", "--rtol", "1e-10", "--atol", "1e-10")
         self.assertIn("status: chatter", p.stderr)
@@ -120,6 +134,8 @@ class BadInput(unittest.TestCase):
         (["harmonic", "--y0", "1,0", "--t-end", "1", "--solver", "safety=2"], "safety"),
         (["harmonic", "--y0", "1,0", "--t-end", "1", "--solver", "bogus=2"], "bogus"),
         (["harmonic", "--y0", "1,0", "--t-end", "1", "--bogus-flag"], "bogus"),
+        (["pressure_relief_valve", "--y0", "0,0.4,8.6", "--t-end", "1", "--set", "r=1.5"], "r = 1.5 is outside"),
+        (["pressure_relief_valve", "--y0", "0,0.4,8.6", "--t-end", "1", "--set", "q=-1"], "q = -1 is outside"),
     ]
 
     def test_each_gets_one_clear_line_and_exit_2(self):
@@ -136,7 +152,7 @@ class BadInput(unittest.TestCase):
 class Models(unittest.TestCase):
     def test_lists_models_parameters_units_events(self):
         p = subprocess.run([BIN, "models"], capture_output=True, text=True, check=True)
-        for name in ("harmonic", "lorenz", "duffing", "bouncing_ball", "omega", "sigma", "rho", "beta",
+        for name in ("harmonic", "lorenz", "duffing", "bouncing_ball", "pressure_relief_valve", "kappa", "omega", "sigma", "rho", "beta",
                      "impact", "falling", "m/s^2"):
             self.assertIn(name, p.stdout)
 

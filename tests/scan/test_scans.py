@@ -250,6 +250,26 @@ class AtlasContent(unittest.TestCase):
             self.assertIn("dopri5", f.attrs["solver"])
         shutil.rmtree(d)
 
+    def test_grazing_protocol_records_y2e(self):
+        d = tempfile.mkdtemp(prefix="odeatlas-h5-")
+        out = os.path.join(d, "g.h5")
+        run(2, os.path.join(ROOT, "jobs", "prv_grazing_demo.toml"), out, "--set", "axes.0.linspace=[7.5, 10.0, 16]",
+            "--set", "axes.1.linspace=[0.0, 1.0, 16]")
+        with h5py.File(out, "r") as f:
+            y2e = f["event_state"][..., 0]
+            self.assertEqual(y2e.shape, (16, 16))
+            self.assertTrue((f["status"][()] == 1).all())               # event_limit: the 2nd impact
+            self.assertTrue((f["event_counts"][..., 0] == 2).all())
+            self.assertTrue((y2e < 0).all())                             # arriving at the seat
+            self.assertTrue((f["event_time"][()] > 0).all())
+        # The same problem through trace: y2 at its 2nd impact.
+        y30, y20 = 7.5 + 2.5 * 5 / 15, 1.0 * 9 / 15
+        p = subprocess.run([BIN, "trace", "pressure_relief_valve", "--y0", f"0,{y20!r},{y30!r}", "--max-events",
+                            "impact=2", "--rtol", "1e-10", "--atol", "1e-10"], capture_output=True, text=True, check=True)
+        impacts = [l.split(",") for l in p.stdout.splitlines() if l.startswith("impact")]
+        self.assertAlmostEqual(float(impacts[-1][3]), y2e[5, 9], delta=1e-9)
+        shutil.rmtree(d)
+
     def test_bouncing_ball_ensemble_against_the_analytic_impact_times(self):
         d = tempfile.mkdtemp(prefix="odeatlas-h5-")
         out = os.path.join(d, "b.h5")

@@ -94,6 +94,10 @@ TEST(Jobs, MalformedJobsNameKeyAndLine) {
     EXPECT_NE(msg.find(c.needle), std::string::npos) << "case '" << c.to << "' gave: " << msg;
   }
   EXPECT_NE(error_of("model = \"lorenz\"\n[protocol]\nt0 = 0\n").find("protocol.t_end: is required"), std::string::npos);
+  const std::string prv = "model = \"pressure_relief_valve\"\n[parameters]\nr = 1.2\n[protocol]\nt_end = 1\n";
+  EXPECT_NE(error_of(prv).find("job.toml:3: parameters.r: r = 1.2 is outside the physical range [0, 1]"), std::string::npos);
+  const std::string prv_axis = "model = \"pressure_relief_valve\"\n[[axes]]\nname = \"beta\"\nlinspace = [-1, 1, 3]\n[protocol]\nt_end = 1\n";
+  EXPECT_NE(error_of(prv_axis).find("axes[0]: beta = -1 is outside the physical range (0, inf]"), std::string::npos);
   EXPECT_NE(error_of("[protocol]\nt_end = 1\n").find("model: is required"), std::string::npos);
   EXPECT_NE(error_of("model = \"bouncing_ball\"\n[protocol]\nt_end = 1\nstop_event = \"bounce\"\n").find("protocol.stop_event"),
             std::string::npos);
