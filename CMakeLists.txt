@@ -94,6 +94,7 @@ add_library(odeatlas_core STATIC
   src/solver_keys.cpp
   src/util/logging.cpp
   src/util/parse.cpp
+  src/util/rational.cpp
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
 target_link_libraries(odeatlas_core PUBLIC odeatlas_kernels MPI::MPI_CXX HDF5::HDF5 ${HDF5_HL_LIBRARIES}
                                            spdlog::spdlog fmt::fmt CLI11::CLI11 OpenMP::OpenMP_CXX

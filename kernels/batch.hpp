@@ -15,6 +15,7 @@ struct BatchView {
   long long count = 0;
   const double* y0 = nullptr;      ///< [component][problem]
   const double* params = nullptr;  ///< [parameter][problem]
+  const double* section_periods = nullptr;  ///< per problem; null: the protocol's
   double* t = nullptr;             ///< final time
   double* y = nullptr;             ///< [component][problem] final state
   int* status = nullptr;
@@ -52,9 +53,14 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   obs.head.capacity = v.sample_capacity;
   obs.tail.tail.head.event = p.stop_event;
 
+  Protocol protocol = p;
+  if (v.section_periods) {
+    protocol.section_period = v.section_periods[i];
+    protocol.t_end = protocol.section_time(protocol.transient_periods + protocol.recorded_periods);
+  }
   ProblemState<Model> s;
-  start_problem<Method>(model, s, p, cfg, y0);
-  if (s.status == Status::running) integrate<Method>(model, s, p, cfg, obs);
+  start_problem<Method>(model, s, protocol, cfg, y0);
+  if (s.status == Status::running) integrate<Method>(model, s, protocol, cfg, obs);
 
   if (v.t) v.t[i] = s.t;
   if (v.y) {

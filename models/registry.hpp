@@ -4,6 +4,7 @@
 #include "models/bouncing_ball.hpp"
 #include "models/duffing.hpp"
 #include "models/harmonic.hpp"
+#include "models/keller_miksis.hpp"
 #include "models/lorenz.hpp"
 #include "models/pressure_relief_valve.hpp"
 #include "kernels/type_list.hpp"
@@ -11,6 +12,7 @@
 namespace odeatlas {
 
 using AllModels =
-    TypeList<models::Harmonic, models::Lorenz, models::Duffing, models::BouncingBall, models::PressureReliefValve>;
+    TypeList<models::Harmonic, models::Lorenz, models::Duffing, models::BouncingBall, models::PressureReliefValve,
+             models::KellerMiksis>;
 
 }  // namespace odeatlas

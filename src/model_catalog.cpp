@@ -4,12 +4,22 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <type_traits>
 
 #include "models/registry.hpp"
 #include "src/util/errors.hpp"
 
 namespace odeatlas {
 namespace {
+
+template <class M, class = void>
+struct has_invalid : std::false_type {};
+template <class M>
+struct has_invalid<M, std::void_t<decltype(&M::invalid)>> : std::true_type {};
+template <class M, class = void>
+struct has_second_period : std::false_type {};
+template <class M>
+struct has_second_period<M, std::void_t<decltype(&M::second_period)>> : std::true_type {};
 
 template <class M>
 ModelInfo describe() {
@@ -20,6 +30,8 @@ ModelInfo describe() {
   for (const ParameterSpec& p : M::parameters) info.parameters.push_back(p);
   if constexpr (event_count_v<M> > 0)
     for (const EventSpec& e : M::events) info.events.push_back(e);
+  if constexpr (has_invalid<M>::value) info.invalid = &M::invalid;
+  if constexpr (has_second_period<M>::value) info.second_period = &M::second_period;
   return info;
 }
 
@@ -53,6 +65,12 @@ void ModelInfo::check_parameter(int index, double value) const {
   throw InputError(fmt::format("{} = {:g} is outside the physical range {}{}, {}{} of {} ({})", p.name, value,
                                p.lower_exclusive ? "(" : "[", bound(p.lower), bound(p.upper), p.upper_exclusive ? ")" : "]",
                                name, p.description));
+}
+
+void ModelInfo::check_parameters(const std::vector<double>& values) const {
+  for (std::size_t i = 0; i < values.size(); ++i) check_parameter(static_cast<int>(i), values[i]);
+  if (invalid)
+    if (const char* why = invalid(values.data())) throw InputError(name + ": " + why);
 }
 
 std::vector<double> ModelInfo::default_parameters() const {

@@ -14,6 +14,10 @@ struct ModelInfo {
   int dimension = 0;
   std::vector<ParameterSpec> parameters;
   std::vector<EventSpec> events;
+  /// The model's own check of parameter relations (nullptr: none); a message when invalid.
+  const char* (*invalid)(const double*) = nullptr;
+  /// The second forcing period in units of the first, for a global section (nullptr: none).
+  double (*second_period)(const double*) = nullptr;
 
   /// Index of the named parameter; InputError listing the known ones otherwise.
   int parameter_index(const std::string& parameter) const;
@@ -22,6 +26,8 @@ struct ModelInfo {
   std::vector<double> default_parameters() const;
   /// InputError naming the parameter when `value` is outside its physical range.
   void check_parameter(int index, double value) const;
+  /// Every range, and the model's relations between parameters.
+  void check_parameters(const std::vector<double>& values) const;
 };
 
 const std::vector<ModelInfo>& model_catalog();

@@ -180,10 +180,13 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
     h5::Handle events = event_names.empty() ? h5::Handle() : make_string_coordinate(coords, "event", event_names);
     h5::Handle times;
     if (job.protocol.section_period > 0) {
+      // A fixed period gives sample times; a per-problem global period gives sample numbers
+      // (sample k is at t0 + (transient + 1 + k) T of each problem's T).
       std::vector<double> t;
       for (int k = 0; k < job.protocol.recorded_periods; ++k)
-        t.push_back(job.protocol.section_time(job.protocol.transient_periods + 1 + k));
-      times = make_coordinate(coords, "section_time", t, "time");
+        t.push_back(job.global_section ? double(job.protocol.transient_periods + 1 + k)
+                                       : job.protocol.section_time(job.protocol.transient_periods + 1 + k));
+      times = make_coordinate(coords, "section_time", t, job.global_section ? "global periods" : "time");
     }
     for (auto& scales : dim_scales)
       for (h5::Handle& s : scales) h5::check(H5DSset_scale(s, nullptr), "set scale");

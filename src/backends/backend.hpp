@@ -31,6 +31,9 @@ struct BatchRequest {
   long long count = 0;
   std::vector<double> y0;      ///< dimension rows
   std::vector<double> params;  ///< parameter rows
+  /// Per-problem section periods (a global section of dual-frequency forcing); empty: all use
+  /// protocol.section_period. With them, each problem ends after its own transient + recorded periods.
+  std::vector<double> section_periods;
   bool record_samples = false;  ///< keep the recorded section samples
   bool record_extrema = false;  ///< keep max / min of each component over the recorded part
   bool record_last_event = false;  ///< keep time and state of the last (stopping) event

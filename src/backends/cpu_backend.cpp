@@ -22,6 +22,7 @@ class CpuBackend final : public Backend {
       });
       v.y0 = rq.y0.data();
       v.params = rq.params.data();
+      v.section_periods = rq.section_periods.empty() ? nullptr : rq.section_periods.data();
       const Protocol protocol = rq.protocol;
       const std::atomic<bool>* cancel = rq.cancel;
       // Dynamic scheduling: chaotic problems cost many times more than periodic ones.

@@ -106,11 +106,13 @@ class CudaBackend final : public Backend {
       using Model = typename decltype(model_tag)::type;
       DeviceOutputs out;
       BatchView v = layout_batch<Model>(rq, r, [&](auto& vec, long long n) { return out.alloc(vec, n); });
-      DeviceArray<double> y0(rq.y0.size()), params(rq.params.size());
+      DeviceArray<double> y0(rq.y0.size()), params(rq.params.size()), periods(rq.section_periods.size());
       y0.upload(rq.y0);
       params.upload(rq.params);
+      periods.upload(rq.section_periods);
       v.y0 = y0.get();
       v.params = params.get();
+      v.section_periods = rq.section_periods.empty() ? nullptr : periods.get();
       if (v.count > 0) {
         const long long blocks = (v.count + threads_per_block - 1) / threads_per_block;
         batch_kernel<Method, Model><<<static_cast<unsigned>(blocks), threads_per_block>>>(

@@ -54,6 +54,9 @@ struct Job {
   Ensemble ensemble;
   SolverOptions solver;
   Protocol protocol;
+  /// The section period is each problem's global period, lcm of its forcing periods (the
+  /// model's second_period), rather than protocol.section_period.
+  bool global_section = false;
   std::vector<Field> fields;
   std::vector<int> components;  ///< components recorded by per-component fields
   long long tile_size = 4096;

@@ -14,6 +14,7 @@
 #include "src/solver_keys.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/hash.hpp"
+#include "src/util/rational.hpp"
 
 namespace odeatlas {
 
@@ -63,10 +64,12 @@ class Reader {
     throw InputError(origin(n, source_, overrides_) + ": " + key + ": " + what);
   }
 
+  /// A number: an integer, a float, or a string "p/q" (an exact ratio such as "4/3").
   double number(const toml::node& n, const std::string& key) const {
     std::optional<double> v;
     if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
     else if (n.is_floating_point()) v = n.as_floating_point()->get();
+    else if (n.is_string()) v = ratio(n.as_string()->get());
     if (!v) fail(n, key, std::string("expected a number, got ") + type_name(n));
     if (!std::isfinite(*v)) fail(n, key, "must be finite");
     return *v;
@@ -128,6 +131,18 @@ class Reader {
     } catch (const InputError& e) {
       fail(n, key, e.what());
     }
+  }
+
+  static std::optional<double> ratio(const std::string& s) {
+    const std::size_t slash = s.find('/');
+    if (slash == std::string::npos) return std::nullopt;
+    char* end = nullptr;
+    const std::string a = s.substr(0, slash), b = s.substr(slash + 1);
+    const double num = std::strtod(a.c_str(), &end);
+    if (a.empty() || *end != '\0') return std::nullopt;
+    const double den = std::strtod(b.c_str(), &end);
+    if (b.empty() || *end != '\0' || den == 0) return std::nullopt;
+    return num / den;
   }
 
   static const char* type_name(const toml::node& n) {
@@ -303,11 +318,21 @@ void parse_solver(const Reader& r, const toml::table& t, SolverOptions& o, const
   r.located(t, "solver", [&] { validate_solver_options(o, model.dimension); return 0; });
 }
 
-void parse_protocol(const Reader& r, const toml::table& t, Protocol& p, const ModelInfo& model) {
+void parse_protocol(const Reader& r, const toml::table& t, Job& job, const ModelInfo& model) {
+  Protocol& p = job.protocol;
   r.only(t, "protocol.", {"t0", "t_end", "section_period", "transient_periods", "recorded_periods", "stop_event", "stop_count"});
   if (auto* n = t.get("t0")) p.t0 = r.number(*n, "protocol.t0");
   if (auto* n = t.get("section_period")) {
-    p.section_period = r.number(*n, "protocol.section_period");
+    if (n->is_string()) {
+      if (r.string(*n, "protocol.section_period") != "global")
+        r.fail(*n, "protocol.section_period", "expected a number or \"global\"");
+      if (!model.second_period) r.fail(*n, "protocol.section_period", "model " + model.name + " has no global period");
+      if (t.contains("t_end")) r.fail(*t.get("t_end"), "protocol.t_end", "not allowed with a global section period");
+      job.global_section = true;
+      p.section_period = 1.0;  // per problem; checked once the axes are known
+    } else {
+      p.section_period = r.number(*n, "protocol.section_period");
+    }
     if (!(p.section_period > 0)) r.fail(*n, "protocol.section_period", "must be > 0");
     p.transient_periods = 0;
     if (auto* m = t.get("transient_periods"))
@@ -414,8 +439,28 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
   }
   if (auto* n = root.get("solver")) parse_solver(r, r.table(*n, "solver"), job.solver, model);
   else validate_solver_options(job.solver, model.dimension);
-  if (auto* n = root.get("protocol")) parse_protocol(r, r.table(*n, "protocol"), job.protocol, model);
+  if (auto* n = root.get("protocol")) parse_protocol(r, r.table(*n, "protocol"), job, model);
   else throw InputError(source + ": protocol: is required (t_end, or a section protocol)");
+  // Parameter relations (and the global period) for the fixed values and every axis point.
+  {
+    auto check = [&](const std::vector<double>& values) {
+      model.check_parameters(values);
+      if (job.global_section) global_period(model.second_period(values.data()), "the forcing period ratio");
+    };
+    const toml::node& where = root.get("parameters") ? *root.get("parameters") : *model_node;
+    r.located(where, "parameters", [&] { check(job.parameters); return 0; });
+    const toml::array* axes_nodes = root.get("axes") ? root.get("axes")->as_array() : nullptr;
+    for (std::size_t a = 0; a < job.axes.size(); ++a) {
+      const Axis& axis = job.axes[a];
+      for (long long i = 0; i < axis.size(); ++i) {
+        std::vector<double> values = job.parameters;
+        for (std::size_t k = 0; k < axis.targets.size(); ++k)
+          if (axis.targets[k].kind == AxisTarget::parameter)
+            values[static_cast<std::size_t>(axis.targets[k].index)] = axis.values[k][static_cast<std::size_t>(i)];
+        r.located((*axes_nodes)[a], "axes[" + std::to_string(a) + "]", [&] { check(values); return 0; });
+      }
+    }
+  }
 
   job.fields = {Field::status, Field::y_end};
   for (int i = 0; i < model.dimension; ++i) job.components.push_back(i);

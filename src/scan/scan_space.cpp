@@ -1,7 +1,9 @@
 // The problem index space of a job, its tiles, and each problem's parameters and state.
 #include "src/scan/scan_space.hpp"
 
+#include "src/model_catalog.hpp"
 #include "src/scan/counter_rng.hpp"
+#include "src/util/rational.hpp"
 
 namespace odeatlas {
 
@@ -76,6 +78,8 @@ void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch
   batch.count = n;
   batch.params.assign(np * static_cast<std::size_t>(n), 0.0);
   batch.y0.assign(nc * static_cast<std::size_t>(n), 0.0);
+  const ModelInfo* model = job_.global_section ? &find_model(job_.model) : nullptr;
+  batch.section_periods.assign(model ? static_cast<std::size_t>(n) : 0, 0.0);
   const long long members = job_.ensemble.present ? job_.ensemble.count : 1;
   for (long long i = 0; i < n; ++i) {
     const long long problem = problems[static_cast<std::size_t>(i)];
@@ -96,6 +100,7 @@ void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch
           r.low + (r.high - r.low) * counter_uniform(job_.ensemble.seed, static_cast<std::uint64_t>(problem),
                                                      static_cast<std::uint64_t>(r.component));
     for (std::size_t k = 0; k < np; ++k) batch.params[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)] = p[k];
+    if (model) batch.section_periods[static_cast<std::size_t>(i)] = global_period(model->second_period(p.data()), "the forcing period ratio");
     for (std::size_t k = 0; k < nc; ++k) batch.y0[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)] = y[k];
   }
 }

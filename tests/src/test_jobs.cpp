@@ -2,6 +2,7 @@
 // tiles cover every problem once; axes and ensembles map to the right parameters and states.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <set>
 
@@ -9,6 +10,7 @@
 #include "src/scan/counter_rng.hpp"
 #include "src/scan/scan_space.hpp"
 #include "src/util/errors.hpp"
+#include "src/util/rational.hpp"
 
 namespace odeatlas {
 namespace {
@@ -193,6 +195,52 @@ TEST(CounterRng, UniformAndIndependentOfOrder) {
   EXPECT_NE(counter_uniform(42, 1, 0), counter_uniform(43, 1, 0));
   EXPECT_NE(counter_uniform(42, 1, 0), counter_uniform(42, 1, 1));
   EXPECT_EQ(counter_uniform(42, 123, 2), counter_uniform(42, 123, 2));
+}
+
+}  // namespace
+}  // namespace odeatlas
+
+namespace odeatlas {
+namespace {
+
+TEST(GlobalPeriod, RationalRatiosAndTheirLcm) {
+  EXPECT_EQ(global_period(4.0 / 3.0, "r"), 4.0);  // (omega_r1, omega_r2) = (4, 3): T = 4 (Sect. 5)
+  EXPECT_EQ(global_period(1.0 / 3.0, "r"), 1.0);  // omega_2 = 3 omega_1: T = T1
+  EXPECT_EQ(global_period(2.0, "r"), 2.0);
+  EXPECT_EQ(global_period(0.3 / 0.7, "r"), 3.0);  // decimals that are exact rationals
+  EXPECT_EQ(global_period(10.0 / 9.0, "r"), 10.0);
+  EXPECT_EQ(exact_rational(0.75, "r").num, 3);
+  EXPECT_EQ(exact_rational(0.75, "r").den, 4);
+  EXPECT_THROW(global_period(std::sqrt(2.0), "r"), InputError);       // quasi-periodic forcing
+  EXPECT_THROW(global_period(12345.0 / 7.0, "r"), InputError);        // a period beyond the maximum
+  EXPECT_THROW(global_period(-1.0, "r"), InputError);
+}
+
+TEST(GlobalPeriod, JobsAcceptRatiosAndRejectIrrationalOnes) {
+  const std::string km = R"(model = "keller_miksis"
+[parameters]
+omega_r1 = 4.0
+omega_r2 = 3.0
+[[axes]]
+names = ["omega_r1", "omega_r2"]
+values = [[4, 3], ["1/2", 1], [0.3, 0.7]]
+[protocol]
+section_period = "global"
+transient_periods = 1
+recorded_periods = 2
+)";
+  const Job j = parse_job(km, "km.toml");
+  EXPECT_TRUE(j.global_section);
+  const ScanSpace s(j);
+  BatchRequest b;
+  s.fill({0, 1, 2}, b);
+  EXPECT_EQ(b.section_periods, (std::vector<double>{4.0, 1.0, 3.0}));
+  const std::string irrational = replace(km, "[0.3, 0.7]", "[1.4142135623730951, 1.0]");
+  EXPECT_NE(error_of(irrational).find("job.toml:5: axes[0]: the forcing period ratio = 1.4142135623730951 is not a rational"),
+            std::string::npos) << error_of(irrational);
+  const std::string duffing = "model = \"duffing\"\n[protocol]\nsection_period = \"global\"\nrecorded_periods = 2\n";
+  EXPECT_NE(error_of(duffing).find("job.toml:3: protocol.section_period: model duffing has no global period"), std::string::npos);
+  EXPECT_NE(error_of(replace(km, "omega_r2 = 3.0", "p_v = 2e5")).find("p_inf must exceed the vapour pressure"), std::string::npos);
 }
 
 }  // namespace

@@ -39,7 +39,7 @@ TEST(Catalog, ModelsParametersEvents) {
   EXPECT_NE(message_of([] { find_model("lorentz"); }).find("lorenz"), std::string::npos);  // lists known
   EXPECT_NE(message_of([&] { ball.parameter_index("mass"); }).find("mass"), std::string::npos);
   EXPECT_EQ(find_model("duffing").parameters.size(), 4u);
-  EXPECT_EQ(model_catalog().size(), 5u);
+  EXPECT_EQ(model_catalog().size(), 6u);
   const ModelInfo& prv = find_model("pressure_relief_valve");
   EXPECT_NO_THROW(prv.check_parameter(prv.parameter_index("r"), 1.0));
   EXPECT_NE(message_of([&] { prv.check_parameter(prv.parameter_index("r"), 1.01); }).find("r = 1.01 is outside the physical range [0, 1]"), std::string::npos);

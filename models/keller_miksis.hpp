@@ -1,0 +1,90 @@
+// The dual-frequency driven Keller–Miksis bubble (founding paper, Sect. 4), in the
+// dimensionless form of its eqs. (8)-(11): tau = omega_1 t / 2 pi, y1 = R / R_E,
+// y2 = R' 2 pi / (R_E omega_1). The coefficients C0..C12 are derived in docs/models.md from the
+// dimensional eqs. (1)-(4) (two misprints of the paper corrected: C8 holds omega_2, and
+// omega_0 adds the surface-tension term) and are computed once per problem, here.
+#pragma once
+
+#include <math.h>
+
+#include "kernels/model_traits.hpp"
+#include "kernels/vec.hpp"
+
+namespace odeatlas::models {
+
+struct KellerMiksis {
+  static constexpr const char* name = "keller_miksis";
+  static constexpr const char* description =
+      "dual-frequency Keller-Miksis bubble; y1 = R/R_E, y2 = dR/dt 2pi/(R_E omega_1), time in periods of omega_1";
+  static constexpr int dimension = 2;
+  static constexpr ParameterSpec parameters[] = {
+      {"pa1", 1.5, "bar", "pressure amplitude of the first component", 0.0, HUGE_VAL},
+      {"pa2", 0.0, "bar", "pressure amplitude of the second component", 0.0, HUGE_VAL},
+      {"omega_r1", 1.0, "1", "angular frequency omega_1 / omega_0", 0.0, HUGE_VAL, true},
+      {"omega_r2", 1.0, "1", "angular frequency omega_2 / omega_0", 0.0, HUGE_VAL, true},
+      {"theta", 0.0, "rad", "phase shift of the second component", -HUGE_VAL, HUGE_VAL},
+      {"r_e", 10.0, "um", "equilibrium bubble radius", 0.0, HUGE_VAL, true},
+      {"p_inf", 1.0, "bar", "static ambient pressure", 0.0, HUGE_VAL, true},
+      {"gamma", 1.4, "1", "polytropic exponent", 0.0, HUGE_VAL, true},
+      {"c_l", 1497.3, "m/s", "sound speed of the liquid", 0.0, HUGE_VAL, true},
+      {"rho_l", 997.1, "kg/m^3", "density of the liquid", 0.0, HUGE_VAL, true},
+      {"p_v", 3166.8, "Pa", "vapour pressure", 0.0, HUGE_VAL},
+      {"sigma", 0.072, "N/m", "surface tension", 0.0, HUGE_VAL},
+      {"mu_l", 8.902e-4, "Pa s", "dynamic viscosity of the liquid", 0.0, HUGE_VAL},
+  };
+
+  /// Parameter relations no single range expresses; nullptr when the values make sense.
+  static const char* invalid(const double* p) {
+    return p[6] * 1e5 <= p[10] ? "p_inf must exceed the vapour pressure p_v" : nullptr;
+  }
+
+  /// The second forcing period in units of the first (T2 = omega_1 / omega_2): the global
+  /// Poincaré section is lcm(1, T2) (Sect. 4.1).
+  static double second_period(const double* p) { return p[2] / p[3]; }
+
+  /// The undamped linear eigenfrequency [rad/s] of the unforced bubble (paper eq. 25 with the
+  /// sign of the surface-tension term corrected): 339.15 kHz as omega_0 / 2 pi at R_E = 10 um.
+  static double omega0(const double* p) {
+    const double re = p[5] * 1e-6, pinf = p[6] * 1e5, g = p[7], rho = p[9], pv = p[10], s = p[11];
+    return sqrt((3 * g * (pinf - pv) + 2 * (3 * g - 1) * s / re) / (rho * re * re));
+  }
+
+  double c[13];
+
+  ODEATLAS_HD explicit KellerMiksis(const double* p) {
+    const double pa1 = p[0] * 1e5, pa2 = p[1] * 1e5, re = p[5] * 1e-6, pinf = p[6] * 1e5, g = p[7], cl = p[8],
+                 rho = p[9], pv = p[10], s = p[11], mu = p[12];
+    const double w0 = sqrt((3 * g * (pinf - pv) + 2 * (3 * g - 1) * s / re) / (rho * re * re));
+    const double w1 = p[2] * w0, w2 = p[3] * w0;
+    const double sc = 2 * M_PI / (re * w1);  // 2 pi / (R_E omega_1): R' = y2 / sc
+    const double gas = pinf - pv + 2 * s / re;  // p_G at R = R_E, eq. (4)
+    c[0] = gas / rho * sc * sc;                             // (12)
+    c[1] = (1 - 3 * g) / (rho * cl) * gas * sc;             // (13)
+    c[2] = (pinf - pv) / rho * sc * sc;                     // (14)
+    c[3] = 2 * s / (rho * re) * sc * sc;                    // (15)
+    c[4] = 4 * mu / (rho * re * re) * 2 * M_PI / w1;        // (16)
+    c[5] = pa1 / rho * sc * sc;                             // (17)
+    c[6] = pa2 / rho * sc * sc;                             // (18)
+    c[7] = re * w1 * pa1 / (rho * cl) * sc * sc;            // (19)
+    c[8] = re * w2 * pa2 / (rho * cl) * sc * sc;            // (20), with omega_2
+    c[9] = re * w1 / (2 * M_PI * cl);                       // (21)
+    c[10] = 3 * g;                                          // (22)
+    c[11] = w2 / w1;                                        // (23)
+    c[12] = p[4];                                           // (24)
+  }
+
+  /// Eqs. (8)-(11).
+  ODEATLAS_HD void rhs(double tau, const Vec<2>& y, Vec<2>& dy) const {
+    const double rx = 1.0 / y[0];
+    const double s1 = sin(2 * M_PI * tau), c1 = cos(2 * M_PI * tau);
+    const double s2 = sin(2 * M_PI * c[11] * tau + c[12]), c2 = cos(2 * M_PI * c[11] * tau + c[12]);
+    const double n = (c[0] + c[1] * y[1]) * pow(rx, c[10]) - c[2] * (1 + c[9] * y[1]) - c[3] * rx - c[4] * y[1] * rx -
+                     (1 - c[9] * y[1] / 3) * 1.5 * y[1] * y[1] - (c[5] * s1 + c[6] * s2) * (1 + c[9] * y[1]) -
+                     y[0] * (c[7] * c1 + c[8] * c2);
+    const double d = y[0] - c[9] * y[0] * y[1] + c[4] * c[9];
+    dy[0] = y[1];
+    dy[1] = n / d;
+  }
+};
+
+}  // namespace odeatlas::models
