@@ -6,6 +6,7 @@
 #include <math.h>
 
 #include "kernels/observers.hpp"
+#include "kernels/periodicity.hpp"
 
 namespace odeatlas {
 
@@ -23,8 +24,13 @@ struct BatchView {
   long long* rejected = nullptr;
   long long* rhs_evaluations = nullptr;
   long long* event_counts = nullptr;  ///< [event][problem]
-  double* samples = nullptr;          ///< [sample][component][problem], recorded sections
-  int sample_capacity = 0;
+  double* samples = nullptr;          ///< [slot][component][problem]: the last recorded sections
+  int sample_capacity = 0;            ///< slots of the ring (recorded sample j is in slot j % capacity)
+  int* sample_counts = nullptr;       ///< recorded samples per problem
+  int* periods = nullptr;             ///< period of the attractor from the kept samples (0: none)
+  int max_period = 6;
+  double period_tolerance = 1e-6;
+  double* collapse = nullptr;         ///< [2][problem]: max of y1 over the recorded part, the min after it
   double* maxima = nullptr;           ///< [component][problem] over the recorded part
   double* minima = nullptr;
   double* event_t = nullptr;          ///< time of the last (stopping) event occurrence
@@ -46,7 +52,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
 
-  Observers<SectionWriter<N>, RunningExtrema<N>, LastEvent<N>> obs{};
+  Observers<SectionWriter<N>, RunningExtrema<N>, LastEvent<N>, MaximumThenMinimum<N>> obs{};
   obs.head.samples = v.samples;
   obs.head.stride = n;
   obs.head.problem = i;
@@ -79,6 +85,15 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   }
   const RunningExtrema<N>& ext = obs.tail.head;
   const LastEvent<N>& last = obs.tail.tail.head;
+  const MaximumThenMinimum<N>& collapse = obs.tail.tail.tail.head;
+  const SectionWriter<N>& sections = obs.head;
+  if (v.sample_counts) v.sample_counts[i] = sections.count;
+  if (v.periods)  // reads back this thread's own section stores, after the time loop
+    v.periods[i] = detect_period<N>(v.samples, n, i, v.sample_capacity, sections.count, v.max_period, v.period_tolerance);
+  if (v.collapse) {
+    v.collapse[i] = collapse.seen ? collapse.max : NAN;
+    v.collapse[n + i] = collapse.seen ? collapse.min_after : NAN;
+  }
   const double nan = NAN;
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) {

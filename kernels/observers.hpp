@@ -89,18 +89,40 @@ struct LastEvent : ObserverBase {
   }
 };
 
-/// Writes recorded section samples straight to structure-of-arrays storage:
-/// samples[(index * N + component) * stride + problem]. Stores only, no loads.
+/// Keeps the last `capacity` recorded section samples in a ring of structure-of-arrays storage:
+/// sample j goes to slot j % capacity, samples[(slot * N + component) * stride + problem].
+/// Stores only, no loads; `count` says how many samples were recorded.
 template <int N>
 struct SectionWriter : ObserverBase {
   double* samples = nullptr;
   long long stride = 0;
   long long problem = 0;
   int capacity = 0;
+  int count = 0;
   ODEATLAS_HD void on_sample(int index, double, const Vec<N>& y) {
-    if (samples == nullptr || index >= capacity) return;
+    count = index + 1;
+    if (samples == nullptr || capacity <= 0) return;
+    const long long slot = index % capacity;
     ODEATLAS_UNROLL
-    for (int i = 0; i < N; ++i) samples[(static_cast<long long>(index) * N + i) * stride + problem] = y[i];
+    for (int i = 0; i < N; ++i) samples[(slot * N + i) * stride + problem] = y[i];
+  }
+};
+
+/// The maximum of y1 over the recorded part and the minimum that follows it (the collapse
+/// strength of a bubble: the largest expansion, then how far it collapses after it).
+template <int N>
+struct MaximumThenMinimum : ObserverBase {
+  double max = 0, min_after = 0;
+  bool seen = false;
+  ODEATLAS_HD void on_step(double, const Vec<N>& y, bool recording) {
+    if (!recording) return;
+    if (!seen || y[0] > max) {
+      max = y[0];
+      min_after = y[0];
+      seen = true;
+    } else if (y[0] < min_after) {
+      min_after = y[0];
+    }
   }
 };
 

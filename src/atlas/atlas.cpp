@@ -16,6 +16,8 @@
 namespace odeatlas {
 namespace {
 
+int kept_section_points(const Job& job) { return std::min(job.section_points, job.protocol.recorded_periods); }
+
 struct FieldLayout {
   Field field;
   hid_t file_type, mem_type;
@@ -26,7 +28,7 @@ struct FieldLayout {
 
 std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
   const hsize_t nc = job.components.size();
-  const hsize_t ns = static_cast<hsize_t>(job.protocol.recorded_periods);
+  const hsize_t ns = static_cast<hsize_t>(kept_section_points(job));
   const hsize_t ne = model.events.size();
   std::vector<FieldLayout> out;
   for (Field f : job.fields) {
@@ -37,7 +39,9 @@ std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
       case Field::y0: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "initial state"}); break;
       case Field::max: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "maximum over the recorded part (accepted steps)"}); break;
       case Field::min: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "minimum over the recorded part (accepted steps)"}); break;
-      case Field::sections: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {ns, nc}, {"section_time", "component"}, "recorded stroboscopic section points"}); break;
+      case Field::sections: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {ns, nc}, {"section_time", "component"}, "the last recorded section points (NaN where a problem recorded fewer)"}); break;
+      case Field::period: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "period of the attractor on the section (1..max_period; 0: none found)"}); break;
+      case Field::collapse: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {2}, {"collapse_value"}, "max of y1 over the recorded part, then the min of y1 after it"}); break;
       case Field::event_counts: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {ne}, {"event"}, "occurrences of each event"}); break;
       case Field::event_time: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "time of the last occurrence of the stopping event (of any event without one); NaN: none"}); break;
       case Field::event_state: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "state just before the affect at that occurrence (y2E of the grazing protocol)"}); break;
@@ -177,20 +181,22 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
     for (int c : job.components) comp_names.push_back("y" + std::to_string(c + 1));
     for (const EventSpec& e : model.events) event_names.push_back(e.name);
     h5::Handle comp = make_string_coordinate(coords, "component", comp_names);
+    h5::Handle collapse_values = make_string_coordinate(coords, "collapse_value", {"y1_max", "y1_min_after_max"});
     h5::Handle events = event_names.empty() ? h5::Handle() : make_string_coordinate(coords, "event", event_names);
     h5::Handle times;
     if (job.protocol.section_period > 0) {
       // A fixed period gives sample times; a per-problem global period gives sample numbers
       // (sample k is at t0 + (transient + 1 + k) T of each problem's T).
       std::vector<double> t;
-      for (int k = 0; k < job.protocol.recorded_periods; ++k)
-        t.push_back(job.global_section ? double(job.protocol.transient_periods + 1 + k)
-                                       : job.protocol.section_time(job.protocol.transient_periods + 1 + k));
+      const int kept = kept_section_points(job), first = job.protocol.transient_periods + job.protocol.recorded_periods - kept;
+      for (int k = 0; k < kept; ++k)
+        t.push_back(job.global_section ? double(first + 1 + k) : job.protocol.section_time(first + 1 + k));
       times = make_coordinate(coords, "section_time", t, job.global_section ? "global periods" : "time");
     }
     for (auto& scales : dim_scales)
       for (h5::Handle& s : scales) h5::check(H5DSset_scale(s, nullptr), "set scale");
     h5::check(H5DSset_scale(comp, nullptr), "set scale");
+    h5::check(H5DSset_scale(collapse_values, nullptr), "set scale");
     if (events.valid()) h5::check(H5DSset_scale(events, nullptr), "set scale");
     if (times.valid()) h5::check(H5DSset_scale(times, nullptr), "set scale");
 
@@ -235,7 +241,7 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
         const unsigned k = static_cast<unsigned>(dim_scales.size() + t);
         const std::string& td = f.trailing_dims[t];
         h5::check(H5DSset_label(d, k, td.c_str()), "label");
-        hid_t s = td == "component" ? comp.get() : td == "event" ? events.get() : times.get();
+        hid_t s = td == "component" ? comp.get() : td == "event" ? events.get() : td == "collapse_value" ? collapse_values.get() : times.get();
         h5::check(H5DSattach_scale(d, s, k), "attach scale");
       }
       if (f.field == Field::status)
@@ -335,17 +341,24 @@ void ParallelAtlas::write_tile(const TileResult& result, int rank) {
       case Field::max: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.maxima, n, job_.components).data()); break;
       case Field::min: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.minima, n, job_.components).data()); break;
       case Field::sections: {
-        // batch: [sample][component][problem] -> [problem][sample][selected component]
-        const std::size_t ns = static_cast<std::size_t>(job_.protocol.recorded_periods), nc = job_.components.size();
-        std::vector<double> out(static_cast<std::size_t>(n) * ns * nc);
-        for (long long i = 0; i < n; ++i)
-          for (std::size_t s = 0; s < ns; ++s)
+        // batch: a ring [slot][component][problem] -> [problem][the last K, oldest first][component]
+        const std::size_t K = static_cast<std::size_t>(kept_section_points(job_)), nc = job_.components.size();
+        std::vector<double> out(static_cast<std::size_t>(n) * K * nc, NAN);
+        for (long long i = 0; i < n; ++i) {
+          const std::size_t count = static_cast<std::size_t>(b.sample_counts[static_cast<std::size_t>(i)]);
+          const std::size_t kept = std::min(count, K);
+          for (std::size_t k = 0; k < kept; ++k) {
+            const std::size_t slot = (count - kept + k) % K, row = K - kept + k;
             for (std::size_t c = 0; c < nc; ++c)
-              out[(static_cast<std::size_t>(i) * ns + s) * nc + c] =
-                  b.samples[(s * static_cast<std::size_t>(dim) + static_cast<std::size_t>(job_.components[c])) * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)];
+              out[(static_cast<std::size_t>(i) * K + row) * nc + c] =
+                  b.samples[(slot * static_cast<std::size_t>(dim) + static_cast<std::size_t>(job_.components[c])) * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)];
+          }
+        }
         write_box(d.id, box, d.trailing, d.mem_type, out.data());
         break;
       }
+      case Field::period: write_box(d.id, box, d.trailing, d.mem_type, b.periods.data()); break;
+      case Field::collapse: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.collapse, n, {0, 1}).data()); break;
       case Field::event_counts: {
         std::vector<int> rows;
         for (hsize_t e = 0; e < d.trailing[0]; ++e) rows.push_back(static_cast<int>(e));

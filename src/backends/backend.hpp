@@ -34,7 +34,12 @@ struct BatchRequest {
   /// Per-problem section periods (a global section of dual-frequency forcing); empty: all use
   /// protocol.section_period. With them, each problem ends after its own transient + recorded periods.
   std::vector<double> section_periods;
-  bool record_samples = false;  ///< keep the recorded section samples
+  bool record_samples = false;  ///< keep the last recorded section samples
+  int section_points = 0;       ///< how many of them (0: all recorded)
+  bool record_period = false;   ///< detect the period of the attractor from them
+  int max_period = 6;
+  double period_tolerance = 1e-6;
+  bool record_collapse = false;  ///< max of y1 over the recorded part and the min after it
   bool record_extrema = false;  ///< keep max / min of each component over the recorded part
   bool record_last_event = false;  ///< keep time and state of the last (stopping) event
   /// When set during a run, the remaining problems are skipped (the result is then unusable):
@@ -48,7 +53,10 @@ struct BatchResult {
   std::vector<int> status;
   std::vector<long long> accepted, rejected, rhs_evaluations;
   std::vector<long long> event_counts;  ///< event rows
-  std::vector<double> samples;          ///< [sample][component][problem]
+  std::vector<double> samples;          ///< [slot][component][problem], a ring: sample j in slot j % slots
+  std::vector<int> sample_counts;       ///< recorded samples per problem
+  std::vector<int> periods;             ///< 0: no period up to max_period
+  std::vector<double> collapse;         ///< [2][problem]
   std::vector<double> maxima, minima;   ///< dimension rows
   std::vector<double> event_t;          ///< time of the last (stopping) event occurrence
   std::vector<double> event_y;          ///< dimension rows: the state just before its affect

@@ -1,6 +1,7 @@
 // From run-time names to template instances, and the batch storage layout both backends share.
 #pragma once
 
+#include <algorithm>
 #include <string>
 
 #include "kernels/batch.hpp"
@@ -53,10 +54,18 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
   v.rejected = alloc(r.rejected, n);
   v.rhs_evaluations = alloc(r.rhs_evaluations, n);
   v.event_counts = NE > 0 ? alloc(r.event_counts, n * NE) : nullptr;
-  if (rq.record_samples && rq.protocol.section_period > 0 && rq.protocol.recorded_periods > 0) {
-    v.sample_capacity = rq.protocol.recorded_periods;
+  if ((rq.record_samples || rq.record_period) && rq.protocol.section_period > 0 && rq.protocol.recorded_periods > 0) {
+    v.sample_capacity = rq.section_points > 0 ? std::min(rq.section_points, rq.protocol.recorded_periods)
+                                              : rq.protocol.recorded_periods;
     v.samples = alloc(r.samples, n * N * v.sample_capacity);
+    v.sample_counts = alloc(r.sample_counts, n);
+    if (rq.record_period) {
+      v.periods = alloc(r.periods, n);
+      v.max_period = rq.max_period;
+      v.period_tolerance = rq.period_tolerance;
+    }
   }
+  if (rq.record_collapse) v.collapse = alloc(r.collapse, 2 * n);
   if (rq.record_extrema) {
     v.maxima = alloc(r.maxima, n * N);
     v.minima = alloc(r.minima, n * N);

@@ -41,7 +41,7 @@ struct Ensemble {
 
 /// The per-problem results a job may record, and the per-component ones among them.
 enum class Field {
-  status, t_end, y_end, y0, max, min, sections, event_counts, event_time, event_state,
+  status, t_end, y_end, y0, max, min, sections, period, collapse, event_counts, event_time, event_state,
   accepted_steps, rejected_steps, rhs_evaluations
 };
 
@@ -60,6 +60,9 @@ struct Job {
   std::vector<Field> fields;
   std::vector<int> components;  ///< components recorded by per-component fields
   long long tile_size = 4096;
+  int section_points = 32;  ///< the last K recorded section points are kept
+  int max_period = 6;       ///< periods searched for, 1..max_period
+  double period_tolerance = 1e-6;
   std::string text;  ///< the effective job (file + overrides) in canonical TOML
   std::string hash;  ///< of `text`: an atlas belongs to exactly one job
 };

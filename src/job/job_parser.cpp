@@ -27,6 +27,8 @@ const char* field_name(Field f) {
     case Field::max: return "max";
     case Field::min: return "min";
     case Field::sections: return "sections";
+    case Field::period: return "period";
+    case Field::collapse: return "collapse";
     case Field::event_counts: return "event_counts";
     case Field::event_time: return "event_time";
     case Field::event_state: return "event_state";
@@ -40,7 +42,8 @@ const char* field_name(Field f) {
 namespace {
 
 constexpr Field all_fields[] = {Field::status,         Field::t_end,          Field::y_end,      Field::y0,
-                                Field::max,            Field::min,            Field::sections,   Field::event_counts,
+                                Field::max,            Field::min,            Field::sections,   Field::period,
+                                Field::collapse,       Field::event_counts,
                                 Field::event_time,     Field::event_state,    Field::accepted_steps,
                                 Field::rejected_steps, Field::rhs_evaluations};
 
@@ -466,7 +469,13 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
   for (int i = 0; i < model.dimension; ++i) job.components.push_back(i);
   if (auto* n = root.get("output")) {
     const toml::table& t = r.table(*n, "output");
-    r.only(t, "output.", {"fields", "components", "tile_size"});
+    r.only(t, "output.", {"fields", "components", "tile_size", "section_points", "max_period", "period_tolerance"});
+    if (auto* k = t.get("section_points")) job.section_points = static_cast<int>(r.integer(*k, "output.section_points", 1, 1000000));
+    if (auto* k = t.get("max_period")) job.max_period = static_cast<int>(r.integer(*k, "output.max_period", 1, 1000));
+    if (auto* k = t.get("period_tolerance")) {
+      job.period_tolerance = r.number(*k, "output.period_tolerance");
+      if (!(job.period_tolerance > 0)) r.fail(*k, "output.period_tolerance", "must be > 0");
+    }
     if (auto* f = t.get("fields")) {
       job.fields.clear();
       for (const auto& item : r.array(*f, "output.fields")) {
@@ -484,8 +493,8 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
           for (Field candidate : all_fields) known += std::string(known.empty() ? "" : ", ") + field_name(candidate);
           r.fail(item, "output.fields", "unknown field '" + name + "' (known: " + known + ")");
         }
-        if (name == "sections" && !(job.protocol.section_period > 0))
-          r.fail(item, "output.fields", "'sections' needs protocol.section_period");
+        if ((name == "sections" || name == "period") && !(job.protocol.section_period > 0))
+          r.fail(item, "output.fields", "'" + name + "' needs protocol.section_period");
         if ((name == "event_counts" || name == "event_time" || name == "event_state") && model.events.empty())
           r.fail(item, "output.fields", "model " + model.name + " has no events");
       }

@@ -88,9 +88,14 @@ BatchRequest tile_request(const Job& job) {
   rq.protocol = job.protocol;
   for (Field f : job.fields) {
     if (f == Field::sections) rq.record_samples = true;
+    if (f == Field::period) rq.record_period = true;
+    if (f == Field::collapse) rq.record_collapse = true;
     if (f == Field::max || f == Field::min) rq.record_extrema = true;
     if (f == Field::event_time || f == Field::event_state) rq.record_last_event = true;
   }
+  rq.section_points = job.section_points;
+  rq.max_period = job.max_period;
+  rq.period_tolerance = job.period_tolerance;
   rq.cancel = &stop_requested();
   return rq;
 }

@@ -138,3 +138,79 @@ TEST(Backends, UnknownBackendIsRejected) { EXPECT_THROW(make_backend("fpga"), st
 
 }  // namespace
 }  // namespace odeatlas
+
+namespace odeatlas {
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+TEST(Diagnostics, PeriodOfTheAttractorOnTheSection) {
+  // x = cos t sampled every T: period 1 for T = 2 pi, 2 for T = pi, 3 for T = 2 pi / 3, none
+  // for T = 1 (incommensurate), none for the chaotic Duffing below.
+  BatchRequest rq;
+  rq.model = "harmonic";
+  rq.solver.rtol = {1e-11};
+  rq.solver.atol = {1e-11};
+  rq.record_period = true;
+  rq.section_points = 12;
+  const std::vector<std::pair<double, int>> cases = {{2 * pi, 1}, {pi, 2}, {2 * pi / 3, 3}, {1.0, 0}, {2 * pi / 5, 5}};
+  for (const auto& [T, expected] : cases) {
+    rq.protocol.section_period = T;
+    rq.protocol.transient_periods = 3;
+    rq.protocol.recorded_periods = 20;
+    rq.protocol.t_end = rq.protocol.section_time(23);
+    rq.count = 1;
+    rq.params = {1.0};
+    rq.y0 = {1.0, 0.0};
+    BatchResult r;
+    make_cpu_backend()->run(rq, r);
+    EXPECT_EQ(r.periods[0], expected) << "T = " << T;
+    EXPECT_EQ(r.sample_counts[0], 20);
+  }
+  BatchRequest chaos = rq;  // the Lorenz attractor: no period
+  chaos.model = "lorenz";
+  chaos.params = {10.0, 28.0, 8.0 / 3.0};
+  chaos.y0 = {1.0, 1.0, 1.0};
+  chaos.protocol.section_period = 0.7;
+  chaos.protocol.transient_periods = 50;
+  chaos.protocol.recorded_periods = 32;
+  chaos.protocol.t_end = chaos.protocol.section_time(82);
+  chaos.section_points = 32;
+  BatchResult r;
+  make_cpu_backend()->run(chaos, r);
+  EXPECT_EQ(r.periods[0], 0);
+}
+
+TEST(Diagnostics, LastSectionPointsAndCollapse) {
+  BatchRequest rq;
+  rq.model = "harmonic";
+  rq.solver.rtol = {1e-11};
+  rq.solver.atol = {1e-11};
+  rq.record_samples = true;
+  rq.record_collapse = true;
+  rq.section_points = 3;
+  rq.protocol.section_period = 0.5;
+  rq.protocol.transient_periods = 2;
+  rq.protocol.recorded_periods = 16;
+  rq.protocol.t_end = rq.protocol.section_time(18);  // recorded part: t in (1, 9]
+  rq.count = 1;
+  rq.params = {1.0};
+  rq.y0 = {2.0, 0.0};
+  BatchResult r;
+  make_cpu_backend()->run(rq, r);
+  ASSERT_EQ(r.samples.size(), 3u * 2u);
+  EXPECT_EQ(r.sample_counts[0], 16);
+  // Recorded sample j is at t = 0.5 (3 + j); the ring keeps j = 13, 14, 15 (t = 8, 8.5, 9) in
+  // slots 13 % 3 = 1, 2, 0.
+  const double t_of_slot[3] = {9.0, 8.0, 8.5};
+  for (int slot = 0; slot < 3; ++slot)
+    EXPECT_NEAR(r.samples[static_cast<std::size_t>(slot * 2)], 2 * std::cos(t_of_slot[slot]), 1e-8);
+  // y1 = 2 cos t on (1, 9]: its maximum 2 at t = 2 pi (to the spacing of accepted steps), then
+  // the minimum after it 2 cos 9 at the end.
+  EXPECT_NEAR(r.collapse[0], 2.0, 1e-3);
+  EXPECT_LE(r.collapse[0], 2.0 + 1e-9);
+  EXPECT_NEAR(r.collapse[1], 2 * std::cos(9.0), 1e-8);
+}
+
+}  // namespace
+}  // namespace odeatlas
