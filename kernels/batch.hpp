@@ -7,6 +7,7 @@
 
 #include "kernels/observers.hpp"
 #include "kernels/periodicity.hpp"
+#include "kernels/tangent.hpp"
 
 namespace odeatlas {
 
@@ -31,6 +32,7 @@ struct BatchView {
   int max_period = 6;
   double period_tolerance = 1e-6;
   double* collapse = nullptr;         ///< [2][problem]: max of y1 over the recorded part, the min after it
+  double* lyapunov = nullptr;         ///< largest Lyapunov exponent (models run as Tangent<Model>)
   double* maxima = nullptr;           ///< [component][problem] over the recorded part
   double* minima = nullptr;
   double* event_t = nullptr;          ///< time of the last (stopping) event occurrence
@@ -52,7 +54,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
 
-  Observers<SectionWriter<N>, RunningExtrema<N>, LastEvent<N>, MaximumThenMinimum<N>> obs{};
+  Observers<SectionWriter<N>, RunningExtrema<N>, LastEvent<N>, MaximumThenMinimum<N>, LyapunovObserver<Model>> obs{};
   obs.head.samples = v.samples;
   obs.head.stride = n;
   obs.head.problem = i;
@@ -64,9 +66,13 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
     protocol.section_period = v.section_periods[i];
     protocol.t_end = protocol.section_time(protocol.transient_periods + protocol.recorded_periods);
   }
+  LyapunovObserver<Model>& lyapunov = obs.tail.tail.tail.tail.head;
+  lyapunov.t_start = protocol.t0;  // without sections, from the start (w is a unit vector, L = 0)
+  lyapunov.started = !(protocol.section_period > 0);
   ProblemState<Model> s;
   start_problem<Method>(model, s, protocol, cfg, y0);
   if (s.status == Status::running) integrate<Method>(model, s, protocol, cfg, obs);
+  if (v.lyapunov) v.lyapunov[i] = lyapunov.exponent;
 
   if (v.t) v.t[i] = s.t;
   if (v.y) {

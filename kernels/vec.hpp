@@ -5,12 +5,13 @@
 
 namespace odeatlas {
 
-/// A state vector (or any small array of doubles) of compile-time length N.
-template <int N>
+/// A state vector (or any small array) of compile-time length N; the element type is double,
+/// or a dual number when a model's right-hand side is differentiated (kernels/dual.hpp).
+template <int N, class T = double>
 struct Vec {
-  double v[N];
-  ODEATLAS_HD double& operator[](int i) { return v[i]; }
-  ODEATLAS_HD const double& operator[](int i) const { return v[i]; }
+  T v[N];
+  ODEATLAS_HD T& operator[](int i) { return v[i]; }
+  ODEATLAS_HD const T& operator[](int i) const { return v[i]; }
   static constexpr int size = N;
 };
 

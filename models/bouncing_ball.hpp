@@ -22,7 +22,8 @@ struct BouncingBall {
 
   ODEATLAS_HD explicit BouncingBall(const double* p) : g(p[0]), r(p[1]) {}
 
-  ODEATLAS_HD void rhs(double, const Vec<2>& y, Vec<2>& dy) const {
+  template <class S>  // double, or Dual for the variational equation
+  ODEATLAS_HD void rhs(double, const Vec<2, S>& y, Vec<2, S>& dy) const {
     dy[0] = y[1];
     dy[1] = -g;
   }

@@ -23,7 +23,8 @@ struct Duffing {
 
   ODEATLAS_HD explicit Duffing(const double* p) : k(p[0]), b(p[1]), a(p[2]), omega(p[3]) {}
 
-  ODEATLAS_HD void rhs(double t, const Vec<2>& y, Vec<2>& dy) const {
+  template <class S>  // double, or Dual for the variational equation
+  ODEATLAS_HD void rhs(double t, const Vec<2, S>& y, Vec<2, S>& dy) const {
     dy[0] = y[1];
     dy[1] = a * cos(omega * t) - k * y[1] - y[0] - b * y[0] * y[0] * y[0];
   }

@@ -18,7 +18,8 @@ struct Harmonic {
 
   ODEATLAS_HD explicit Harmonic(const double* p) : omega(p[0]) {}
 
-  ODEATLAS_HD void rhs(double, const Vec<2>& y, Vec<2>& dy) const {
+  template <class S>  // double, or Dual for the variational equation
+  ODEATLAS_HD void rhs(double, const Vec<2, S>& y, Vec<2, S>& dy) const {
     dy[0] = y[1];
     dy[1] = -omega * omega * y[0];
   }

@@ -74,14 +74,15 @@ struct KellerMiksis {
   }
 
   /// Eqs. (8)-(11).
-  ODEATLAS_HD void rhs(double tau, const Vec<2>& y, Vec<2>& dy) const {
-    const double rx = 1.0 / y[0];
+  template <class S>  // double, or Dual for the variational equation
+  ODEATLAS_HD void rhs(double tau, const Vec<2, S>& y, Vec<2, S>& dy) const {
+    const S rx = 1.0 / y[0];
     const double s1 = sin(2 * M_PI * tau), c1 = cos(2 * M_PI * tau);
     const double s2 = sin(2 * M_PI * c[11] * tau + c[12]), c2 = cos(2 * M_PI * c[11] * tau + c[12]);
-    const double n = (c[0] + c[1] * y[1]) * pow(rx, c[10]) - c[2] * (1 + c[9] * y[1]) - c[3] * rx - c[4] * y[1] * rx -
+    const S n = (c[0] + c[1] * y[1]) * pow(rx, c[10]) - c[2] * (1 + c[9] * y[1]) - c[3] * rx - c[4] * y[1] * rx -
                      (1 - c[9] * y[1] / 3) * 1.5 * y[1] * y[1] - (c[5] * s1 + c[6] * s2) * (1 + c[9] * y[1]) -
                      y[0] * (c[7] * c1 + c[8] * c2);
-    const double d = y[0] - c[9] * y[0] * y[1] + c[4] * c[9];
+    const S d = y[0] - c[9] * y[0] * y[1] + c[4] * c[9];
     dy[0] = y[1];
     dy[1] = n / d;
   }

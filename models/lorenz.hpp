@@ -20,7 +20,8 @@ struct Lorenz {
 
   ODEATLAS_HD explicit Lorenz(const double* p) : sigma(p[0]), rho(p[1]), beta(p[2]) {}
 
-  ODEATLAS_HD void rhs(double, const Vec<3>& y, Vec<3>& dy) const {
+  template <class S>  // double, or Dual for the variational equation
+  ODEATLAS_HD void rhs(double, const Vec<3, S>& y, Vec<3, S>& dy) const {
     dy[0] = sigma * (y[1] - y[0]);
     dy[1] = y[0] * (rho - y[2]) - y[1];
     dy[2] = y[0] * y[1] - beta * y[2];

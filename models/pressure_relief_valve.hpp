@@ -31,7 +31,8 @@ struct PressureReliefValve {
   ODEATLAS_HD explicit PressureReliefValve(const double* p)
       : kappa(p[0]), delta(p[1]), beta(p[2]), q(p[3]), r(p[4]) {}
 
-  ODEATLAS_HD void rhs(double, const Vec<3>& y, Vec<3>& dy) const {
+  template <class S>  // double, or Dual for the variational equation
+  ODEATLAS_HD void rhs(double, const Vec<3, S>& y, Vec<3, S>& dy) const {
     dy[0] = y[1];                               // (30)
     dy[1] = -kappa * y[1] - (y[0] + delta) + y[2];  // (31)
     dy[2] = beta * (q - y[0] * sqrt(y[2]));     // (32)

@@ -41,6 +41,7 @@ std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
       case Field::min: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "minimum over the recorded part (accepted steps)"}); break;
       case Field::sections: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {ns, nc}, {"section_time", "component"}, "the last recorded section points (NaN where a problem recorded fewer)"}); break;
       case Field::period: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "period of the attractor on the section (1..max_period; 0: none found)"}); break;
+      case Field::lyapunov: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "largest Lyapunov exponent over the recorded part, per unit of model time"}); break;
       case Field::collapse: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {2}, {"collapse_value"}, "max of y1 over the recorded part, then the min of y1 after it"}); break;
       case Field::event_counts: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {ne}, {"event"}, "occurrences of each event"}); break;
       case Field::event_time: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "time of the last occurrence of the stopping event (of any event without one); NaN: none"}); break;
@@ -327,7 +328,7 @@ void ParallelAtlas::write_tile(const TileResult& result, int rank) {
   const Box box = space_.tile_box(result.tile);
   const BatchResult& b = result.batch;
   const long long n = static_cast<long long>(b.status.size());
-  const int dim = static_cast<int>(job_.initial_state.size());
+  const int dim = b.dimension;  // rows of the batch's arrays (2n + 1 for a variational run)
   for (Dataset& d : fields_) {
     switch (d.field) {
       case Field::status: {
@@ -358,6 +359,7 @@ void ParallelAtlas::write_tile(const TileResult& result, int rank) {
         break;
       }
       case Field::period: write_box(d.id, box, d.trailing, d.mem_type, b.periods.data()); break;
+      case Field::lyapunov: write_box(d.id, box, d.trailing, d.mem_type, b.lyapunov.data()); break;
       case Field::collapse: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.collapse, n, {0, 1}).data()); break;
       case Field::event_counts: {
         std::vector<int> rows;

@@ -40,6 +40,7 @@ struct BatchRequest {
   int max_period = 6;
   double period_tolerance = 1e-6;
   bool record_collapse = false;  ///< max of y1 over the recorded part and the min after it
+  bool record_lyapunov = false;  ///< integrate the variational equation too: the largest Lyapunov exponent
   bool record_extrema = false;  ///< keep max / min of each component over the recorded part
   bool record_last_event = false;  ///< keep time and state of the last (stopping) event
   /// When set during a run, the remaining problems are skipped (the result is then unusable):
@@ -57,6 +58,8 @@ struct BatchResult {
   std::vector<int> sample_counts;       ///< recorded samples per problem
   std::vector<int> periods;             ///< 0: no period up to max_period
   std::vector<double> collapse;         ///< [2][problem]
+  std::vector<double> lyapunov;
+  int dimension = 0;                    ///< rows of y, samples, ... (2n + 1 for a variational run)
   std::vector<double> maxima, minima;   ///< dimension rows
   std::vector<double> event_t;          ///< time of the last (stopping) event occurrence
   std::vector<double> event_y;          ///< dimension rows: the state just before its affect

@@ -12,15 +12,16 @@ class CpuBackend final : public Backend {
   std::string name() const override { return "cpu"; }
 
   void run(const BatchRequest& rq, BatchResult& r) override {
-    dispatch(rq.model, rq.solver.method, [&](auto method_tag, auto model_tag) {
+    dispatch(rq.model, rq.solver.method, rq.record_lyapunov, [&](auto method_tag, auto model_tag) {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
       const auto settings = make_settings<Model::dimension>(rq.solver);
+      const std::vector<double> y0 = initial_states<Model>(rq);
       BatchView v = layout_batch<Model>(rq, r, [](auto& vec, long long size) {
         vec.assign(static_cast<std::size_t>(size), {});
         return vec.data();
       });
-      v.y0 = rq.y0.data();
+      v.y0 = y0.data();
       v.params = rq.params.data();
       v.section_periods = rq.section_periods.empty() ? nullptr : rq.section_periods.data();
       const Protocol protocol = rq.protocol;

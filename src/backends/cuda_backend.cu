@@ -101,13 +101,14 @@ class CudaBackend final : public Backend {
 
   void run(const BatchRequest& rq, BatchResult& r) override {
     check(cudaSetDevice(device_), "cudaSetDevice");
-    dispatch(rq.model, rq.solver.method, [&](auto method_tag, auto model_tag) {
+    dispatch(rq.model, rq.solver.method, rq.record_lyapunov, [&](auto method_tag, auto model_tag) {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
       DeviceOutputs out;
       BatchView v = layout_batch<Model>(rq, r, [&](auto& vec, long long n) { return out.alloc(vec, n); });
-      DeviceArray<double> y0(rq.y0.size()), params(rq.params.size()), periods(rq.section_periods.size());
-      y0.upload(rq.y0);
+      const std::vector<double> y0_host = initial_states<Model>(rq);
+      DeviceArray<double> y0(y0_host.size()), params(rq.params.size()), periods(rq.section_periods.size());
+      y0.upload(y0_host);
       params.upload(rq.params);
       periods.upload(rq.section_periods);
       v.y0 = y0.get();

@@ -2,34 +2,67 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <string>
 
 #include "kernels/batch.hpp"
 #include "kernels/methods/all_methods.hpp"
+#include "kernels/tangent.hpp"
 #include "models/registry.hpp"
 #include "src/backends/backend.hpp"
 
 namespace odeatlas {
 
-/// Calls f(Tag<Method>{}, Tag<Model>{}) for the named pair; throws std::invalid_argument for
-/// unknown names (the CLI has checked them already).
+/// Calls f(Tag<Method>{}, Tag<Model>{}) for the named pair — with Tangent<Model> (the model and
+/// its variational equation) when `variational` — and throws std::invalid_argument for unknown
+/// names (the CLI has checked them already) or a variational run of a model with events.
 template <class F>
-void dispatch(const std::string& model, const std::string& method, F&& f) {
+void dispatch(const std::string& model, const std::string& method, bool variational, F&& f) {
   bool method_found = false;
   const bool model_found = AllModels::visit(model.c_str(), [&](auto model_tag) {
-    method_found = AllMethods::visit(method.c_str(), [&](auto method_tag) { f(method_tag, model_tag); });
+    using Model = typename decltype(model_tag)::type;
+    method_found = AllMethods::visit(method.c_str(), [&](auto method_tag) {
+      if (!variational) {
+        f(method_tag, model_tag);
+      } else if constexpr (event_count_v<Model> == 0) {
+        f(method_tag, Tag<Tangent<Model>>{});
+      } else {
+        throw std::invalid_argument("Lyapunov exponents of " + model + " (a model with events) are not available");
+      }
+    });
   });
   if (!model_found) throw std::invalid_argument("unknown model '" + model + "'");
   if (!method_found) throw std::invalid_argument("unknown method '" + method + "'");
+}
+
+template <class F>
+void dispatch(const std::string& model, const std::string& method, F&& f) {
+  dispatch(model, method, false, std::forward<F>(f));
+}
+
+/// The initial states in the layout of the model actually run: for Tangent<Model>, each
+/// problem's y, then w = (1, ..., 1)/sqrt(n), then L = 0.
+template <class Model>
+std::vector<double> initial_states(const BatchRequest& rq) {
+  if constexpr (!is_tangent<Model>::value) {
+    return rq.y0;
+  } else {
+    constexpr int N = Model::inner_dimension;
+    const std::size_t n = static_cast<std::size_t>(rq.count);
+    std::vector<double> y(static_cast<std::size_t>(Model::dimension) * n, 0.0);
+    for (std::size_t k = 0; k < N * n; ++k) y[k] = rq.y0[k];
+    for (std::size_t k = N * n; k < 2 * N * n; ++k) y[k] = 1.0 / std::sqrt(double(N));
+    return y;
+  }
 }
 
 /// The compile-time settings of a dimension-N model from the run-time options.
 template <int N>
 SolverSettings<N> make_settings(const SolverOptions& o) {
   SolverSettings<N> s;
-  for (int i = 0; i < N; ++i) {
-    s.tolerances.rtol[i] = o.rtol.size() == 1 ? o.rtol[0] : o.rtol.at(i);
-    s.tolerances.atol[i] = o.atol.size() == 1 ? o.atol[0] : o.atol.at(i);
+  for (int i = 0; i < N; ++i) {  // a variational run repeats the model's tolerances for w (and L)
+    s.tolerances.rtol[i] = o.rtol[static_cast<std::size_t>(i) % o.rtol.size()];
+    s.tolerances.atol[i] = o.atol[static_cast<std::size_t>(i) % o.atol.size()];
   }
   s.control = o.control;
   s.events = o.events;
@@ -47,6 +80,7 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
   const long long n = rq.count;
   BatchView v;
   v.count = n;
+  r.dimension = N;
   v.t = alloc(r.t, n);
   v.y = alloc(r.y, n * N);
   v.status = alloc(r.status, n);
@@ -66,6 +100,7 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
     }
   }
   if (rq.record_collapse) v.collapse = alloc(r.collapse, 2 * n);
+  if (rq.record_lyapunov) v.lyapunov = alloc(r.lyapunov, n);
   if (rq.record_extrema) {
     v.maxima = alloc(r.maxima, n * N);
     v.minima = alloc(r.minima, n * N);

@@ -29,6 +29,7 @@ const char* field_name(Field f) {
     case Field::sections: return "sections";
     case Field::period: return "period";
     case Field::collapse: return "collapse";
+    case Field::lyapunov: return "lyapunov";
     case Field::event_counts: return "event_counts";
     case Field::event_time: return "event_time";
     case Field::event_state: return "event_state";
@@ -43,7 +44,7 @@ namespace {
 
 constexpr Field all_fields[] = {Field::status,         Field::t_end,          Field::y_end,      Field::y0,
                                 Field::max,            Field::min,            Field::sections,   Field::period,
-                                Field::collapse,       Field::event_counts,
+                                Field::collapse,       Field::lyapunov,       Field::event_counts,
                                 Field::event_time,     Field::event_state,    Field::accepted_steps,
                                 Field::rejected_steps, Field::rhs_evaluations};
 
@@ -495,6 +496,8 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
         }
         if ((name == "sections" || name == "period") && !(job.protocol.section_period > 0))
           r.fail(item, "output.fields", "'" + name + "' needs protocol.section_period");
+        if (name == "lyapunov" && !model.events.empty())
+          r.fail(item, "output.fields", "Lyapunov exponents of " + model.name + " (a model with events) are not available");
         if ((name == "event_counts" || name == "event_time" || name == "event_state") && model.events.empty())
           r.fail(item, "output.fields", "model " + model.name + " has no events");
       }

@@ -90,6 +90,7 @@ BatchRequest tile_request(const Job& job) {
     if (f == Field::sections) rq.record_samples = true;
     if (f == Field::period) rq.record_period = true;
     if (f == Field::collapse) rq.record_collapse = true;
+    if (f == Field::lyapunov) rq.record_lyapunov = true;
     if (f == Field::max || f == Field::min) rq.record_extrema = true;
     if (f == Field::event_time || f == Field::event_state) rq.record_last_event = true;
   }

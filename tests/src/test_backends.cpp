@@ -214,3 +214,61 @@ TEST(Diagnostics, LastSectionPointsAndCollapse) {
 
 }  // namespace
 }  // namespace odeatlas
+
+namespace odeatlas {
+namespace {
+
+double largest_lyapunov(const std::string& model, std::vector<double> params, std::vector<double> y0, double t_end,
+                        double period, int transient) {
+  BatchRequest rq;
+  rq.model = model;
+  rq.solver.method = "dopri5";
+  rq.solver.rtol = {1e-10};
+  rq.solver.atol = {1e-10};
+  rq.record_lyapunov = true;
+  rq.protocol.section_period = period;
+  rq.protocol.transient_periods = transient;
+  rq.protocol.recorded_periods = static_cast<int>(t_end / period) - transient;
+  rq.protocol.t_end = rq.protocol.section_time(static_cast<long long>(t_end / period));
+  rq.count = 1;
+  rq.params = std::move(params);
+  rq.y0 = std::move(y0);
+  BatchResult r;
+  make_cpu_backend()->run(rq, r);
+  EXPECT_EQ(r.status[0], 0);
+  EXPECT_EQ(r.dimension, 2 * static_cast<int>(rq.y0.size()) + 1);
+  return r.lyapunov[0];
+}
+
+TEST(Lyapunov, LorenzMatchesThePublishedValue) {
+  // Sprott: 0.9056 for sigma = 10, rho = 28, beta = 8/3 (RK4, 1e9 steps); over 2000 time units
+  // the finite-time estimate is within about 1%.
+  const double le = largest_lyapunov("lorenz", {10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0}, 2000.0, 1.0, 20);
+  EXPECT_NEAR(le, 0.9056, 0.006);  // 0.9072 at T = 2000, 0.9064 at T = 5000 (dopri5 1e-10)
+}
+
+TEST(Lyapunov, DampedLinearOscillatorDecaysAtHalfTheDamping) {
+  // x'' + k x' + x = a cos t (duffing with b = 0) is linear: both exponents are -k/2.
+  const double le = largest_lyapunov("duffing", {0.2, 0.0, 0.3, 1.0}, {0.5, 0.0}, 400.0, 2 * 3.14159265358979323846, 2);
+  EXPECT_NEAR(le, -0.1, 2e-3);
+}
+
+TEST(Lyapunov, HarmonicOscillatorIsNeutral) {
+  const double le = largest_lyapunov("harmonic", {1.3}, {1.0, 0.0}, 500.0, 1.0, 10);
+  EXPECT_NEAR(le, 0.0, 1e-2);
+}
+
+TEST(Lyapunov, ModelsWithEventsAreRefused) {
+  BatchRequest rq;
+  rq.model = "bouncing_ball";
+  rq.record_lyapunov = true;
+  rq.protocol.t_end = 1.0;
+  rq.count = 1;
+  rq.params = {9.81, 0.8};
+  rq.y0 = {1.0, 0.0};
+  BatchResult r;
+  EXPECT_THROW(make_cpu_backend()->run(rq, r), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace odeatlas
