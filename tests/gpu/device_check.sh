@@ -14,7 +14,7 @@ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | 
 (cd /tmp && GTEST_COLOR=no test_gpu) >"$out/test_gpu.txt" 2>&1
 echo "test_gpu exit $?: $(grep -E 'PASSED|FAILED' "$out/test_gpu.txt" | tr '\n' ' ')"
 w=/tmp/runs; mkdir -p $w
-for job in jobs/demo_duffing.toml jobs/demo_bouncing_ball.toml jobs/demo_lorenz.toml jobs/demo_harmonic.toml; do
+for job in jobs/*.toml; do
   n=$(basename "$job" .toml)
   s=$(date +%s.%N); mpirun -np 1 odeatlas run "$job" --out $w/$n.gpu.h5 --backend cuda --progress-interval 0 >>"$out/run.txt" 2>&1; rg=$?; e=$(date +%s.%N)
   odeatlas run "$job" --out $w/$n.cpu.h5 --backend cpu --progress-interval 0 >>"$out/run.txt" 2>&1; rc=$?; f=$(date +%s.%N)
@@ -23,7 +23,7 @@ for job in jobs/demo_duffing.toml jobs/demo_bouncing_ball.toml jobs/demo_lorenz.
 import sys, h5py, numpy as np
 a, b = h5py.File(sys.argv[1], "r"), h5py.File(sys.argv[2], "r")
 print("   status equal:", bool(np.array_equal(a["status"][()], b["status"][()])), end="")
-for k in ("y_end", "max", "sections", "t_end"):
+for k in ("y_end", "max", "sections", "t_end", "event_state", "period", "lyapunov"):
     if k in a:
         x, y = a[k][()], b[k][()]
         d = np.abs(x - y) / np.maximum(1, np.abs(x))
