@@ -95,7 +95,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   const SectionWriter<N>& sections = obs.head;
   if (v.sample_counts) v.sample_counts[i] = sections.count;
   if (v.periods)  // reads back this thread's own section stores, after the time loop
-    v.periods[i] = detect_period<N>(v.samples, n, i, v.sample_capacity, sections.count, v.max_period, v.period_tolerance);
+    v.periods[i] = detect_period<N, system_dimension<Model>()>(v.samples, n, i, v.sample_capacity, sections.count, v.max_period, v.period_tolerance);
   if (v.collapse) {
     v.collapse[i] = collapse.seen ? collapse.max : NAN;
     v.collapse[n + i] = collapse.seen ? collapse.min_after : NAN;

@@ -11,7 +11,8 @@ namespace odeatlas {
 /// with period p: |x_j - x_(j-p)| <= tol * max(1, |x_j|) for every component and every pair
 /// in the window, which must hold at least 2p points. 0: none (chaos, quasi-periodicity, a
 /// longer period, or too few points).
-template <int N>
+/// N: components per slot (the layout); Compared: how many of them (the first) must repeat.
+template <int N, int Compared = N>
 ODEATLAS_HD int detect_period(const double* samples, long long stride, long long problem, int capacity, int count,
                               int max_period, double tol) {
   const int points = count < capacity ? count : capacity;
@@ -21,7 +22,7 @@ ODEATLAS_HD int detect_period(const double* samples, long long stride, long long
     for (int j = first + p; j < count && repeats; ++j) {
       const long long a = j % capacity, b = (j - p) % capacity;
       ODEATLAS_UNROLL
-      for (int i = 0; i < N; ++i) {
+      for (int i = 0; i < Compared; ++i) {
         const double x = samples[(a * N + i) * stride + problem], y = samples[(b * N + i) * stride + problem];
         if (!(abs_value(x - y) <= tol * max_value(1.0, abs_value(x)))) repeats = false;
       }

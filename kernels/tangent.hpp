@@ -65,6 +65,13 @@ struct is_tangent : std::false_type {};
 template <class M>
 struct is_tangent<M, std::void_t<decltype(M::is_tangent)>> : std::true_type {};
 
+/// The components of the system itself (a variational run adds w and L after them).
+template <class M>
+constexpr int system_dimension() {
+  if constexpr (is_tangent<M>::value) return M::inner_dimension;
+  else return M::dimension;
+}
+
 /// The largest Lyapunov exponent over the recorded part: the slope of log_growth from the first
 /// recorded section sample (or the start, without sections) to the end.
 template <class Model>

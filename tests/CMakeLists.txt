@@ -20,6 +20,7 @@ add_executable(test_host
   src/test_jobs.cpp
   src/test_options.cpp)
 target_link_libraries(test_host PRIVATE odeatlas_core GTest::gtest_main)
+target_compile_definitions(test_host PRIVATE ODEATLAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(test_host TEST_PREFIX "host.")
 
 # The same cases on the CUDA backend, compared with the CPU; every test skips without a GPU.

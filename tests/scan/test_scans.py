@@ -209,10 +209,11 @@ class Scans(unittest.TestCase):
 
 
 class AtlasContent(unittest.TestCase):
-    def test_every_shipped_job_runs(self):
+    def test_every_shipped_demo_job_runs(self):
         d = tempfile.mkdtemp(prefix="odeatlas-jobs-")
-        jobs = sorted(f for f in os.listdir(os.path.join(ROOT, "jobs")) if f.endswith(".toml"))
-        self.assertGreaterEqual(len(jobs), 4)
+        jobs = sorted(f for f in os.listdir(os.path.join(ROOT, "jobs"))
+                      if f.endswith(".toml") and ("demo" in f or "small" in f))
+        self.assertGreaterEqual(len(jobs), 7)
         for j in jobs:
             out = os.path.join(d, j + ".h5")
             run(2, os.path.join(ROOT, "jobs", j), out)

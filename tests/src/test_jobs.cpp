@@ -245,3 +245,44 @@ recorded_periods = 2
 
 }  // namespace
 }  // namespace odeatlas
+
+namespace odeatlas {
+namespace {
+
+TEST(ShippedJobs, TheCampaignJobsParseWithTheirSizes) {
+  const std::string dir = ODEATLAS_SOURCE_DIR "/jobs/";
+  const Job km = load_job(dir + "km_paper_campaign.toml");
+  EXPECT_EQ(km.axes[0].size(), 61);  // 36 pairs of set (28) + 25 new pairs of set (29)
+  EXPECT_TRUE(km.global_section);
+  EXPECT_EQ(ScanSpace(km).problem_count(), 61LL * 501 * 501 * 10);
+  EXPECT_EQ(km.protocol.transient_periods, 2048);
+  EXPECT_EQ(km.protocol.recorded_periods, 8192);
+  for (int k : {1, 2, 5}) {
+    const Job prv = load_job(dir + "prv_grazing_k" + std::to_string(k) + ".toml");
+    EXPECT_EQ(ScanSpace(prv).problem_count(), 1024LL * 1024);
+    EXPECT_EQ(prv.protocol.stop_count, k + 1);
+  }
+}
+
+TEST(Diagnostics, PeriodIgnoresTheVariationalComponents) {
+  BatchRequest rq;
+  rq.model = "harmonic";
+  rq.solver.rtol = {1e-11};
+  rq.solver.atol = {1e-11};
+  rq.record_period = true;
+  rq.record_lyapunov = true;
+  rq.section_points = 8;
+  rq.protocol.section_period = 3.14159265358979323846;
+  rq.protocol.transient_periods = 2;
+  rq.protocol.recorded_periods = 8;
+  rq.protocol.t_end = rq.protocol.section_time(10);
+  rq.count = 1;
+  rq.params = {1.0};
+  rq.y0 = {1.0, 0.0};
+  BatchResult r;
+  make_cpu_backend()->run(rq, r);
+  EXPECT_EQ(r.periods[0], 2);  // y alternates; w and L (not periodic) are not compared
+}
+
+}  // namespace
+}  // namespace odeatlas
