@@ -90,6 +90,7 @@ add_library(odeatlas_core STATIC
   src/run/signals.cpp
   src/run/tile_scheduler.cpp
   src/run/tile_writer.cpp
+  src/scan/attractors.cpp
   src/scan/scan_space.cpp
   src/solver_keys.cpp
   src/util/logging.cpp

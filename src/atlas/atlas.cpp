@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "src/atlas/run_log.hpp"
+#include "src/scan/attractors.hpp"
 #include "src/model_catalog.hpp"
 #include "src/util/build_info.hpp"
 
@@ -24,6 +25,7 @@ struct FieldLayout {
   std::vector<hsize_t> trailing;
   std::vector<std::string> trailing_dims;  ///< coordinate dataset names under /coords
   const char* description;
+  bool per_grid_point = false;  ///< one value per grid point: the member dimension is dropped
 };
 
 std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
@@ -41,6 +43,9 @@ std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
       case Field::min: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "minimum over the recorded part (accepted steps)"}); break;
       case Field::sections: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {ns, nc}, {"section_time", "component"}, "the last recorded section points (NaN where a problem recorded fewer)"}); break;
       case Field::period: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "period of the attractor on the section (1..max_period; 0: none found)"}); break;
+      case Field::attractor: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "index of the member's attractor at its grid point (-1: not periodic)"}); break;
+      case Field::attractor_count: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "distinct periodic attractors among the grid point's members", true}); break;
+      case Field::basin_share: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(job.ensemble.count)}, {"attractor_index"}, "share of the members on each attractor (a crude basin size; NaN past the count)", true}); break;
       case Field::lyapunov: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "largest Lyapunov exponent over the recorded part, per unit of model time"}); break;
       case Field::collapse: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {2}, {"collapse_value"}, "max of y1 over the recorded part, then the min of y1 after it"}); break;
       case Field::event_counts: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {ne}, {"event"}, "occurrences of each event"}); break;
@@ -183,6 +188,13 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
     for (const EventSpec& e : model.events) event_names.push_back(e.name);
     h5::Handle comp = make_string_coordinate(coords, "component", comp_names);
     h5::Handle collapse_values = make_string_coordinate(coords, "collapse_value", {"y1_max", "y1_min_after_max"});
+    h5::Handle attractor_slots;
+    if (job.ensemble.present) {
+      std::vector<double> k(static_cast<std::size_t>(job.ensemble.count));
+      for (std::size_t i = 0; i < k.size(); ++i) k[i] = double(i);
+      attractor_slots = make_coordinate(coords, "attractor_index", k, "");
+      h5::check(H5DSset_scale(attractor_slots, nullptr), "set scale");
+    }
     h5::Handle events = event_names.empty() ? h5::Handle() : make_string_coordinate(coords, "event", event_names);
     h5::Handle times;
     if (job.protocol.section_period > 0) {
@@ -205,7 +217,8 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
     // that parallel writes never touch metadata.
     for (const FieldLayout& f : field_layouts(job, model)) {
       std::vector<hsize_t> dims, chunk;
-      for (std::size_t k = 0; k < space.dims().size(); ++k) {
+      const std::size_t problem_dims = space.dims().size() - (f.per_grid_point ? 1 : 0);
+      for (std::size_t k = 0; k < problem_dims; ++k) {
         dims.push_back(static_cast<hsize_t>(space.dims()[k]));
         chunk.push_back(static_cast<hsize_t>(space.tile_shape()[k]));
       }
@@ -231,18 +244,19 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
       const char* name = field_name(f.field);
       h5::Handle d(H5Dcreate2(file, name, f.file_type, fspace, H5P_DEFAULT, dcpl, H5P_DEFAULT), std::string("create /") + name);
       h5::write_attribute(d, "description", std::string(f.description));
-      std::vector<std::string> dim_labels = space.dim_names();
+      std::vector<std::string> dim_labels(space.dim_names().begin(), space.dim_names().begin() + static_cast<long>(problem_dims));
       for (const std::string& t : f.trailing_dims) dim_labels.push_back(t);
       h5::write_attribute(d, "dimensions", dim_labels);
-      for (std::size_t k = 0; k < dim_scales.size(); ++k) {
+      for (std::size_t k = 0; k < problem_dims; ++k) {
         h5::check(H5DSset_label(d, static_cast<unsigned>(k), space.dim_names()[k].c_str()), "label");
         for (h5::Handle& s : dim_scales[k]) h5::check(H5DSattach_scale(d, s, static_cast<unsigned>(k)), "attach scale");
       }
       for (std::size_t t = 0; t < f.trailing_dims.size(); ++t) {
-        const unsigned k = static_cast<unsigned>(dim_scales.size() + t);
+        const unsigned k = static_cast<unsigned>(problem_dims + t);
         const std::string& td = f.trailing_dims[t];
         h5::check(H5DSset_label(d, k, td.c_str()), "label");
-        hid_t s = td == "component" ? comp.get() : td == "event" ? events.get() : td == "collapse_value" ? collapse_values.get() : times.get();
+        hid_t s = td == "component" ? comp.get() : td == "event" ? events.get() : td == "collapse_value" ? collapse_values.get()
+                : td == "attractor_index" ? attractor_slots.get() : times.get();
         h5::check(H5DSattach_scale(d, s, k), "attach scale");
       }
       if (f.field == Field::status)
@@ -279,7 +293,8 @@ ParallelAtlas::ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& 
   file_ = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl), "open " + path + " for writing");
   const ModelInfo& model = find_model(job.model);
   for (const FieldLayout& f : field_layouts(job, model))
-    fields_.push_back({f.field, h5::Handle(H5Dopen2(file_, field_name(f.field), H5P_DEFAULT), "open field"), f.mem_type, f.trailing});
+    fields_.push_back({f.field, h5::Handle(H5Dopen2(file_, field_name(f.field), H5P_DEFAULT), "open field"), f.mem_type,
+                       f.trailing, f.per_grid_point});
   done_ = h5::Handle(H5Dopen2(file_, "/progress/tile_done", H5P_DEFAULT), "open progress");
   counts_ = h5::Handle(H5Dopen2(file_, "/progress/tile_status_counts", H5P_DEFAULT), "open progress");
 }
@@ -329,6 +344,18 @@ void ParallelAtlas::write_tile(const TileResult& result, int rank) {
   const BatchResult& b = result.batch;
   const long long n = static_cast<long long>(b.status.size());
   const int dim = b.dimension;  // rows of the batch's arrays (2n + 1 for a variational run)
+  Box grid_box = box;  // the tile's grid points (tiles always hold whole member sets)
+  if (job_.ensemble.present) {
+    grid_box.start.pop_back();
+    grid_box.count.pop_back();
+  }
+  Attractors attractors;
+  for (const Dataset& d : fields_)
+    if (d.per_grid_point || d.field == Field::attractor) {
+      attractors = group_attractors(b, static_cast<int>(job_.ensemble.count), static_cast<int>(job_.initial_state.size()),
+                                    kept_section_points(job_), job_.period_tolerance);
+      break;
+    }
   for (Dataset& d : fields_) {
     switch (d.field) {
       case Field::status: {
@@ -359,6 +386,9 @@ void ParallelAtlas::write_tile(const TileResult& result, int rank) {
         break;
       }
       case Field::period: write_box(d.id, box, d.trailing, d.mem_type, b.periods.data()); break;
+      case Field::attractor: write_box(d.id, box, d.trailing, d.mem_type, attractors.index.data()); break;
+      case Field::attractor_count: write_box(d.id, grid_box, d.trailing, d.mem_type, attractors.count.data()); break;
+      case Field::basin_share: write_box(d.id, grid_box, d.trailing, d.mem_type, attractors.share.data()); break;
       case Field::lyapunov: write_box(d.id, box, d.trailing, d.mem_type, b.lyapunov.data()); break;
       case Field::collapse: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.collapse, n, {0, 1}).data()); break;
       case Field::event_counts: {

@@ -61,6 +61,7 @@ class ParallelAtlas {
     h5::Handle id;
     hid_t mem_type;
     std::vector<hsize_t> trailing;
+    bool per_grid_point;
   };
   std::string path_;
   const Job& job_;

@@ -28,6 +28,9 @@ const char* field_name(Field f) {
     case Field::min: return "min";
     case Field::sections: return "sections";
     case Field::period: return "period";
+    case Field::attractor: return "attractor";
+    case Field::attractor_count: return "attractor_count";
+    case Field::basin_share: return "basin_share";
     case Field::collapse: return "collapse";
     case Field::lyapunov: return "lyapunov";
     case Field::event_counts: return "event_counts";
@@ -44,6 +47,7 @@ namespace {
 
 constexpr Field all_fields[] = {Field::status,         Field::t_end,          Field::y_end,      Field::y0,
                                 Field::max,            Field::min,            Field::sections,   Field::period,
+                                Field::attractor,      Field::attractor_count, Field::basin_share,
                                 Field::collapse,       Field::lyapunov,       Field::event_counts,
                                 Field::event_time,     Field::event_state,    Field::accepted_steps,
                                 Field::rejected_steps, Field::rhs_evaluations};
@@ -494,7 +498,10 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
           for (Field candidate : all_fields) known += std::string(known.empty() ? "" : ", ") + field_name(candidate);
           r.fail(item, "output.fields", "unknown field '" + name + "' (known: " + known + ")");
         }
-        if ((name == "sections" || name == "period") && !(job.protocol.section_period > 0))
+        const bool multistability = name == "attractor" || name == "attractor_count" || name == "basin_share";
+        if (multistability && !job.ensemble.present)
+          r.fail(item, "output.fields", "'" + name + "' compares ensemble members: it needs [ensemble]");
+        if ((name == "sections" || name == "period" || multistability) && !(job.protocol.section_period > 0))
           r.fail(item, "output.fields", "'" + name + "' needs protocol.section_period");
         if (name == "lyapunov" && !model.events.empty())
           r.fail(item, "output.fields", "Lyapunov exponents of " + model.name + " (a model with events) are not available");
@@ -512,6 +519,10 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
       if (job.components.empty()) r.fail(*c, "output.components", "is empty");
     }
     if (auto* s = t.get("tile_size")) job.tile_size = r.integer(*s, "output.tile_size", 1, 100000000);
+    for (Field f : job.fields)
+      if ((f == Field::attractor || f == Field::attractor_count || f == Field::basin_share) && job.tile_size < job.ensemble.count)
+        r.fail(t, "output.tile_size", "must hold a grid point's " + std::to_string(job.ensemble.count) +
+                                          " members to compare them (multistability fields)");
   }
   if (std::find(job.fields.begin(), job.fields.end(), Field::status) == job.fields.end())
     job.fields.insert(job.fields.begin(), Field::status);  // the atlas always says how each problem ended

@@ -88,7 +88,8 @@ BatchRequest tile_request(const Job& job) {
   rq.protocol = job.protocol;
   for (Field f : job.fields) {
     if (f == Field::sections) rq.record_samples = true;
-    if (f == Field::period) rq.record_period = true;
+    if (f == Field::period || f == Field::attractor || f == Field::attractor_count || f == Field::basin_share)
+      rq.record_period = true;
     if (f == Field::collapse) rq.record_collapse = true;
     if (f == Field::lyapunov) rq.record_lyapunov = true;
     if (f == Field::max || f == Field::min) rq.record_extrema = true;

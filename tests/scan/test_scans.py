@@ -271,6 +271,50 @@ class AtlasContent(unittest.TestCase):
         self.assertAlmostEqual(float(impacts[-1][3]), y2e[5, 9], delta=1e-9)
         shutil.rmtree(d)
 
+    def test_multistability_of_the_lorenz_fixed_points(self):
+        # rho = 15 and 20: two stable fixed points C+ and C- (members split by the sign of x);
+        # rho = 28: the chaotic attractor, no periodic one.
+        d = tempfile.mkdtemp(prefix="odeatlas-ms-")
+        job = os.path.join(d, "ms.toml")
+        with open(job, "w") as f:
+            f.write("""model = "lorenz"
+[[axes]]
+name = "rho"
+values = [15.0, 20.0, 28.0]
+[ensemble]
+count = 8
+seed = 5
+[ensemble.ranges]
+y1 = [-15.0, 15.0]
+y2 = [-15.0, 15.0]
+y3 = [0.0, 40.0]
+[solver]
+method = "dopri5"
+rtol = 1e-10
+atol = 1e-10
+[protocol]
+section_period = 0.5
+transient_periods = 400
+recorded_periods = 16
+[output]
+fields = ["status", "y_end", "period", "attractor", "attractor_count", "basin_share"]
+tile_size = 8
+""")
+        out = os.path.join(d, "ms.h5")
+        run(2, job, out)
+        with h5py.File(out, "r") as f:
+            count, index, share = f["attractor_count"][()], f["attractor"][()], f["basin_share"][()]
+            sign = np.sign(f["y_end"][:, :, 0])
+            self.assertEqual(count.shape, (3,))
+            self.assertEqual([x.label for x in f["attractor_count"].dims], ["rho"])
+            self.assertEqual(list(count), [2, 2, 0])
+            for g in (0, 1):
+                for k in (0, 1):  # members on one attractor share the sign of x: one fixed point
+                    self.assertEqual(len(set(sign[g][index[g] == k])), 1)
+                self.assertAlmostEqual(np.nansum(share[g]), 1.0)
+            self.assertTrue((index[2] == -1).all())
+        shutil.rmtree(d)
+
     def test_bouncing_ball_ensemble_against_the_analytic_impact_times(self):
         d = tempfile.mkdtemp(prefix="odeatlas-h5-")
         out = os.path.join(d, "b.h5")

@@ -272,3 +272,39 @@ TEST(Lyapunov, ModelsWithEventsAreRefused) {
 
 }  // namespace
 }  // namespace odeatlas
+
+#include "src/scan/attractors.hpp"
+
+namespace odeatlas {
+namespace {
+
+TEST(Multistability, CyclicShiftsOfOneOrbitAreOneAttractor) {
+  // Harmonic oscillators sampled every half period are period 2. Members starting at (a, 0) and
+  // (-a, 0) lie on the same orbit, half a period apart: one attractor. Another amplitude is
+  // another orbit (neutral dynamics keep them apart).
+  BatchRequest rq;
+  rq.model = "harmonic";
+  rq.solver.rtol = {1e-11};
+  rq.solver.atol = {1e-11};
+  rq.record_period = true;
+  rq.section_points = 8;
+  rq.protocol.section_period = 3.14159265358979323846;
+  rq.protocol.transient_periods = 1;
+  rq.protocol.recorded_periods = 8;
+  rq.protocol.t_end = rq.protocol.section_time(9);
+  rq.count = 4;  // one grid point, four members
+  rq.params = {1.0, 1.0, 1.0, 1.0};
+  rq.y0 = {1.0, -1.0, 0.5, 1.0, /**/ 0.0, 0.0, 0.0, 0.0};
+  BatchResult r;
+  make_cpu_backend()->run(rq, r);
+  ASSERT_EQ(r.periods, (std::vector<int>{2, 2, 2, 2}));
+  const Attractors a = group_attractors(r, 4, 2, 8, 1e-6);
+  EXPECT_EQ(a.count, (std::vector<int>{2}));
+  EXPECT_EQ(a.index, (std::vector<int>{0, 0, 1, 0}));
+  EXPECT_DOUBLE_EQ(a.share[0], 0.75);
+  EXPECT_DOUBLE_EQ(a.share[1], 0.25);
+  EXPECT_TRUE(std::isnan(a.share[2]));
+}
+
+}  // namespace
+}  // namespace odeatlas
