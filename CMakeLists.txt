@@ -54,6 +54,8 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus REQUIRED CONFIG)
 find_package(Threads REQUIRED)
+find_package(PNG REQUIRED)
+find_package(Freetype REQUIRED)
 
 # --- Version -----------------------------------------------------------------------------------
 set(ODEATLAS_GIT_SUFFIX "")
@@ -82,6 +84,7 @@ add_library(odeatlas_core STATIC
   src/backends/backend_factory.cpp
   src/backends/cpu_backend.cpp
   src/cli/models_command.cpp
+  src/cli/render_command.cpp
   src/cli/status_command.cpp
   src/cli/trace_command.cpp
   src/job/job_parser.cpp
@@ -90,6 +93,8 @@ add_library(odeatlas_core STATIC
   src/run/signals.cpp
   src/run/tile_scheduler.cpp
   src/run/tile_writer.cpp
+  src/render/image.cpp
+  src/render/palette.cpp
   src/scan/attractors.cpp
   src/scan/scan_space.cpp
   src/solver_keys.cpp
@@ -99,7 +104,7 @@ add_library(odeatlas_core STATIC
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
 target_link_libraries(odeatlas_core PUBLIC odeatlas_kernels MPI::MPI_CXX HDF5::HDF5 ${HDF5_HL_LIBRARIES}
                                            spdlog::spdlog fmt::fmt CLI11::CLI11 OpenMP::OpenMP_CXX
-                                           tomlplusplus::tomlplusplus Threads::Threads)
+                                           tomlplusplus::tomlplusplus Threads::Threads PNG::PNG Freetype::Freetype)
 target_compile_options(odeatlas_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${ODEATLAS_WARNINGS}>)
 if(ODEATLAS_WITH_CUDA)
   target_sources(odeatlas_core PRIVATE src/backends/cuda_backend.cu)

@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "src/cli/models_command.hpp"
+#include "src/cli/render_command.hpp"
 #include "src/cli/status_command.hpp"
 #include "src/cli/trace_command.hpp"
 #include "src/run/run_command.hpp"
@@ -25,6 +26,8 @@ int main(int argc, char** argv) {
   CLI::App* trace = add_trace_command(app, trace_args);
   RunArguments run_args;
   CLI::App* run = add_run_command(app, run_args);
+  RenderArguments render_args;
+  CLI::App* render = add_render_command(app, render_args);
   std::string status_path;
   CLI::App* status = app.add_subcommand("status", "progress and status counts of an atlas");
   status->add_option("atlas", status_path, "atlas file")->required();
@@ -43,6 +46,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (trace->parsed()) return run_trace(trace_args, std::cout, std::cerr);
+    if (render->parsed()) {
+      render_field(render_args);
+      return 0;
+    }
     if (status->parsed()) {
       print_status(status_path, std::cout);
       return 0;

@@ -251,6 +251,34 @@ class AtlasContent(unittest.TestCase):
             self.assertIn("dopri5", f.attrs["solver"])
         shutil.rmtree(d)
 
+    def test_render_draws_fields_and_rejects_bad_requests(self):
+        import matplotlib.image
+        d = tempfile.mkdtemp(prefix="odeatlas-render-")
+        out = os.path.join(d, "g.h5")
+        run(2, os.path.join(ROOT, "jobs", "prv_grazing_demo.toml"), out, "--set", "axes.0.linspace=[7.5, 10.0, 24]",
+            "--set", "axes.1.linspace=[0.0, 1.0, 32]")
+        png = os.path.join(d, "g.png")
+        subprocess.run([BIN, "render", out, "--field", "event_state", "--select", "component=y2", "--abs",
+                        "--low", "0", "--high", "1.5", "--out", png], check=True, capture_output=True)
+        img = matplotlib.image.imread(png)
+        self.assertGreater(img.shape[0], 300)
+        self.assertGreater(img.shape[1], 400)
+        with h5py.File(out, "r") as f:
+            y2e = np.abs(f["event_state"][:, :, 0])
+        # The cell of the largest |y2E| (>= 1.5) is pure red, the smallest nearly white.
+        cell = min(600 // 32, 600 // 24)
+        iy, ix = np.unravel_index(np.argmax(y2e), y2e.shape)
+        px = img[50 + 24 * cell - iy * cell - cell // 2, 90 + ix * cell + cell // 2]
+        self.assertGreater(px[0], 0.95)
+        self.assertLess(px[1], 0.05 + max(0.0, 1 - y2e.max() / 1.5))
+        for args, needle in ((["--field", "nope"], "no field"), (["--field", "status", "--select", "zz=1"], "no dimension"),
+                             (["--field", "status", "--palette", "rainbow"], "palette"),
+                             (["--field", "status", "--select", "y3=8"], "two dimensions")):
+            p = subprocess.run([BIN, "render", out, *args, "--out", png], capture_output=True, text=True)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn(needle, p.stderr)
+        shutil.rmtree(d)
+
     def test_grazing_protocol_records_y2e(self):
         d = tempfile.mkdtemp(prefix="odeatlas-h5-")
         out = os.path.join(d, "g.h5")
