@@ -17,6 +17,7 @@ gtest_discover_tests(test_kernels TEST_PREFIX "kernels.")
 
 add_executable(test_host
   src/test_backends.cpp
+  src/test_diagnostics.cpp
   src/test_jobs.cpp
   src/test_options.cpp)
 target_link_libraries(test_host PRIVATE odeatlas_core GTest::gtest_main)

@@ -4,12 +4,7 @@
 # suite, and `odeatlas run` on the GPU against the CPU. Writes its logs to $OUT.
 # usage: tests/gpu/device_check.sh BUNDLE.tar.xz
 set -u
-out=${OUT:-/tmp/out}
-mkdir -p "$out" /tmp/rt-x
-tar -xJf "$1" -C /tmp/rt-x
-rt=$(ls -d /tmp/rt-x/*/ | head -1)
-. "$rt/env.sh"
-export PMIX_MCA_pcompress_base_silence_warning=1 OMPI_MCA_rmaps_base_oversubscribe=1
+. "$(dirname "$0")/bundle_env.sh"
 nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | tee "$out/gpu.txt"
 (cd /tmp && GTEST_COLOR=no test_gpu) >"$out/test_gpu.txt" 2>&1
 echo "test_gpu exit $?: $(grep -E 'PASSED|FAILED' "$out/test_gpu.txt" | tr '\n' ' ')"

@@ -4,12 +4,7 @@
 # pressure-relief-valve grazing maps for k = 1, 2, 5 (Fig. 4).
 # usage: tests/gpu/validation_runs.sh BUNDLE.tar.xz
 set -u
-out=${OUT:-/tmp/out}
-mkdir -p "$out" /tmp/rt-v
-tar -xJf "$1" -C /tmp/rt-v
-rt=$(ls -d /tmp/rt-v/*/ | head -1)
-. "$rt/env.sh"
-export PMIX_MCA_pcompress_base_silence_warning=1
+. "$(dirname "$0")/bundle_env.sh"
 nvidia-smi --query-gpu=name,driver_version --format=csv,noheader
 run() { local name=$1; shift; local s=$(date +%s.%N)
   mpirun -np 1 odeatlas run "$@" --out "$out/$name.h5" --backend cuda --progress-interval 20 2>&1 | grep -vE "pcompress|pmix|ignored" | tail -2

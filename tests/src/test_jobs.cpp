@@ -264,25 +264,5 @@ TEST(ShippedJobs, TheCampaignJobsParseWithTheirSizes) {
   }
 }
 
-TEST(Diagnostics, PeriodIgnoresTheVariationalComponents) {
-  BatchRequest rq;
-  rq.model = "harmonic";
-  rq.solver.rtol = {1e-11};
-  rq.solver.atol = {1e-11};
-  rq.record_period = true;
-  rq.record_lyapunov = true;
-  rq.section_points = 8;
-  rq.protocol.section_period = 3.14159265358979323846;
-  rq.protocol.transient_periods = 2;
-  rq.protocol.recorded_periods = 8;
-  rq.protocol.t_end = rq.protocol.section_time(10);
-  rq.count = 1;
-  rq.params = {1.0};
-  rq.y0 = {1.0, 0.0};
-  BatchResult r;
-  make_cpu_backend()->run(rq, r);
-  EXPECT_EQ(r.periods[0], 2);  // y alternates; w and L (not periodic) are not compared
-}
-
 }  // namespace
 }  // namespace odeatlas

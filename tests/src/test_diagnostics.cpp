@@ -1,0 +1,145 @@
+// Diagnostics computed while integrating, checked on orbits with known answers: the period on
+// the section, the last section points and the collapse pair, the largest Lyapunov exponent,
+// and multistability among ensemble members.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "src/backends/backend.hpp"
+#include "src/scan/attractors.hpp"
+
+namespace odeatlas {
+namespace {
+
+constexpr double pi = 3.14159265358979323846;
+
+/// Harmonic oscillators (omega = 1) from (x0, 0), sampled every `period`: `transient` samples,
+/// then `recorded` ones, with dopri5 at 1e-11.
+BatchRequest sectioned_harmonic(const std::vector<double>& x0, double period, int transient, int recorded) {
+  BatchRequest rq;
+  rq.model = "harmonic";
+  rq.solver.method = "dopri5";
+  rq.solver.rtol = {1e-11};
+  rq.solver.atol = {1e-11};
+  rq.protocol.section_period = period;
+  rq.protocol.transient_periods = transient;
+  rq.protocol.recorded_periods = recorded;
+  rq.protocol.t_end = rq.protocol.section_time(transient + recorded);
+  rq.count = static_cast<long long>(x0.size());
+  rq.params.assign(x0.size(), 1.0);
+  rq.y0 = x0;
+  rq.y0.resize(2 * x0.size(), 0.0);
+  return rq;
+}
+
+BatchResult run_cpu(const BatchRequest& rq) {
+  BatchResult r;
+  make_cpu_backend()->run(rq, r);
+  return r;
+}
+
+TEST(Diagnostics, PeriodOfTheAttractorOnTheSection) {
+  // x = cos t sampled every T: period 1 for T = 2 pi, 2 for pi, 3 for 2 pi/3, 5 for 2 pi/5,
+  // none for T = 1 (incommensurate).
+  for (const auto& [T, expected] : std::vector<std::pair<double, int>>{{2 * pi, 1}, {pi, 2}, {2 * pi / 3, 3}, {1.0, 0}, {2 * pi / 5, 5}}) {
+    BatchRequest rq = sectioned_harmonic({1.0}, T, 3, 20);
+    rq.record_period = true;
+    rq.section_points = 12;
+    const BatchResult r = run_cpu(rq);
+    EXPECT_EQ(r.periods[0], expected) << "T = " << T;
+    EXPECT_EQ(r.sample_counts[0], 20);
+  }
+  BatchRequest chaos = sectioned_harmonic({1.0}, 0.7, 50, 32);  // then made the Lorenz attractor: no period
+  chaos.model = "lorenz";
+  chaos.params = {10.0, 28.0, 8.0 / 3.0};
+  chaos.y0 = {1.0, 1.0, 1.0};
+  chaos.record_period = true;
+  chaos.section_points = 32;
+  EXPECT_EQ(run_cpu(chaos).periods[0], 0);
+}
+
+TEST(Diagnostics, PeriodIgnoresTheVariationalComponents) {
+  BatchRequest rq = sectioned_harmonic({1.0}, pi, 2, 8);
+  rq.record_period = true;
+  rq.record_lyapunov = true;
+  rq.section_points = 8;
+  EXPECT_EQ(run_cpu(rq).periods[0], 2);  // x alternates; w and L (not periodic) are not compared
+}
+
+TEST(Diagnostics, LastSectionPointsAndCollapse) {
+  BatchRequest rq = sectioned_harmonic({2.0}, 0.5, 2, 16);  // recorded part: t in (1, 9]
+  rq.record_samples = true;
+  rq.record_collapse = true;
+  rq.section_points = 3;
+  const BatchResult r = run_cpu(rq);
+  ASSERT_EQ(r.samples.size(), 3u * 2u);
+  EXPECT_EQ(r.sample_counts[0], 16);
+  // Recorded sample j is at t = 0.5 (3 + j); the ring keeps j = 13, 14, 15 (t = 8, 8.5, 9) in
+  // slots 13 % 3 = 1, 2, 0.
+  const double t_of_slot[3] = {9.0, 8.0, 8.5};
+  for (int slot = 0; slot < 3; ++slot)
+    EXPECT_NEAR(r.samples[static_cast<std::size_t>(slot * 2)], 2 * std::cos(t_of_slot[slot]), 1e-8);
+  // y1 = 2 cos t on (1, 9]: its maximum 2 at t = 2 pi (to the spacing of accepted steps), then
+  // the minimum after it, 2 cos 9 at the end.
+  EXPECT_NEAR(r.collapse[0], 2.0, 1e-3);
+  EXPECT_LE(r.collapse[0], 2.0 + 1e-9);
+  EXPECT_NEAR(r.collapse[1], 2 * std::cos(9.0), 1e-8);
+}
+
+double largest_lyapunov(const std::string& model, std::vector<double> params, std::vector<double> y0, double t_end,
+                        double period, int transient) {
+  BatchRequest rq = sectioned_harmonic({0.0}, period, transient, static_cast<int>(t_end / period) - transient);
+  rq.model = model;
+  rq.solver.rtol = {1e-10};
+  rq.solver.atol = {1e-10};
+  rq.record_lyapunov = true;
+  rq.params = std::move(params);
+  rq.y0 = std::move(y0);
+  const BatchResult r = run_cpu(rq);
+  EXPECT_EQ(r.status[0], 0);
+  EXPECT_EQ(r.dimension, 2 * static_cast<int>(rq.y0.size()) + 1);
+  return r.lyapunov[0];
+}
+
+TEST(Lyapunov, LorenzMatchesThePublishedValue) {
+  // Sprott: 0.9056 for sigma = 10, rho = 28, beta = 8/3 (RK4, 1e9 steps).
+  const double le = largest_lyapunov("lorenz", {10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0}, 2000.0, 1.0, 20);
+  EXPECT_NEAR(le, 0.9056, 0.006);  // 0.9072 at T = 2000, 0.9064 at T = 5000 (dopri5 1e-10)
+}
+
+TEST(Lyapunov, DampedLinearOscillatorDecaysAtHalfTheDamping) {
+  // x'' + k x' + x = a cos t (duffing with b = 0) is linear: both exponents are -k/2.
+  EXPECT_NEAR(largest_lyapunov("duffing", {0.2, 0.0, 0.3, 1.0}, {0.5, 0.0}, 400.0, 2 * pi, 2), -0.1, 2e-3);
+}
+
+TEST(Lyapunov, HarmonicOscillatorIsNeutral) {
+  EXPECT_NEAR(largest_lyapunov("harmonic", {1.3}, {1.0, 0.0}, 500.0, 1.0, 10), 0.0, 1e-2);
+}
+
+TEST(Lyapunov, ModelsWithEventsAreRefused) {
+  BatchRequest rq = sectioned_harmonic({1.0}, 0.5, 0, 2);
+  rq.model = "bouncing_ball";
+  rq.record_lyapunov = true;
+  rq.params = {9.81, 0.8};
+  BatchResult r;
+  EXPECT_THROW(make_cpu_backend()->run(rq, r), std::invalid_argument);
+}
+
+TEST(Multistability, CyclicShiftsOfOneOrbitAreOneAttractor) {
+  // Sampled every half period, harmonic orbits are period 2. Members from (a, 0) and (-a, 0) lie
+  // on one orbit, half a period apart: one attractor. Another amplitude is another orbit.
+  BatchRequest rq = sectioned_harmonic({1.0, -1.0, 0.5, 1.0}, pi, 1, 8);  // one grid point, four members
+  rq.record_period = true;
+  rq.section_points = 8;
+  const BatchResult r = run_cpu(rq);
+  ASSERT_EQ(r.periods, (std::vector<int>{2, 2, 2, 2}));
+  const Attractors a = group_attractors(r, 4, 2, 8, 1e-6);
+  EXPECT_EQ(a.count, (std::vector<int>{2}));
+  EXPECT_EQ(a.index, (std::vector<int>{0, 0, 1, 0}));
+  EXPECT_DOUBLE_EQ(a.share[0], 0.75);
+  EXPECT_DOUBLE_EQ(a.share[1], 0.25);
+  EXPECT_TRUE(std::isnan(a.share[2]));
+}
+
+}  // namespace
+}  // namespace odeatlas
