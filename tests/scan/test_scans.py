@@ -109,7 +109,7 @@ class Scans(unittest.TestCase):
         for seed in (1, 2, 3):
             random.seed(seed)
             out = self.path(f"kill{seed}.h5")
-            delay = random.uniform(0.3, max(0.4, 0.9 * self.clean_seconds))
+            delay = random.uniform(0.3, max(0.4, 0.5 * self.clean_seconds))  # two ranks: about half the time
             self.start_then_signal(out, 2, signal.SIGKILL, delay, target="one")
             if os.path.exists(out):  # killed after creation: readable, and status works
                 with h5py.File(out, "r") as f:
@@ -121,7 +121,8 @@ class Scans(unittest.TestCase):
 
     def test_sigterm_to_every_rank_stops_cleanly_and_resumes(self):
         out = self.path("term.h5")
-        code, err = self.start_then_signal(out, 2, signal.SIGTERM, 0.5 * self.clean_seconds + 0.3)
+        # Two ranks finish in about half the clean (one-rank) time: signal well before that.
+        code, err = self.start_then_signal(out, 2, signal.SIGTERM, 0.3 * self.clean_seconds + 0.2)
         self.assertEqual(code, 75, err[-1500:])
         self.assertIn("interrupted", err)
         s = subprocess.run([BIN, "status", out], capture_output=True, text=True, check=True).stdout
@@ -132,7 +133,7 @@ class Scans(unittest.TestCase):
 
     def test_sigusr1_to_the_launcher_and_sigint_to_a_plain_process(self):
         out = self.path("usr1.h5")
-        code, err = self.start_then_signal(out, 2, signal.SIGUSR1, 0.5 * self.clean_seconds + 0.3, target="launcher")
+        code, err = self.start_then_signal(out, 2, signal.SIGUSR1, 0.3 * self.clean_seconds + 0.2, target="launcher")
         self.assertEqual(code, 75, err[-1500:])
         run(2, LONG, out)
         assert_same(self, self.clean, out)
