@@ -108,6 +108,22 @@ ODEATLAS_HD bool handle_events(const Model& m, ProblemState<Model>& s,
   return true;
 }
 
+/// One attempted step of size h from the problem's current point (its f as the first stage).
+template <class Method, class Model>
+ODEATLAS_HD void attempt_step(const Model& m, ProblemState<Model>& s, double h, Stages<Method, Model::dimension>& st,
+                              Vec<Model::dimension>& y_out, Vec<Model::dimension>& err) {
+  st.k[0] = s.f;
+  s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, h, st, y_out, err);
+  ++s.attempts;
+}
+
+/// The problem has landed on a section time: count the sample, report it past the transient.
+template <class Model, class Observer>
+ODEATLAS_HD void take_sample(ProblemState<Model>& s, const Protocol& p, Observer& obs) {
+  ++s.samples;
+  if (s.samples > p.transient_periods) obs.on_sample(int(s.samples - p.transient_periods - 1), s.t, s.y);
+}
+
 }  // namespace detail
 
 /// Integrates a started problem until it ends: at p.t_end (completed, or time_limit when a
@@ -150,10 +166,8 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     const bool clipped = !(h * (1.0 + 1e-12) < target - s.t);
     if (clipped) h = target - s.t;
 
-    st.k[0] = s.f;
     Vec<N> y_new, err;
-    s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, h, st, y_new, err);
-    ++s.attempts;
+    detail::attempt_step<Method>(m, s, h, st, y_new, err);
 
     double h_next = h_proposed;
     if (adaptive) {
@@ -200,9 +214,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
           y_event = y_new;
         } else {
           double h_event = theta * h;
-          st.k[0] = s.f;
-          s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, h_event, st, y_event, err);
-          ++s.attempts;
+          detail::attempt_step<Method>(m, s, h_event, st, y_event, err);
           // One Newton correction on real steps: the interpolant's location error (O(h^4) for
           // the Hermite cubic) becomes second order in itself.
           const double g_event = m.event(hits.first, t_event, y_event);
@@ -218,9 +230,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
             if (is_finite(dt) && abs_value(dt) < 0.1 * h_event && h_event + dt <= h) {
               h_event += dt;
               t_event = s.t + h_event;
-              st.k[0] = s.f;
-              s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, h_event, st, y_event, err);
-              ++s.attempts;
+              detail::attempt_step<Method>(m, s, h_event, st, y_event, err);
             }
           }
         }
@@ -235,10 +245,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
         ++s.accepted;
         obs.on_step(s.t, s.y, recording);
         if (!detail::handle_events(m, s, fires, side_end, p, cfg.events, obs)) break;
-        if (sample_target && s.t == target) {
-          ++s.samples;
-          if (s.samples > p.transient_periods) obs.on_sample(int(s.samples - p.transient_periods - 1), s.t, s.y);
-        }
+        if (sample_target && s.t == target) detail::take_sample(s, p, obs);
         continue;
       }
       ODEATLAS_UNROLL
@@ -254,10 +261,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     s.h = h_next;
     ++s.accepted;
     obs.on_step(s.t, s.y, recording);
-    if (sample_target && clipped) {
-      ++s.samples;
-      if (s.samples > p.transient_periods) obs.on_sample(int(s.samples - p.transient_periods - 1), s.t, s.y);
-    }
+    if (sample_target && clipped) detail::take_sample(s, p, obs);
   }
   obs.on_end(s.status, s.t, s.y);
 }
