@@ -53,6 +53,7 @@ find_package(fmt REQUIRED CONFIG)
 find_package(CLI11 REQUIRED CONFIG)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(tomlplusplus REQUIRED CONFIG)
+find_package(nlohmann_json 3 REQUIRED CONFIG)
 find_package(Threads REQUIRED)
 find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
@@ -78,11 +79,16 @@ set(ODEATLAS_WARNINGS -Wall -Wextra -Wpedantic)
 
 # --- Host code ---------------------------------------------------------------------------------
 add_library(odeatlas_core STATIC
+  src/analysis/focal_points.cpp
+  src/analysis/focal_refinement.cpp
+  src/analysis/jump_lines.cpp
   src/atlas/atlas.cpp
+  src/atlas/field_grid.cpp
   src/atlas/h5.cpp
   src/atlas/run_log.cpp
   src/backends/backend_factory.cpp
   src/backends/cpu_backend.cpp
+  src/cli/grazing_command.cpp
   src/cli/models_command.cpp
   src/cli/render_command.cpp
   src/cli/status_command.cpp
@@ -95,7 +101,10 @@ add_library(odeatlas_core STATIC
   src/run/tile_writer.cpp
   src/render/image.cpp
   src/render/palette.cpp
+  src/render/ticks.cpp
+  src/render/trace_plot.cpp
   src/scan/attractors.cpp
+  src/scan/batch_request.cpp
   src/scan/scan_space.cpp
   src/solver_keys.cpp
   src/util/logging.cpp
@@ -104,7 +113,7 @@ add_library(odeatlas_core STATIC
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
 target_link_libraries(odeatlas_core PUBLIC odeatlas_kernels MPI::MPI_CXX HDF5::HDF5 ${HDF5_HL_LIBRARIES}
                                            spdlog::spdlog fmt::fmt CLI11::CLI11 OpenMP::OpenMP_CXX
-                                           tomlplusplus::tomlplusplus Threads::Threads PNG::PNG Freetype::Freetype)
+                                           tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG Freetype::Freetype)
 target_compile_options(odeatlas_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${ODEATLAS_WARNINGS}>)
 if(ODEATLAS_WITH_CUDA)
   target_sources(odeatlas_core PRIVATE src/backends/cuda_backend.cu)

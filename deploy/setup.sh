@@ -14,7 +14,7 @@ $sudo apt-get install -y -q --no-install-recommends \
   build-essential cmake ninja-build git pkg-config \
   libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools \
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libcli11-dev libtomlplusplus-dev \
-  libpng-dev libfreetype-dev fonts-dejavu-core \
+  libpng-dev libfreetype-dev fonts-dejavu-core nlohmann-json3-dev \
   python3 python3-h5py python3-numpy python3-scipy python3-matplotlib
 
 # Open MPI refuses root and more ranks than cores unless told; tests start a few ranks.

@@ -7,6 +7,7 @@
 
 #include "kernels/observers.hpp"
 #include "kernels/periodicity.hpp"
+#include "kernels/slowest_passage.hpp"
 #include "kernels/tangent.hpp"
 
 namespace odeatlas {
@@ -37,6 +38,7 @@ struct BatchView {
   double* minima = nullptr;
   double* event_t = nullptr;          ///< time of the last (stopping) event occurrence
   double* event_y = nullptr;          ///< [component][problem] state just before its affect
+  double* min_speed = nullptr;        ///< least |f(t, y)| over the recorded steps (SlowestPassage)
 };
 
 template <class Method, class Model>
@@ -54,7 +56,8 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
 
-  Observers<SectionWriter<N>, RunningExtrema<N>, LastEvent<N>, MaximumThenMinimum<N>, LyapunovObserver<Model>> obs{};
+  Observers<SectionWriter<N>, RunningExtrema<N>, LastEvent<N>, MaximumThenMinimum<N>, LyapunovObserver<Model>,
+            SlowestPassage<Model>> obs{};
   obs.head.samples = v.samples;
   obs.head.stride = n;
   obs.head.problem = i;
@@ -67,12 +70,15 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
     protocol.t_end = protocol.section_time(protocol.transient_periods + protocol.recorded_periods);
   }
   LyapunovObserver<Model>& lyapunov = obs.tail.tail.tail.tail.head;
+  SlowestPassage<Model>& slowest = obs.tail.tail.tail.tail.tail.head;
+  if (v.min_speed) slowest.model = &model;
   lyapunov.t_start = protocol.t0;  // without sections, from the start (w is a unit vector, L = 0)
   lyapunov.started = !(protocol.section_period > 0);
   ProblemState<Model> s;
   start_problem<Method>(model, s, protocol, cfg, y0);
   if (s.status == Status::running) integrate<Method>(model, s, protocol, cfg, obs);
   if (v.lyapunov) v.lyapunov[i] = lyapunov.exponent;
+  if (v.min_speed) v.min_speed[i] = slowest.speed < INFINITY ? slowest.speed : NAN;
 
   if (v.t) v.t[i] = s.t;
   if (v.y) {

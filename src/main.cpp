@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "src/cli/grazing_command.hpp"
 #include "src/cli/models_command.hpp"
 #include "src/cli/render_command.hpp"
 #include "src/cli/status_command.hpp"
@@ -27,7 +28,9 @@ int main(int argc, char** argv) {
   RunArguments run_args;
   CLI::App* run = add_run_command(app, run_args);
   RenderArguments render_args;
-  CLI::App* render = add_render_command(app, render_args);
+  CLI::App* render_cmd = add_render_command(app, render_args);
+  GrazingArguments grazing_args;
+  CLI::App* grazing = add_grazing_command(app, grazing_args);
   std::string status_path;
   CLI::App* status = app.add_subcommand("status", "progress and status counts of an atlas");
   status->add_option("atlas", status_path, "atlas file")->required();
@@ -46,8 +49,12 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (trace->parsed()) return run_trace(trace_args, std::cout, std::cerr);
-    if (render->parsed()) {
-      render_field(render_args);
+    if (render_cmd->parsed()) {
+      render(render_args);
+      return 0;
+    }
+    if (grazing->parsed()) {
+      extract_grazing_lines(grazing_args);
       return 0;
     }
     if (status->parsed()) {

@@ -43,6 +43,7 @@ struct BatchRequest {
   bool record_lyapunov = false;  ///< integrate the variational equation too: the largest Lyapunov exponent
   bool record_extrema = false;  ///< keep max / min of each component over the recorded part
   bool record_last_event = false;  ///< keep time and state of the last (stopping) event
+  bool record_min_speed = false;   ///< the least phase-space speed over the recorded steps
   /// When set during a run, the remaining problems are skipped (the result is then unusable):
   /// how a signal abandons a tile in flight.
   const std::atomic<bool>* cancel = nullptr;
@@ -63,6 +64,7 @@ struct BatchResult {
   std::vector<double> maxima, minima;   ///< dimension rows
   std::vector<double> event_t;          ///< time of the last (stopping) event occurrence
   std::vector<double> event_y;          ///< dimension rows: the state just before its affect
+  std::vector<double> min_speed;        ///< least |f(t, y)| over the recorded steps
 };
 
 struct TraceRequest {

@@ -105,6 +105,7 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
     v.maxima = alloc(r.maxima, n * N);
     v.minima = alloc(r.minima, n * N);
   }
+  if (rq.record_min_speed) v.min_speed = alloc(r.min_speed, n);
   if (rq.record_last_event && NE > 0) {
     v.event_t = alloc(r.event_t, n);
     v.event_y = alloc(r.event_y, n * N);

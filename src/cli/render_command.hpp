@@ -1,10 +1,14 @@
 // `odeatlas render ATLAS.h5 --field F [--select DIM=VALUE ...] --out F.png`: a field over two
-// dimensions of an atlas, as a labelled PNG with a colour bar or legend.
+// dimensions of an atlas, as a labelled PNG with a colour bar or legend (optionally with lines
+// and points drawn over it); `odeatlas render TRACE.csv ... --out F.png`: a time series.
 #pragma once
 
 #include <optional>
 #include <string>
 #include <vector>
+
+#include "src/analysis/jump_lines.hpp"
+#include "src/atlas/field_grid.hpp"
 
 namespace CLI {
 class App;
@@ -13,18 +17,36 @@ class App;
 namespace odeatlas {
 
 struct RenderArguments {
-  std::string atlas, field, out;
-  std::vector<std::string> selects;  ///< DIM=VALUE (nearest coordinate), DIM=#INDEX, or a name (component=y2)
-  std::vector<std::string> wheres;   ///< FIELD=VALUE: keep only problems whose FIELD has VALUE
-  std::string reduce = "max";        ///< over the remaining dimensions (members): max, min, mean, first
+  std::vector<std::string> inputs;  ///< one atlas, or one or more trace CSV files
+  FieldQuery query;                 ///< atlas and field (query.atlas = inputs[0])
+  std::string out;
   std::string palette = "auto";
-  bool absolute = false;             ///< colour |value| (y2E is negative at an impact)
-  std::optional<double> low, high;   ///< colour range (default: the data's)
+  std::optional<double> low, high;  ///< colour range (default: the data's)
+  // Trace plots:
+  std::string component = "y1";     ///< what to plot against t
+  double grazing_velocity = 0.1;    ///< an impact slower than this counts as grazing
+  std::string grazing_component = "y2";
+  std::vector<std::string> labels;  ///< one per trace (default: the file names)
+};
+
+/// A point drawn over a field with error bars, in the grid's index coordinates.
+struct Marker {
+  double x = 0, y = 0, half_width_x = 0, half_width_y = 0;
+};
+
+/// Lines and points to draw over a field, in the grid's index coordinates.
+struct Overlay {
+  std::vector<Polyline> lines;
+  std::vector<Marker> points;
 };
 
 CLI::App* add_render_command(CLI::App& app, RenderArguments& args);
 
-/// Writes the PNG; InputError for unknown fields, dimensions, values or palettes.
-void render_field(const RenderArguments& args);
+/// Writes the PNG: a field of an atlas, or trace CSV time series (chosen by the input);
+/// InputError for unknown fields, dimensions, values, palettes or malformed traces.
+void render(const RenderArguments& args);
+
+/// Draws a field grid (with the overlay) into a PNG.
+void render_field(const FieldGrid& grid, const std::string& title, const RenderArguments& args, const Overlay& overlay = {});
 
 }  // namespace odeatlas

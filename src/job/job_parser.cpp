@@ -36,6 +36,7 @@ const char* field_name(Field f) {
     case Field::event_counts: return "event_counts";
     case Field::event_time: return "event_time";
     case Field::event_state: return "event_state";
+    case Field::min_speed: return "min_speed";
     case Field::accepted_steps: return "accepted_steps";
     case Field::rejected_steps: return "rejected_steps";
     case Field::rhs_evaluations: return "rhs_evaluations";
@@ -49,7 +50,8 @@ constexpr Field all_fields[] = {Field::status,         Field::t_end,          Fi
                                 Field::max,            Field::min,            Field::sections,   Field::period,
                                 Field::attractor,      Field::attractor_count, Field::basin_share,
                                 Field::collapse,       Field::lyapunov,       Field::event_counts,
-                                Field::event_time,     Field::event_state,    Field::accepted_steps,
+                                Field::event_time,     Field::event_state,    Field::min_speed,
+                                Field::accepted_steps,
                                 Field::rejected_steps, Field::rhs_evaluations};
 
 /// Nodes put in by `--set`, with the override that did it (copies lose their source).

@@ -5,6 +5,8 @@
 #include FT_FREETYPE_H
 #include <png.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
@@ -52,6 +54,37 @@ void Image::frame(int x, int y, int w, int h, Rgb c) {
   fill(x, y + h - 1, w, 1, c);
   fill(x, y, 1, h, c);
   fill(x + w - 1, y, 1, h, c);
+}
+
+void Image::line(double x0, double y0, double x1, double y1, Rgb c, double width) {
+  // Coverage of each pixel near the segment from its distance to it (a capsule of the width).
+  const double h = 0.5 * width;
+  const int i0 = static_cast<int>(std::floor(std::min(x0, x1) - h - 1)), i1 = static_cast<int>(std::ceil(std::max(x0, x1) + h + 1));
+  const int j0 = static_cast<int>(std::floor(std::min(y0, y1) - h - 1)), j1 = static_cast<int>(std::ceil(std::max(y0, y1) + h + 1));
+  const double dx = x1 - x0, dy = y1 - y0, len2 = dx * dx + dy * dy;
+  for (int j = std::max(0, j0); j <= std::min(height_ - 1, j1); ++j)
+    for (int i = std::max(0, i0); i <= std::min(width_ - 1, i1); ++i) {
+      const double px = i + 0.5 - x0, py = j + 0.5 - y0;
+      const double t = len2 > 0 ? std::clamp((px * dx + py * dy) / len2, 0.0, 1.0) : 0.0;
+      const double d = std::hypot(px - t * dx, py - t * dy);
+      const double a = std::clamp(h + 0.5 - d, 0.0, 1.0);
+      if (a > 0) blend(i, j, c, a);
+    }
+}
+
+void Image::disc(double x, double y, double r, Rgb c) {
+  for (int j = static_cast<int>(std::floor(y - r - 1)); j <= static_cast<int>(std::ceil(y + r + 1)); ++j)
+    for (int i = static_cast<int>(std::floor(x - r - 1)); i <= static_cast<int>(std::ceil(x + r + 1)); ++i) {
+      const double a = std::clamp(r + 0.5 - std::hypot(i + 0.5 - x, j + 0.5 - y), 0.0, 1.0);
+      if (a > 0) blend(i, j, c, a);
+    }
+}
+
+void Image::square(double x, double y, double r, Rgb c, double width) {
+  line(x - r, y - r, x + r, y - r, c, width);
+  line(x + r, y - r, x + r, y + r, c, width);
+  line(x + r, y + r, x - r, y + r, c, width);
+  line(x - r, y + r, x - r, y - r, c, width);
 }
 
 void Image::blend(int x, int y, Rgb c, double a) {

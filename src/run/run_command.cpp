@@ -17,6 +17,7 @@
 #include "src/run/signals.hpp"
 #include "src/run/tile_scheduler.hpp"
 #include "src/run/tile_writer.hpp"
+#include "src/scan/batch_request.hpp"
 #include "src/scan/scan_space.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/logging.hpp"
@@ -79,27 +80,6 @@ std::unique_ptr<Backend> choose_backend(const std::string& wanted, const Ranks& 
     omp_set_num_threads(std::max(1, cores / std::max(1, r.local_size)));
   }
   return make_cpu_backend();
-}
-
-BatchRequest tile_request(const Job& job) {
-  BatchRequest rq;
-  rq.model = job.model;
-  rq.solver = job.solver;
-  rq.protocol = job.protocol;
-  for (Field f : job.fields) {
-    if (f == Field::sections) rq.record_samples = true;
-    if (f == Field::period || f == Field::attractor || f == Field::attractor_count || f == Field::basin_share)
-      rq.record_period = true;
-    if (f == Field::collapse) rq.record_collapse = true;
-    if (f == Field::lyapunov) rq.record_lyapunov = true;
-    if (f == Field::max || f == Field::min) rq.record_extrema = true;
-    if (f == Field::event_time || f == Field::event_state) rq.record_last_event = true;
-  }
-  rq.section_points = job.section_points;
-  rq.max_period = job.max_period;
-  rq.period_tolerance = job.period_tolerance;
-  rq.cancel = &stop_requested();
-  return rq;
 }
 
 int scan(const RunArguments& a, const Ranks& r) {
@@ -176,7 +156,8 @@ int scan(const RunArguments& a, const Ranks& r) {
         if (tile < 0) break;
         TileResult result;
         result.tile = tile;
-        BatchRequest rq = tile_request(job);
+        BatchRequest rq = batch_request(job);
+        rq.cancel = &stop_requested();
         space.fill(space.tile_problems(tile), rq);
         const auto t0 = std::chrono::steady_clock::now();
         backend->run(rq, result.batch);

@@ -1,0 +1,33 @@
+// The slowest passage of a trajectory: the least phase-space speed |f(t, y)| (Euclidean norm
+// of the model's own components) over the accepted steps of the recorded part. It tends to 0
+// exactly for trajectories that run into an equilibrium, such as the orbits from the focal
+// points of grazing lines, which run into a saddle-focus (founding paper, Sect. 7).
+#pragma once
+
+#include <math.h>
+
+#include "kernels/hd.hpp"
+#include "kernels/observers.hpp"
+#include "kernels/tangent.hpp"
+#include "kernels/vec.hpp"
+
+namespace odeatlas {
+
+template <class Model>
+struct SlowestPassage : ObserverBase {
+  static constexpr int N = Model::dimension;
+  const Model* model = nullptr;  ///< null: not recorded (no extra right-hand-side evaluations)
+  double speed = INFINITY;
+  ODEATLAS_HD void on_step(double t, const Vec<N>& y, bool recording) {
+    if (!model || !recording) return;
+    Vec<N> f;
+    model->rhs(t, y, f);
+    constexpr int M = system_dimension<Model>();
+    double s = 0;
+    ODEATLAS_UNROLL
+    for (int i = 0; i < M; ++i) s += f[i] * f[i];
+    speed = fmin(speed, sqrt(s));
+  }
+};
+
+}  // namespace odeatlas

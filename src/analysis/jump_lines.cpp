@@ -1,0 +1,105 @@
+// Jump-line extraction (see jump_lines.hpp).
+#include "src/analysis/jump_lines.hpp"
+
+#include <array>
+#include <cmath>
+
+namespace odeatlas {
+
+namespace {
+
+/// Cells a, b are neighbours, and before_a / after_b the next cells beyond them in the same
+/// direction (NaN off the grid). Beside a line the grazing side rises like a square root, so
+/// its first two cells may differ by more than `jump` too: a pair counts only when its jump is
+/// at least the one on the far side of its low cell.
+bool straddles(double before_a, double a, double b, double after_b, const JumpCriteria& c) {
+  if (std::isnan(a) || std::isnan(b)) return false;
+  a = std::fabs(a);
+  b = std::fabs(b);
+  const double lo = std::fmin(a, b), hi = std::fmax(a, b);
+  const double beyond_low = std::fabs(a <= b ? before_a : after_b);
+  if (!std::isnan(beyond_low) && std::fabs(beyond_low - lo) > hi - lo) return false;
+  return lo < c.zero && hi - lo > c.jump && lo < c.ratio * hi;
+}
+
+/// Crossings live on the edges between neighbouring cells: horizontal edge h(iy, ix) joins
+/// (iy, ix) and (iy, ix + 1), vertical edge v(iy, ix) joins (iy, ix) and (iy + 1, ix).
+struct EdgeGraph {
+  std::size_t nx, ny;
+  std::vector<char> marked;             // [horizontal edges..., vertical edges...]
+  std::vector<std::array<long long, 2>> links;
+  long long horizontal(std::size_t iy, std::size_t ix) const { return static_cast<long long>(iy * nx + ix); }
+  long long vertical(std::size_t iy, std::size_t ix) const { return static_cast<long long>(ny * nx + iy * nx + ix); }
+  GridPoint point(long long e) const {
+    const std::size_t n = static_cast<std::size_t>(e);
+    if (n < ny * nx) return {static_cast<double>(n % nx) + 0.5, static_cast<double>(n / nx)};
+    const std::size_t m = n - ny * nx;
+    return {static_cast<double>(m % nx), static_cast<double>(m / nx) + 0.5};
+  }
+  void link(long long a, long long b) {
+    for (long long from : {a, b}) {
+      auto& l = links[static_cast<std::size_t>(from)];
+      (l[0] < 0 ? l[0] : l[1]) = from == a ? b : a;
+    }
+  }
+};
+
+}  // namespace
+
+std::vector<Polyline> extract_jump_lines(const std::vector<double>& v, std::size_t nx, std::size_t ny,
+                                         const JumpCriteria& c) {
+  EdgeGraph g{nx, ny, std::vector<char>(2 * nx * ny, 0), std::vector<std::array<long long, 2>>(2 * nx * ny, {-1, -1})};
+  auto at = [&](long long iy, long long ix) {
+    return iy < 0 || ix < 0 || iy >= static_cast<long long>(ny) || ix >= static_cast<long long>(nx)
+               ? NAN
+               : v[static_cast<std::size_t>(iy) * nx + static_cast<std::size_t>(ix)];
+  };
+  for (long long iy = 0; iy < static_cast<long long>(ny); ++iy)
+    for (long long ix = 0; ix < static_cast<long long>(nx); ++ix) {
+      const std::size_t y = static_cast<std::size_t>(iy), x = static_cast<std::size_t>(ix);
+      if (x + 1 < nx && straddles(at(iy, ix - 1), at(iy, ix), at(iy, ix + 1), at(iy, ix + 2), c))
+        g.marked[static_cast<std::size_t>(g.horizontal(y, x))] = 1;
+      if (y + 1 < ny && straddles(at(iy - 1, ix), at(iy, ix), at(iy + 1, ix), at(iy + 2, ix), c))
+        g.marked[static_cast<std::size_t>(g.vertical(y, x))] = 1;
+    }
+  // Each 2 x 2 block links its marked edges in pairs: bottom, right, top, left around it.
+  for (std::size_t iy = 0; iy + 1 < ny; ++iy)
+    for (std::size_t ix = 0; ix + 1 < nx; ++ix) {
+      const std::array<long long, 4> around = {g.horizontal(iy, ix), g.vertical(iy, ix + 1), g.horizontal(iy + 1, ix),
+                                               g.vertical(iy, ix)};
+      std::array<long long, 4> m{};
+      int n = 0;
+      for (long long e : around)
+        if (g.marked[static_cast<std::size_t>(e)]) m[static_cast<std::size_t>(n++)] = e;
+      if (n == 2) g.link(m[0], m[1]);
+      if (n == 3) g.link(m[0], m[1]);  // the third ends here
+      if (n == 4) {  // a saddle: two lines pass, each turning through one corner
+        g.link(m[0], m[1]);
+        g.link(m[2], m[3]);
+      }
+    }
+  // Walk the paths from their ends, then the closed loops that are left.
+  std::vector<char> used(g.marked.size(), 0);
+  std::vector<Polyline> lines;
+  auto walk = [&](long long start) {
+    Polyline line;
+    long long previous = -1, at = start;
+    while (at >= 0 && !used[static_cast<std::size_t>(at)]) {
+      used[static_cast<std::size_t>(at)] = 1;
+      line.push_back(g.point(at));
+      const auto& l = g.links[static_cast<std::size_t>(at)];
+      const long long next = l[0] != previous && l[0] >= 0 && !used[static_cast<std::size_t>(l[0])] ? l[0] : l[1];
+      previous = at;
+      at = next >= 0 && !used[static_cast<std::size_t>(next)] ? next : -1;
+    }
+    if (line.size() > 2 && g.links[static_cast<std::size_t>(start)][1] >= 0) line.push_back(line.front());  // closed
+    if (line.size() >= c.min_points) lines.push_back(std::move(line));
+  };
+  for (std::size_t e = 0; e < g.marked.size(); ++e)
+    if (g.marked[e] && !used[e] && g.links[e][1] < 0) walk(static_cast<long long>(e));
+  for (std::size_t e = 0; e < g.marked.size(); ++e)
+    if (g.marked[e] && !used[e]) walk(static_cast<long long>(e));
+  return lines;
+}
+
+}  // namespace odeatlas

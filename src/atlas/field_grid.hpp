@@ -1,0 +1,51 @@
+// A field of an atlas as a 2-D grid over two of its dimensions: the selection (--select),
+// masking (--where) and reduction over ensemble members that `render` and `grazing` share.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace odeatlas {
+
+/// One dimension of an atlas field: its name, coordinates (or labels) and unit.
+struct GridAxis {
+  std::string name;
+  std::size_t size = 0;
+  std::vector<double> values;       ///< coordinates, when the dimension has numeric ones
+  std::vector<std::string> labels;  ///< names (components, zipped axes)
+  std::string unit;
+
+  /// The coordinate (or label, or index) of entry i as text.
+  std::string text(std::size_t i) const;
+  /// "name [unit]" (just the name without a unit).
+  std::string title() const;
+  /// The coordinate at a fractional index (linear between entries; the index itself without
+  /// numeric coordinates).
+  double coordinate(double index) const;
+  /// Half the coordinate spacing around a fractional index: the resolution there.
+  double half_spacing(double index) const;
+};
+
+/// What to read: the field, fixed indices of other dimensions, a mask, and how members reduce.
+struct FieldQuery {
+  std::string atlas, field;
+  std::vector<std::string> selects;  ///< DIM=VALUE (nearest coordinate), DIM=#INDEX, or a label (component=y2)
+  std::vector<std::string> wheres;   ///< FIELD=VALUE: keep only problems whose FIELD has VALUE
+  std::string reduce = "max";        ///< over the free dimensions left (members): max, min, mean, first
+  bool absolute = false;             ///< |value| (y2E is negative at an impact)
+};
+
+/// The field over two dimensions, y (rows, the outer one) and x; NaN where nothing is left.
+struct FieldGrid {
+  GridAxis y, x;
+  std::vector<double> values;  ///< row-major: values[iy * x.size + ix]
+  std::string selection;       ///< "component = y2, period = 1": what was fixed or masked
+  double at(std::size_t iy, std::size_t ix) const { return values[iy * x.size + ix]; }
+};
+
+/// Reads the grid; InputError for missing or foreign files, unknown fields, dimensions or
+/// values, and for fields that do not leave two dimensions of size > 1.
+FieldGrid read_field_grid(const FieldQuery& query);
+
+}  // namespace odeatlas

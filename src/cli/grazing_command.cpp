@@ -1,0 +1,157 @@
+// `odeatlas grazing`: grazing lines and focal points of a y2E map (see grazing_command.hpp).
+#include "src/cli/grazing_command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "src/analysis/focal_points.hpp"
+#include "src/atlas/h5.hpp"
+#include "src/cli/render_command.hpp"
+#include "src/job/job_parser.hpp"
+#include "src/util/errors.hpp"
+
+namespace odeatlas {
+
+CLI::App* add_grazing_command(CLI::App& app, GrazingArguments& a) {
+  CLI::App* c = app.add_subcommand("grazing", "extract the grazing lines and their focal points from a y2E map (JSON)");
+  c->add_option("atlas", a.query.atlas, "atlas of the grazing protocol (stop at the (k+1)-th impact)")->required();
+  c->add_option("--out", a.out, "JSON file for the lines and focal points")->required();
+  c->add_option("--png", a.png, "also draw the map with the lines and focal points");
+  c->add_option("--field", a.query.field, "the map (default event_state)");
+  c->add_option("--select", a.query.selects, "DIM=VALUE as for render (default component=y2)");
+  c->add_option("--order", a.order, "k of the lines (default: the atlas job's stop_count - 1)");
+  c->add_option("--zero", a.jumps.zero, "a cell below this |value| is on the grazing side (default 0.35)");
+  c->add_option("--jump", a.jumps.jump, "the least jump across a line (default 0.25)");
+  c->add_option("--ratio", a.jumps.ratio, "the grazing side is below this fraction of the other (default 0.4)");
+  c->add_option("--min-points", a.jumps.min_points, "shortest line kept, in points (default 3)");
+  c->add_option("--focal-radius", a.focal_radius, "least distance between focal points in cells (default: 1/16 of the grid)");
+  c->add_option("--candidates", a.candidates, "minima of min_speed examined (default 6)");
+  c->add_option("--refine", a.refinement.levels, "nested windows integrated per candidate; 0: no refinement (default 8)");
+  c->add_option("--refine-cells", a.refinement.cells, "problems per window side (default 64)");
+  c->add_option("--backend", a.backend, "for the refinement: auto, cpu, cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  return c;
+}
+
+namespace {
+
+Job atlas_job(const std::string& atlas) {
+  h5::Handle file(H5Fopen(atlas.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + atlas);
+  return parse_job(h5::read_string_attribute(file, "job_text"), atlas + " (job_text)");
+}
+
+std::size_t axis_named(const Job& job, const std::string& name) {
+  for (std::size_t k = 0; k < job.axes.size(); ++k)
+    if (job.axes[k].label == name) return k;
+  throw InputError("the atlas job has no axis '" + name + "'");
+}
+
+void check(bool ok, const std::string& what) {
+  if (!ok) throw InputError(what);
+}
+
+bool has_field(const std::string& atlas, const std::string& field) {
+  h5::Handle file(H5Fopen(atlas.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + atlas);
+  return H5Lexists(file, field.c_str(), H5P_DEFAULT) > 0;
+}
+
+}  // namespace
+
+void extract_grazing_lines(GrazingArguments a) {
+  check(a.jumps.zero > 0 && a.jumps.jump > 0 && a.jumps.ratio > 0 && a.jumps.ratio < 1,
+        "--zero and --jump must be > 0 and --ratio in (0, 1)");
+  check(a.focal_radius >= 0, "--focal-radius must be >= 0");
+  check(a.refinement.levels >= 0 && (a.refinement.levels == 0 || a.refinement.cells >= 8), "--refine must be >= 0, --refine-cells >= 8");
+  if (a.query.selects.empty() && a.query.field == "event_state") a.query.selects = {"component=y2"};
+  const FieldGrid grid = read_field_grid(a.query);
+  const Job job = atlas_job(a.query.atlas);
+  if (!a.order) check(job.protocol.stop_event >= 0, a.query.atlas + ": its job does not stop at an event; give the order with --order");
+  const long long order = a.order ? *a.order : job.protocol.stop_count - 1;
+  check(order >= 0, "--order must be >= 0");
+  const std::size_t nx = grid.x.size, ny = grid.y.size;
+  const double radius = a.focal_radius > 0 ? a.focal_radius : static_cast<double>(std::max(nx, ny)) / 16.0;
+
+  const std::vector<Polyline> lines = extract_jump_lines(grid.values, nx, ny, a.jumps);
+
+  // Focal points: minima of the slowest passage, refined by nested windows of the job's problems.
+  nlohmann::ordered_json jf = nlohmann::ordered_json::array();
+  Overlay overlay{lines, {}};
+  if (!has_field(a.query.atlas, "min_speed")) {
+    spdlog::warn("{} has no min_speed field: no focal points (add min_speed to the job's fields)", a.query.atlas);
+  } else {
+    const FieldGrid speeds = read_field_grid({a.query.atlas, "min_speed", {}, {}, "first", false});
+    const std::vector<GridMinimum> minima = find_minima(speeds.values, nx, ny, radius, a.candidates);
+    std::unique_ptr<Backend> backend = a.refinement.levels > 0 ? make_backend(a.backend) : nullptr;
+    for (const GridMinimum& m : minima) {
+      // The map's estimate: the cell of the minimum, the focal point within a cell of it.
+      const double x = grid.x.coordinate(m.x), y = grid.y.coordinate(m.y);
+      const double ux = 2 * grid.x.half_spacing(m.x), uy = 2 * grid.y.half_spacing(m.y);
+      nlohmann::ordered_json f{{grid.x.name, x}, {grid.y.name, y}, {"uncertainty_" + grid.x.name, ux},
+                               {"uncertainty_" + grid.y.name, uy}, {"map_min_speed", m.value}, {"refined", false}};
+      if (backend) {
+        // Start from a window of 4 x 4 map cells, so that a tip between cells is inside.
+        const RefinedFocalPoint r = refine_focal_point(job, axis_named(job, grid.x.name), axis_named(job, grid.y.name), x, y, 2 * ux,
+                                                       2 * uy, a.refinement, *backend);
+        spdlog::info("candidate {} = {:.6f}, {} = {:.6f} (min_speed {:.3g}): refined to {:.10f} +- {:.2g}, {:.10f} +- {:.2g}, "
+                     "min_speed {:.3g}{}",
+                     grid.x.name, x, grid.y.name, y, m.value, r.x, r.uncertainty_x, r.y, r.uncertainty_y, r.min_speeds.back(),
+                     r.converges ? "" : " (levels off: not a focal point)");
+        if (!r.converges) continue;
+        f = {{grid.x.name, r.x}, {grid.y.name, r.y}, {"uncertainty_" + grid.x.name, r.uncertainty_x},
+             {"uncertainty_" + grid.y.name, r.uncertainty_y}, {"map_min_speed", m.value}, {"refined", true},
+             {"map_estimate", {{grid.x.name, x}, {grid.y.name, y}}}, {"min_speeds", r.min_speeds}};
+      }
+      jf.push_back(f);
+      overlay.points.push_back({m.x, m.y, 1.5, 1.5});
+    }
+  }
+
+  nlohmann::ordered_json j;
+  j["atlas"] = a.query.atlas;
+  j["field"] = a.query.field;
+  j["selection"] = grid.selection;
+  j["order"] = order;
+  j["x"] = {{"name", grid.x.name}, {"unit", grid.x.unit}, {"size", nx}};
+  j["y"] = {{"name", grid.y.name}, {"unit", grid.y.unit}, {"size", ny}};
+  j["criteria"] = {{"zero", a.jumps.zero}, {"jump", a.jumps.jump}, {"ratio", a.jumps.ratio}, {"min_points", a.jumps.min_points}};
+  j["point_uncertainty"] = "half a cell along each axis: a point lies between the two cells it separates";
+  nlohmann::ordered_json jl = nlohmann::ordered_json::array();
+  double total_length = 0;
+  for (const Polyline& l : lines) {
+    nlohmann::ordered_json pts = nlohmann::ordered_json::array();
+    double length = 0;
+    for (std::size_t i = 0; i < l.size(); ++i) {
+      const double x = grid.x.coordinate(l[i].x), y = grid.y.coordinate(l[i].y);
+      pts.push_back({x, y});
+      if (i > 0) length += std::hypot(x - grid.x.coordinate(l[i - 1].x), y - grid.y.coordinate(l[i - 1].y));
+    }
+    total_length += length;
+    jl.push_back({{"order", order}, {"closed", l.size() > 2 && l.front().x == l.back().x && l.front().y == l.back().y},
+                  {"length", length}, {"points", pts}});
+  }
+  j["lines"] = jl;
+  j["focal_points"] = jf;
+  std::ofstream out(a.out);
+  if (!out) throw InputError("cannot write " + a.out);
+  out << j.dump(1) << "\n";
+  if (!out) throw InputError("cannot write " + a.out);
+  spdlog::info("{}: {} grazing lines of order {} (total length {:.4g}), {} focal points", a.out, lines.size(), order, total_length,
+               jf.size());
+
+  if (!a.png.empty()) {
+    RenderArguments r;
+    r.query = a.query;
+    r.out = a.png;
+    r.palette = "whitered";
+    r.low = 0;
+    r.high = 1.5;
+    render_field(grid, fmt::format("|{}|, grazing lines G({}) in blue, focal points in black", a.query.field, order), r, overlay);
+  }
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,37 @@
+// `odeatlas grazing ATLAS.h5 --out LINES.json`: the grazing lines of a y2E map (an atlas of
+// the grazing protocol: stop at the (k+1)-th impact, record y2 there) as polylines, and the
+// focal points they wind around, with coordinates and uncertainties.
+#pragma once
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include "src/analysis/focal_refinement.hpp"
+#include "src/analysis/jump_lines.hpp"
+#include "src/atlas/field_grid.hpp"
+
+namespace CLI {
+class App;
+}
+
+namespace odeatlas {
+
+struct GrazingArguments {
+  FieldQuery query{"", "event_state", {}, {}, "first", true};
+  std::string out;                  ///< JSON
+  std::string png;                  ///< optional: the map with lines and focal points drawn
+  JumpCriteria jumps;
+  double focal_radius = 0;          ///< cells between candidates; 0: a sixteenth of the larger grid side
+  std::size_t candidates = 6;       ///< minima of min_speed examined
+  RefinementSettings refinement;    ///< levels 0: report the map's candidates unrefined
+  std::string backend = "auto";
+  std::optional<long long> order;   ///< k; default: the atlas job's stop_count - 1
+};
+
+CLI::App* add_grazing_command(CLI::App& app, GrazingArguments& args);
+
+/// Writes the JSON (and the PNG); InputError for bad atlases, fields or options.
+void extract_grazing_lines(GrazingArguments args);
+
+}  // namespace odeatlas

@@ -1,0 +1,33 @@
+// Round-number axis ticks (see ticks.hpp).
+#include "src/render/ticks.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace odeatlas {
+
+Ticks nice_ticks(double low, double high, int count) {
+  if (!(high > low)) {
+    low -= 0.5;
+    high += 0.5;
+  }
+  const double raw = (high - low) / std::max(1, count - 1);
+  const double power = std::pow(10.0, std::floor(std::log10(raw)));
+  double step = power * 10;
+  for (double m : {1.0, 2.0, 5.0, 10.0})
+    if (m * power >= raw) {
+      step = m * power;
+      break;
+    }
+  Ticks t{std::floor(low / step) * step, std::ceil(high / step) * step, {}, step};
+  for (double v = t.low; v <= t.high + 0.5 * step; v += step) t.values.push_back(std::fabs(v) < 1e-12 * step ? 0.0 : v);
+  return t;
+}
+
+std::string Ticks::text(double v) const {
+  const int decimals = step >= 1 ? 0 : static_cast<int>(std::ceil(-std::log10(step) - 1e-9));
+  return fmt::format("{:.{}f}", v, decimals);
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,171 @@
+#!/usr/bin/python3
+"""`odeatlas grazing` and `odeatlas render` of traces, end to end.
+
+The focal points of the pressure relief valve's grazing lines are checked against an
+independent reference: initial conditions on the seat whose orbit runs into the saddle-focus
+equilibrium, found by integrating its stable manifold backwards in time with scipy's DOP853
+(undoing the impact law at each seat crossing) -- a method that shares nothing with the scan.
+Usage: test_grazing_cli.py PATH/TO/odeatlas"""
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import unittest
+
+BIN = sys.argv.pop(1) if len(sys.argv) > 1 else "odeatlas"
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+KAPPA, DELTA, BETA, Q, R = 1.25, 10.0, 20.0, 0.3, 0.8
+
+
+def odeatlas(*args, check=True):
+    p = subprocess.run([BIN, *args], capture_output=True, text=True, timeout=600)
+    if check and p.returncode != 0:
+        raise AssertionError(f"odeatlas {' '.join(args)}: exit {p.returncode}: {p.stderr}")
+    return p
+
+
+def focal_points_reference():
+    """(y20, y30) of the first two seat crossings of the saddle-focus's stable manifold, backwards."""
+    import numpy as np
+    from scipy.integrate import solve_ivp
+    from scipy.optimize import brentq
+
+    def f(t, y):
+        return [y[1], -KAPPA * y[1] - (y[0] + DELTA) + y[2], BETA * (Q - y[0] * math.sqrt(max(y[2], 0.0)))]
+
+    y1 = brentq(lambda u: u * math.sqrt(u + DELTA) - Q, 0.0, 1.0)
+    eq = np.array([y1, 0.0, y1 + DELTA])
+    jac = np.array([[0, 1, 0], [-1, -KAPPA, 1], [-BETA * math.sqrt(eq[2]), 0, -BETA * eq[0] / (2 * math.sqrt(eq[2]))]])
+    w, v = np.linalg.eig(jac)
+    stable = v[:, np.argmin(w.real)].real
+    seat = lambda t, y: y[0]
+    seat.terminal, seat.direction = True, -1
+    found = []
+    for sign in (1, -1):
+        y = eq + sign * 1e-8 * stable / np.linalg.norm(stable)
+        for _ in range(2):
+            s = solve_ivp(lambda t, y: [-d for d in f(t, y)], (0, 60), y, method="DOP853", rtol=1e-12, atol=1e-13,
+                          events=seat)
+            if s.status != 1:
+                break
+            crossing = s.y_events[0][0]
+            found.append((crossing[1], crossing[2]))
+            y = np.array([0.0, -crossing[1] / R, crossing[2]])  # before the impact that left with y2
+            y = solve_ivp(lambda t, y: [-d for d in f(t, y)], (0, 1e-9), y, rtol=1e-12, atol=1e-13).y[:, -1]
+    return found
+
+
+class Grazing(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.mkdtemp(prefix="odeatlas-grazing-")
+        cls.atlas = os.path.join(cls.dir, "k2.h5")
+        # A window holding both focal points, coarse enough for seconds on a CPU.
+        odeatlas("run", os.path.join(ROOT, "jobs", "prv_grazing_k2.toml"), "--out", cls.atlas, "--set",
+                 "axes.0.linspace=[7.1, 8.9, 144]", "--set", "axes.1.linspace=[0.3, 0.9, 96]")
+        cls.json = os.path.join(cls.dir, "k2.json")
+        cls.png = os.path.join(cls.dir, "k2.png")
+        odeatlas("grazing", cls.atlas, "--out", cls.json, "--png", cls.png)
+        with open(cls.json) as f:
+            cls.result = json.load(f)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.dir)
+
+    def test_both_focal_points_match_the_stable_manifold_reference(self):
+        reference = focal_points_reference()
+        self.assertEqual(len(reference), 2)  # one branch runs off to infinity backwards
+        points = self.result["focal_points"]
+        self.assertEqual(len(points), 2, points)
+        for y20, y30 in reference:
+            p = min(points, key=lambda p: math.hypot(p["y2"] - y20, p["y3"] - y30))
+            self.assertTrue(p["refined"])
+            # Within the stated uncertainty (and the reference's own ~1e-8), and that is small.
+            self.assertLess(abs(p["y2"] - y20), p["uncertainty_y2"] + 2e-8, p)
+            self.assertLess(abs(p["y3"] - y30), p["uncertainty_y3"] + 2e-8, p)
+            self.assertLess(p["uncertainty_y2"], 1e-6)
+            self.assertLess(p["uncertainty_y3"], 1e-6)
+            speeds = p["min_speeds"]
+            self.assertLess(speeds[-1], 1e-2 * speeds[0])  # the cusp's tip: |f| -> 0
+
+    def test_lines_are_where_y2e_jumps_from_zero(self):
+        import h5py
+        import numpy as np
+        res = self.result
+        self.assertEqual(res["order"], 2)
+        self.assertEqual((res["x"]["name"], res["y"]["name"]), ("y2", "y3"))
+        self.assertGreater(len(res["lines"]), 3)
+        with h5py.File(self.atlas, "r") as f:
+            y2e = np.abs(f["event_state"][:, :, 0])
+            y3, y2 = f["coords/y3"][()], f["coords/y2"][()]
+        dx, dy = y2[1] - y2[0], y3[1] - y3[0]
+        checked = 0
+        for line in res["lines"]:
+            for x, y in line["points"]:
+                # A point lies between two neighbouring cells, one nearly 0, the other not.
+                fx, fy = (x - y2[0]) / dx, (y - y3[0]) / dy
+                i, j = int(math.floor(fx + 1e-9)), int(math.floor(fy + 1e-9))
+                a, b = (y2e[j, i], y2e[j, i + 1]) if abs(fx - i - 0.5) < 1e-6 else (y2e[j, i], y2e[j + 1, i])
+                self.assertLess(min(a, b), 0.35)
+                self.assertGreater(max(a, b) - min(a, b), 0.25)
+                checked += 1
+        self.assertGreater(checked, 100)
+
+    def test_png_marks_lines(self):
+        import matplotlib.image
+        img = matplotlib.image.imread(self.png)
+        blue = (img[..., 2] > 0.6) & (img[..., 0] < 0.3)
+        self.assertGreater(blue.sum(), 100)
+
+    def test_bad_requests_are_one_line_errors(self):
+        out = os.path.join(self.dir, "x.json")
+        for args, needle in ((["--ratio", "1.5"], "--ratio"), (["--field", "nope"], "no field"),
+                             (["--refine", "-1"], "--refine"), (["--select", "component=y9"], "labels")):
+            p = odeatlas("grazing", self.atlas, "--out", out, *args, check=False)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn(needle, p.stderr)
+            self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        p = odeatlas("grazing", os.path.join(self.dir, "missing.h5"), "--out", out, check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("no such file", p.stderr)
+        self.assertFalse(os.path.exists(out))
+
+
+class TraceFigure(unittest.TestCase):
+    def test_figure3_marks_grazings_and_impacts(self):
+        import matplotlib.image
+        d = tempfile.mkdtemp(prefix="odeatlas-fig3-")
+        files = []
+        for y30 in ("8.66", "8.58"):
+            p = odeatlas("trace", "pressure_relief_valve", "--y0", f"0,0.4,{y30}", "--max-events", "impact=3", "--method",
+                         "dopri5", "--rtol", "1e-12", "--atol", "1e-12", "--steps")
+            files.append(os.path.join(d, f"{y30}.csv"))
+            with open(files[-1], "w") as f:
+                f.write(p.stdout)
+        png = os.path.join(d, "fig3.png")
+        odeatlas("render", *files, "--label", "y30 = 8.66", "--label", "y30 = 8.58", "--out", png)
+        img = matplotlib.image.imread(png)
+        self.assertEqual(img.shape[0], 600)  # two panels
+        red = (img[..., 0] > 0.8) & (img[..., 1] < 0.2) & (img[..., 2] < 0.2)
+        blue = (img[..., 2] > 0.8) & (img[..., 0] < 0.2)
+        for top in (0, 300):  # every panel has a grazing and transversal impacts
+            self.assertGreater(red[top:top + 300].sum(), 20)
+            self.assertGreater(blue[top:top + 300].sum(), 20)
+        bad = os.path.join(d, "bad.csv")
+        with open(bad, "w") as f:
+            f.write("kind,t,y1,y2,y3\nstep,0.1,x,0,0\n")
+        p = odeatlas("render", bad, "--out", png, check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("bad.csv:2", p.stderr)
+        p = odeatlas("render", files[0], "--component", "y7", "--out", png, check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("no column 'y7'", p.stderr)
+        shutil.rmtree(d)
+
+
+if __name__ == "__main__":
+    unittest.main(verbosity=2)
