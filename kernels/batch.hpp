@@ -39,6 +39,8 @@ struct BatchView {
   double* event_t = nullptr;          ///< time of the last (stopping) event occurrence
   double* event_y = nullptr;          ///< [component][problem] state just before its affect
   double* min_speed = nullptr;        ///< least |f(t, y)| over the recorded steps (SlowestPassage)
+  double* winding = nullptr;          ///< maxima of y1 per section period over the recorded part (TurnCounter)
+  double winding_hysteresis = 1e-6;
 };
 
 template <class Method, class Model>
@@ -57,7 +59,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
 
   Observers<SectionWriter<N>, RunningExtrema<N>, LastEvent<N>, MaximumThenMinimum<N>, LyapunovObserver<Model>,
-            SlowestPassage<Model>> obs{};
+            SlowestPassage<Model>, TurnCounter<N>> obs{};
   obs.head.samples = v.samples;
   obs.head.stride = n;
   obs.head.problem = i;
@@ -72,6 +74,8 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   LyapunovObserver<Model>& lyapunov = obs.tail.tail.tail.tail.head;
   SlowestPassage<Model>& slowest = obs.tail.tail.tail.tail.tail.head;
   if (v.min_speed) slowest.model = &model;
+  TurnCounter<N>& turns = obs.tail.tail.tail.tail.tail.tail.head;
+  turns.hysteresis = v.winding_hysteresis;
   lyapunov.t_start = protocol.t0;  // without sections, from the start (w is a unit vector, L = 0)
   lyapunov.started = !(protocol.section_period > 0);
   ProblemState<Model> s;
@@ -79,6 +83,10 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   if (s.status == Status::running) integrate<Method>(model, s, protocol, cfg, obs);
   if (v.lyapunov) v.lyapunov[i] = lyapunov.exponent;
   if (v.min_speed) v.min_speed[i] = slowest.speed < INFINITY ? slowest.speed : NAN;
+  if (v.winding) {
+    const int recorded = s.samples - protocol.transient_periods;  // whole periods recorded
+    v.winding[i] = recorded > 0 ? static_cast<double>(turns.turns) / recorded : NAN;
+  }
 
   if (v.t) v.t[i] = s.t;
   if (v.y) {

@@ -126,6 +126,37 @@ struct MaximumThenMinimum : ObserverBase {
   }
 };
 
+/// The turns of an oscillation: maxima of y1 over the recorded part, with hysteresis -- a
+/// maximum counts once y1 has risen to it and then fallen `hysteresis` below it, and the next
+/// one only after y1 has risen that much above the minimum in between, so rounding noise on a
+/// flat trajectory counts nothing and the start of the recording is no maximum. Over accepted steps (an oscillation spans several steps at any
+/// sensible tolerance). The winding number is turns per section period (see docs/jobs.md).
+template <int N>
+struct TurnCounter : ObserverBase {
+  double hysteresis = 1e-6;
+  long long turns = 0;
+  double extreme = 0;
+  int direction = 0;  ///< +1 rising, -1 falling, 0 not known yet (a maximum needs a rise first)
+  bool seen = false;
+  ODEATLAS_HD void on_step(double, const Vec<N>& y, bool recording) {
+    if (!recording) return;
+    const double v = y[0];
+    if (!seen) {
+      extreme = v;
+      seen = true;
+    } else if (direction > 0 ? v > extreme : direction < 0 ? v < extreme : false) {
+      extreme = v;
+    } else if (direction >= 0 && v < extreme - hysteresis) {
+      if (direction > 0) ++turns;
+      direction = -1;
+      extreme = v;
+    } else if (direction <= 0 && v > extreme + hysteresis) {
+      direction = 1;
+      extreme = v;
+    }
+  }
+};
+
 /// Row kinds of a trace (events use their index, >= 0).
 enum TraceKind : int { trace_step = -1, trace_section = -2, trace_end = -3 };
 

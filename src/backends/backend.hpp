@@ -44,6 +44,8 @@ struct BatchRequest {
   bool record_extrema = false;  ///< keep max / min of each component over the recorded part
   bool record_last_event = false;  ///< keep time and state of the last (stopping) event
   bool record_min_speed = false;   ///< the least phase-space speed over the recorded steps
+  bool record_winding = false;     ///< maxima of y1 per section period over the recorded part
+  double winding_hysteresis = 1e-6;
   /// When set during a run, the remaining problems are skipped (the result is then unusable):
   /// how a signal abandons a tile in flight.
   const std::atomic<bool>* cancel = nullptr;
@@ -65,6 +67,7 @@ struct BatchResult {
   std::vector<double> event_t;          ///< time of the last (stopping) event occurrence
   std::vector<double> event_y;          ///< dimension rows: the state just before its affect
   std::vector<double> min_speed;        ///< least |f(t, y)| over the recorded steps
+  std::vector<double> winding;          ///< maxima of y1 per section period
 };
 
 struct TraceRequest {

@@ -106,6 +106,10 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
     v.minima = alloc(r.minima, n * N);
   }
   if (rq.record_min_speed) v.min_speed = alloc(r.min_speed, n);
+  if (rq.record_winding) {
+    v.winding = alloc(r.winding, n);
+    v.winding_hysteresis = rq.winding_hysteresis;
+  }
   if (rq.record_last_event && NE > 0) {
     v.event_t = alloc(r.event_t, n);
     v.event_y = alloc(r.event_y, n * N);

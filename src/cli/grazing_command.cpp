@@ -138,7 +138,7 @@ void extract_grazing_lines(GrazingArguments a) {
   j["focal_points"] = jf;
   std::ofstream out(a.out);
   if (!out) throw InputError("cannot write " + a.out);
-  out << j.dump(1) << "\n";
+  out << j.dump() << "\n";
   if (!out) throw InputError("cannot write " + a.out);
   spdlog::info("{}: {} grazing lines of order {} (total length {:.4g}), {} focal points", a.out, lines.size(), order, total_length,
                jf.size());

@@ -91,7 +91,12 @@ void render_field(const FieldGrid& g, const std::string& title, const RenderArgu
   for (const Marker& f : overlay.points) {
     img.line(px(f.x - f.half_width_x), py(f.y), px(f.x + f.half_width_x), py(f.y), {0, 0, 0}, 2);
     img.line(px(f.x), py(f.y - f.half_width_y), px(f.x), py(f.y + f.half_width_y), {0, 0, 0}, 2);
-    img.disc(px(f.x), py(f.y), 4, {0, 0, 0});
+    img.disc(px(f.x), py(f.y), 3, {0, 0, 0});
+    for (int k = 0; k < 48; ++k) {  // a ring around it, white-edged so it shows on any colour
+      const double a0 = 2 * M_PI * k / 48, a1 = 2 * M_PI * (k + 1) / 48;
+      img.line(px(f.x) + 11 * std::cos(a0), py(f.y) + 11 * std::sin(a0), px(f.x) + 11 * std::cos(a1), py(f.y) + 11 * std::sin(a1), {255, 255, 255}, 4);
+      img.line(px(f.x) + 11 * std::cos(a0), py(f.y) + 11 * std::sin(a0), px(f.x) + 11 * std::cos(a1), py(f.y) + 11 * std::sin(a1), {0, 0, 0}, 2);
+    }
   }
   img.frame(left - 1, top - 1, pw + 2, ph + 2, {0, 0, 0});
   bool font = true;

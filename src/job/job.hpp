@@ -42,7 +42,7 @@ struct Ensemble {
 /// The per-problem results a job may record, and the per-component ones among them.
 enum class Field {
   status, t_end, y_end, y0, max, min, sections, period, attractor, attractor_count, basin_share, collapse, lyapunov, event_counts, event_time, event_state,
-  min_speed, accepted_steps, rejected_steps, rhs_evaluations
+  min_speed, winding, accepted_steps, rejected_steps, rhs_evaluations
 };
 
 struct Job {
@@ -63,6 +63,7 @@ struct Job {
   int section_points = 32;  ///< the last K recorded section points are kept
   int max_period = 6;       ///< periods searched for, 1..max_period
   double period_tolerance = 1e-6;
+  double winding_hysteresis = 1e-6;  ///< how far y1 must fall from a maximum for it to count a turn
   std::string text;  ///< the effective job (file + overrides) in canonical TOML
   std::string hash;  ///< of `text`: an atlas belongs to exactly one job
 };

@@ -37,6 +37,7 @@ const char* field_name(Field f) {
     case Field::event_time: return "event_time";
     case Field::event_state: return "event_state";
     case Field::min_speed: return "min_speed";
+    case Field::winding: return "winding";
     case Field::accepted_steps: return "accepted_steps";
     case Field::rejected_steps: return "rejected_steps";
     case Field::rhs_evaluations: return "rhs_evaluations";
@@ -50,7 +51,7 @@ constexpr Field all_fields[] = {Field::status,         Field::t_end,          Fi
                                 Field::max,            Field::min,            Field::sections,   Field::period,
                                 Field::attractor,      Field::attractor_count, Field::basin_share,
                                 Field::collapse,       Field::lyapunov,       Field::event_counts,
-                                Field::event_time,     Field::event_state,    Field::min_speed,
+                                Field::event_time,     Field::event_state,    Field::min_speed,      Field::winding,
                                 Field::accepted_steps,
                                 Field::rejected_steps, Field::rhs_evaluations};
 
@@ -476,9 +477,14 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
   for (int i = 0; i < model.dimension; ++i) job.components.push_back(i);
   if (auto* n = root.get("output")) {
     const toml::table& t = r.table(*n, "output");
-    r.only(t, "output.", {"fields", "components", "tile_size", "section_points", "max_period", "period_tolerance"});
+    r.only(t, "output.", {"fields", "components", "tile_size", "section_points", "max_period", "period_tolerance",
+                          "winding_hysteresis"});
     if (auto* k = t.get("section_points")) job.section_points = static_cast<int>(r.integer(*k, "output.section_points", 1, 1000000));
     if (auto* k = t.get("max_period")) job.max_period = static_cast<int>(r.integer(*k, "output.max_period", 1, 1000));
+    if (auto* k = t.get("winding_hysteresis")) {
+      job.winding_hysteresis = r.number(*k, "output.winding_hysteresis");
+      if (!(job.winding_hysteresis > 0)) r.fail(*k, "output.winding_hysteresis", "must be > 0");
+    }
     if (auto* k = t.get("period_tolerance")) {
       job.period_tolerance = r.number(*k, "output.period_tolerance");
       if (!(job.period_tolerance > 0)) r.fail(*k, "output.period_tolerance", "must be > 0");
@@ -503,7 +509,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
         const bool multistability = name == "attractor" || name == "attractor_count" || name == "basin_share";
         if (multistability && !job.ensemble.present)
           r.fail(item, "output.fields", "'" + name + "' compares ensemble members: it needs [ensemble]");
-        if ((name == "sections" || name == "period" || multistability) && !(job.protocol.section_period > 0))
+        if ((name == "sections" || name == "period" || name == "winding" || multistability) && !(job.protocol.section_period > 0))
           r.fail(item, "output.fields", "'" + name + "' needs protocol.section_period");
         if (name == "lyapunov" && !model.events.empty())
           r.fail(item, "output.fields", "Lyapunov exponents of " + model.name + " (a model with events) are not available");

@@ -17,10 +17,12 @@ BatchRequest batch_request(const Job& job) {
     if (f == Field::max || f == Field::min) rq.record_extrema = true;
     if (f == Field::event_time || f == Field::event_state) rq.record_last_event = true;
     if (f == Field::min_speed) rq.record_min_speed = true;
+    if (f == Field::winding) rq.record_winding = true;
   }
   rq.section_points = job.section_points;
   rq.max_period = job.max_period;
   rq.period_tolerance = job.period_tolerance;
+  rq.winding_hysteresis = job.winding_hysteresis;
   return rq;
 }
 

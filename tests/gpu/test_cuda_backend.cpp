@@ -23,7 +23,9 @@ void run_both(const BatchRequest& rq, BatchResult& cpu, BatchResult& gpu) {
   make_cuda_backend()->run(rq, gpu);
 }
 
-void expect_close(const std::vector<double>& a, const std::vector<double>& b, double tol, const char* what) {
+/// Relative agreement to `tol`, for all but `allowed_fraction` of the entries.
+void expect_close(const std::vector<double>& a, const std::vector<double>& b, double tol, const char* what,
+                  double allowed_fraction = 0.0) {
   ASSERT_EQ(a.size(), b.size()) << what;
   std::size_t bad = 0;
   double worst = 0;
@@ -32,7 +34,8 @@ void expect_close(const std::vector<double>& a, const std::vector<double>& b, do
     if (!(d <= tol) && !(std::isnan(a[i]) && std::isnan(b[i]))) ++bad;
     if (d > worst) worst = d;
   }
-  EXPECT_EQ(bad, 0u) << what << ": worst relative difference " << worst;
+  EXPECT_LE(bad, static_cast<std::size_t>(allowed_fraction * static_cast<double>(a.size())))
+      << what << ": " << bad << " of " << a.size() << " differ, worst relative difference " << worst;
 }
 
 BatchRequest grid(const std::string& model, const std::string& method, long long n, double tol) {
@@ -53,7 +56,7 @@ TEST(CudaBackend, HarmonicSectionsMatchCpu) {
   rq.protocol.transient_periods = 3;
   rq.protocol.recorded_periods = 8;
   rq.protocol.t_end = rq.protocol.section_time(11);
-  rq.record_samples = rq.record_extrema = true;
+  rq.record_samples = rq.record_extrema = rq.record_winding = rq.record_min_speed = true;
   for (long long i = 0; i < n; ++i) rq.params.push_back(0.2 + 3.0 * double(i) / n);
   rq.y0.assign(2 * n, 1.0);
   BatchResult c, g;
@@ -64,6 +67,8 @@ TEST(CudaBackend, HarmonicSectionsMatchCpu) {
   // Extrema are taken over accepted step points; FMA contraction on the GPU shifts the step
   // sequence slightly, so they agree to the step spacing's effect, not to the tolerance.
   expect_close(c.maxima, g.maxima, 1e-6, "maxima");
+  expect_close(c.min_speed, g.min_speed, 1e-6, "min_speed");
+  expect_close(c.winding, g.winding, 0.0, "winding");
   for (long long i = 0; i < n; ++i) {  // y1 = cos(w t) + sin(w t) / w from (1, 1)
     const double w = rq.params[i], t = rq.protocol.t_end;
     EXPECT_NEAR(g.y[i], std::cos(w * t) + std::sin(w * t) / w, 1e-7 * std::max(1.0, 1.0 / w));
@@ -119,6 +124,30 @@ TEST(CudaBackend, BouncingBallEventsMatchCpu) {
   EXPECT_EQ(c.status, g.status);
   EXPECT_EQ(c.event_counts, g.event_counts);
   expect_close(c.y, g.y, 1e-7, "final state");
+}
+
+TEST(CudaBackend, PressureReliefValveGrazingProtocolMatchesCpu) {
+  SKIP_WITHOUT_GPU();
+  // 64 x 64 initial conditions around the second focal point, stopped at the 3rd impact.
+  const long long side = 64, n = side * side;
+  BatchRequest rq = grid("pressure_relief_valve", "rkck45", n, 1e-10);
+  rq.protocol.t_end = 200;
+  rq.protocol.stop_event = 0;
+  rq.protocol.stop_count = 3;
+  rq.record_last_event = rq.record_min_speed = true;
+  for (double v : {1.25, 10.0, 20.0, 0.3, 0.8}) rq.params.insert(rq.params.end(), n, v);
+  rq.y0.assign(n, 0.0);
+  for (long long i = 0; i < n; ++i) rq.y0.push_back(0.76 + 0.05 * double(i % side) / side);
+  for (long long i = 0; i < n; ++i) rq.y0.push_back(7.3 + 0.06 * double(i / side) / side);
+  BatchResult c, g;
+  run_both(rq, c, g);
+  EXPECT_EQ(c.status, g.status);
+  EXPECT_EQ(c.event_counts, g.event_counts);
+  // A cell right at a grazing line may graze on one backend and just miss on the other (FMA
+  // contraction moves the trajectory by ~1e-10): allow those few.
+  expect_close(c.event_t, g.event_t, 1e-6, "event time", 0.01);
+  expect_close(c.event_y, g.event_y, 1e-5, "event state (y2E)", 0.01);
+  expect_close(c.min_speed, g.min_speed, 1e-5, "min_speed", 0.01);
 }
 
 TEST(CudaBackend, FailureStatusesMatchCpu) {

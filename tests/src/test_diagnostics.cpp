@@ -143,3 +143,30 @@ TEST(Multistability, CyclicShiftsOfOneOrbitAreOneAttractor) {
 
 }  // namespace
 }  // namespace odeatlas
+
+namespace odeatlas {
+namespace {
+
+TEST(Diagnostics, WindingNumberIsMaximaOfY1PerSectionPeriod) {
+  // cos t sampled every T has T / (2 pi) maxima per period: 3 for T = 6 pi, sqrt(2) for
+  // T = 2 sqrt(2) pi (counts over N periods are within one turn: 1/N); none for a state at rest.
+  const int recorded = 200;
+  for (const double ratio : {3.0, std::sqrt(2.0), 0.5}) {
+    BatchRequest rq = sectioned_harmonic({1.0, 0.0}, 2 * pi * ratio, 7, recorded);
+    rq.record_winding = true;
+    const BatchResult r = run_cpu(rq);
+    EXPECT_NEAR(r.winding[0], ratio, 1.0 / recorded) << "T = 2 pi x " << ratio;
+    EXPECT_EQ(r.winding[1], 0.0);  // x0 = 0: at rest, rounding noise counts nothing
+  }
+  // A damped oscillator's maxima fade below the hysteresis: it stops counting.
+  BatchRequest damped = sectioned_harmonic({1.0}, 2 * pi, 0, 100);
+  damped.model = "duffing";  // x'' + k x' + x + b x^3 = a cos(omega t): here k = 0.5, b = a = 0
+  damped.params = {0.5, 0.0, 0.0, 1.0};
+  damped.record_winding = true;
+  const BatchResult d = run_cpu(damped);
+  EXPECT_LT(d.winding[0], 0.5);
+  EXPECT_GT(d.winding[0], 0.0);
+}
+
+}  // namespace
+}  // namespace odeatlas
