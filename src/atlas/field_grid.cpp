@@ -184,6 +184,8 @@ FieldGrid read_field_grid(const FieldQuery& q) {
   const std::size_t nx = out.x.size;
   out.values.assign(out.y.size * nx, NAN);
   std::vector<long long> seen(out.values.size(), 0);
+  std::vector<double> low;  // for "spread": the minimum beside the maximum in values
+  if (q.reduce == "spread") low.assign(out.values.size(), NAN);
   std::vector<std::size_t> free_dims;
   for (std::size_t k = 0; k < dims.size(); ++k)
     if (fixed[k] < 0) free_dims.push_back(k);
@@ -199,9 +201,10 @@ FieldGrid read_field_grid(const FieldQuery& q) {
     if (!std::isnan(value)) {
       long long& c = seen[y * nx + x];
       if (c == 0) g = value;
-      else if (q.reduce == "max") g = std::max(g, value);
+      else if (q.reduce == "max" || q.reduce == "spread") g = std::max(g, value);
       else if (q.reduce == "min") g = std::min(g, value);
       else if (q.reduce == "mean") g += value;
+      if (!low.empty()) low[y * nx + x] = c == 0 ? value : std::min(low[y * nx + x], value);
       ++c;
     }
     for (std::size_t f = free_dims.size(); f-- > 0;) {
@@ -209,9 +212,10 @@ FieldGrid read_field_grid(const FieldQuery& q) {
       idx[f] = 0;
     }
   }
-  if (q.reduce == "mean")
-    for (std::size_t i = 0; i < out.values.size(); ++i)
-      if (seen[i] > 0) out.values[i] /= static_cast<double>(seen[i]);
+  for (std::size_t i = 0; i < out.values.size(); ++i) {
+    if (q.reduce == "mean" && seen[i] > 0) out.values[i] /= static_cast<double>(seen[i]);
+    if (!low.empty() && seen[i] > 0) out.values[i] -= low[i];
+  }
   return out;
 }
 

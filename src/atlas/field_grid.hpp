@@ -32,7 +32,7 @@ struct FieldQuery {
   std::string atlas, field;
   std::vector<std::string> selects;  ///< DIM=VALUE (nearest coordinate), DIM=#INDEX, or a label (component=y2)
   std::vector<std::string> wheres;   ///< FIELD=VALUE: keep only problems whose FIELD has VALUE
-  std::string reduce = "max";        ///< over the free dimensions left (members): max, min, mean, first
+  std::string reduce = "max";        ///< over the free dimensions left (members): max, min, mean, first, spread (max - min)
   bool absolute = false;             ///< |value| (y2E is negative at an impact)
 };
 

@@ -22,8 +22,8 @@ CLI::App* add_render_command(CLI::App& app, RenderArguments& a) {
   c->add_option("--out", a.out, "PNG file")->required();
   c->add_option("--select", a.query.selects, "atlas: DIM=VALUE (nearest coordinate), DIM=#INDEX or DIM=NAME (repeatable)");
   c->add_option("--where", a.query.wheres, "atlas: FIELD=VALUE: only problems whose FIELD equals VALUE (e.g. period=1)");
-  c->add_option("--reduce", a.query.reduce, "atlas: over the dimensions left (ensemble members): max, min, mean, first")
-      ->check(CLI::IsMember({"max", "min", "mean", "first"}));
+  c->add_option("--reduce", a.query.reduce, "atlas: over the dimensions left (ensemble members): max, min, mean, first, spread")
+      ->check(CLI::IsMember({"max", "min", "mean", "first", "spread"}));
   c->add_option("--palette", a.palette, "atlas: auto, period, whitered, viridis");
   c->add_flag("--abs", a.query.absolute, "atlas: colour the absolute value");
   c->add_option("--low", a.low, "atlas: value at the bottom of the colour range");
