@@ -17,7 +17,7 @@ namespace odeatlas {
 struct BatchView {
   long long count = 0;
   const double* y0 = nullptr;      ///< [component][problem]
-  const double* params = nullptr;  ///< [parameter][problem]
+  const double* params = nullptr;  ///< [coefficient][problem]: the model's constructor values (host_coefficients)
   const double* section_periods = nullptr;  ///< per problem; null: the protocol's
   double* t = nullptr;             ///< final time
   double* y = nullptr;             ///< [component][problem] final state
@@ -47,7 +47,7 @@ template <class Method, class Model>
 ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& p,
                                const SolverSettings<Model::dimension>& cfg) {
   constexpr int N = Model::dimension;
-  constexpr int NP = parameter_count_v<Model>;
+  constexpr int NP = coefficient_count_v<Model>;
   constexpr int NE = event_count_v<Model>;
   const long long n = v.count;
   double param_values[NP];
@@ -124,7 +124,8 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   if (v.event_t) v.event_t[i] = last.seen ? last.t : nan;
 }
 
-/// One trajectory recorded row by row (odeatlas trace), on any backend.
+/// One trajectory recorded row by row (odeatlas trace), on any backend; `param_values` are the
+/// model constructor's values (host_coefficients).
 template <class Method, class Model>
 ODEATLAS_HD Status trace_problem(const double* param_values, const double* y0_values, const Protocol& p,
                                  const SolverSettings<Model::dimension>& cfg, TraceRecorder<Model::dimension>& rec,

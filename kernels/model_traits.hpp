@@ -49,6 +49,44 @@ constexpr int event_count_v = detail::event_count<M>::value;
 template <class M>
 constexpr int parameter_count_v = int(sizeof(M::parameters) / sizeof(M::parameters[0]));
 
+/// Models whose equations run on coefficients derived from the physical parameters (the
+/// Keller-Miksis C0..C12) declare `static constexpr int coefficient_count` and a host function
+/// `static void coefficients(const double* parameters, double* c)`; their constructor takes the
+/// coefficients, which the backends compute once per problem on the host. Other models' kernel
+/// values are their parameters.
+namespace detail {
+template <class M, class = void>
+struct coefficient_count : std::integral_constant<int, parameter_count_v<M>> {};
+template <class M>
+struct coefficient_count<M, std::void_t<decltype(M::coefficient_count)>> : std::integral_constant<int, M::coefficient_count> {};
+template <class M, class = void>
+struct has_coefficients : std::false_type {};
+template <class M>
+struct has_coefficients<M, std::void_t<decltype(M::coefficients(nullptr, nullptr))>> : std::true_type {};
+}  // namespace detail
+
+/// How many values a model's constructor takes.
+template <class M>
+constexpr int coefficient_count_v = detail::coefficient_count<M>::value;
+
+/// The constructor's values for one problem from its physical parameters (host only).
+template <class M>
+void host_coefficients(const double* parameters, double* c) {
+  if constexpr (detail::has_coefficients<M>::value) {
+    M::coefficients(parameters, c);
+  } else {
+    for (int k = 0; k < parameter_count_v<M>; ++k) c[k] = parameters[k];
+  }
+}
+
+/// The model for one problem from its physical parameters (host only).
+template <class M>
+M make_model(const double* parameters) {
+  double c[coefficient_count_v<M>];
+  host_coefficients<M>(parameters, c);
+  return M(c);
+}
+
 /// The models' event directions as a plain table, built at compile time so that device code
 /// can index it (EventSpec tables themselves hold host strings).
 template <class M>

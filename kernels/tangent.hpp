@@ -26,7 +26,9 @@ struct Tangent {
 
   Model inner;
 
-  ODEATLAS_HD explicit Tangent(const double* p) : inner(p) {}
+  static constexpr int coefficient_count = coefficient_count_v<Model>;
+  static void coefficients(const double* p, double* c) { host_coefficients<Model>(p, c); }
+  ODEATLAS_HD explicit Tangent(const double* c) : inner(c) {}
 
   ODEATLAS_HD void rhs(double t, const Vec<dimension>& y, Vec<dimension>& dy) const {
     constexpr int N = inner_dimension;

@@ -49,9 +49,10 @@ struct KellerMiksis {
     return sqrt((3 * g * (pinf - pv) + 2 * (3 * g - 1) * s / re) / (rho * re * re));
   }
 
-  double c[13];
-
-  ODEATLAS_HD explicit KellerMiksis(const double* p) {
+  /// C0..C12 (eqs. 12-24, corrected as docs/models.md says) from the physical parameters,
+  /// computed once per problem on the host.
+  static constexpr int coefficient_count = 13;
+  static void coefficients(const double* p, double* c) {
     const double pa1 = p[0] * 1e5, pa2 = p[1] * 1e5, re = p[5] * 1e-6, pinf = p[6] * 1e5, g = p[7], cl = p[8],
                  rho = p[9], pv = p[10], s = p[11], mu = p[12];
     const double w0 = sqrt((3 * g * (pinf - pv) + 2 * (3 * g - 1) * s / re) / (rho * re * re));
@@ -71,6 +72,12 @@ struct KellerMiksis {
     c[10] = 3 * g;                                          // (22)
     c[11] = w2 / w1;                                        // (23)
     c[12] = p[4];                                           // (24)
+  }
+
+  double c[coefficient_count];
+
+  ODEATLAS_HD explicit KellerMiksis(const double* coefficients) {
+    for (int k = 0; k < coefficient_count; ++k) c[k] = coefficients[k];
   }
 
   /// Eqs. (8)-(11).

@@ -21,8 +21,9 @@ class CpuBackend final : public Backend {
         vec.assign(static_cast<std::size_t>(size), {});
         return vec.data();
       });
+      const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, rq.count);
       v.y0 = y0.data();
-      v.params = rq.params.data();
+      v.params = coefficients.data();
       v.section_periods = rq.section_periods.empty() ? nullptr : rq.section_periods.data();
       const Protocol protocol = rq.protocol;
       const std::atomic<bool>* cancel = rq.cancel;
@@ -47,7 +48,8 @@ class CpuBackend final : public Backend {
       rec.capacity = rq.max_rows;
       rec.steps = rq.steps;
       long long counters[3];
-      const Status s = trace_problem<Method, Model>(rq.params.data(), rq.y0.data(), rq.protocol,
+      const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, 1);
+      const Status s = trace_problem<Method, Model>(coefficients.data(), rq.y0.data(), rq.protocol,
                                                     make_settings<N>(rq.solver), rec, counters);
       finish_trace(out, rec.count, N, s, counters);
     });

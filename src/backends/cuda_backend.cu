@@ -107,9 +107,10 @@ class CudaBackend final : public Backend {
       DeviceOutputs out;
       BatchView v = layout_batch<Model>(rq, r, [&](auto& vec, long long n) { return out.alloc(vec, n); });
       const std::vector<double> y0_host = initial_states<Model>(rq);
-      DeviceArray<double> y0(y0_host.size()), params(rq.params.size()), periods(rq.section_periods.size());
+      const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, rq.count);
+      DeviceArray<double> y0(y0_host.size()), params(coefficients.size()), periods(rq.section_periods.size());
       y0.upload(y0_host);
-      params.upload(rq.params);
+      params.upload(coefficients);
       periods.upload(rq.section_periods);
       v.y0 = y0.get();
       v.params = params.get();
@@ -132,8 +133,9 @@ class CudaBackend final : public Backend {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
       constexpr int N = Model::dimension;
-      DeviceArray<double> params(rq.params.size()), y0(rq.y0.size());
-      params.upload(rq.params);
+      const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, 1);
+      DeviceArray<double> params(coefficients.size()), y0(rq.y0.size());
+      params.upload(coefficients);
       y0.upload(rq.y0);
       DeviceArray<int> kinds(static_cast<std::size_t>(rq.max_rows));
       DeviceArray<double> rows(static_cast<std::size_t>(rq.max_rows * (N + 1)));

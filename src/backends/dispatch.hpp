@@ -57,6 +57,22 @@ std::vector<double> initial_states(const BatchRequest& rq) {
 }
 
 /// The compile-time settings of a dimension-N model from the run-time options.
+/// The model constructor's values of every problem, [coefficient][problem], from the request's
+/// physical parameters [parameter][problem]: host_coefficients once per problem, on the host.
+template <class Model>
+std::vector<double> coefficient_rows(const std::vector<double>& params, long long count) {
+  constexpr int NP = parameter_count_v<Model>, NC = coefficient_count_v<Model>;
+  const std::size_t n = static_cast<std::size_t>(count);
+  std::vector<double> out(static_cast<std::size_t>(NC) * n);
+  double p[NP], c[NC];
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < NP; ++k) p[k] = params[static_cast<std::size_t>(k) * n + i];
+    host_coefficients<Model>(p, c);
+    for (int k = 0; k < NC; ++k) out[static_cast<std::size_t>(k) * n + i] = c[k];
+  }
+  return out;
+}
+
 template <int N>
 SolverSettings<N> make_settings(const SolverOptions& o) {
   SolverSettings<N> s;

@@ -57,7 +57,7 @@ TEST(KellerMiksis, DimensionlessRhsAgreesWithTheDimensionalEquation) {
     p[3] = 0.2 + 5 * u(rng);    // omega_r2
     p[4] = 6 * u(rng);          // theta
     p[5] = 2 + 20 * u(rng);     // r_e [um]
-    const KellerMiksis m(p.data());
+    const KellerMiksis m = make_model<KellerMiksis>(p.data());
     const double tau = 10 * u(rng), y1 = 0.3 + 2 * u(rng), y2 = 2 * u(rng) - 1;
     Vec<2> dy;
     m.rhs(tau, Vec<2>{{y1, y2}}, dy);
@@ -78,7 +78,7 @@ TEST(KellerMiksis, EigenfrequencyIs340kHzAtTenMicrometres) {
 TEST(KellerMiksis, EquilibriumAndUnforcedDecay) {
   std::vector<double> p = defaults();
   p[0] = 0;
-  const KellerMiksis m(p.data());
+  const KellerMiksis m = make_model<KellerMiksis>(p.data());
   Vec<2> dy;
   m.rhs(0.3, Vec<2>{{1.0, 0.0}}, dy);
   EXPECT_NEAR(dy[1], 0.0, 1e-12);  // R = R_E at rest is an equilibrium of the unforced bubble

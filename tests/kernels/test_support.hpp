@@ -96,7 +96,7 @@ Run<Model, Method> run(std::vector<double> params, std::vector<double> y0, const
                        const SolverSettings<Model::dimension>& cfg, bool steps = false) {
   Run<Model, Method> r;
   r.log.steps = steps;
-  const Model m(params.data());
+  const Model m = make_model<Model>(params.data());
   Vec<Model::dimension> y;
   for (int i = 0; i < Model::dimension; ++i) y[i] = y0[static_cast<std::size_t>(i)];
   start_problem<Method>(m, r.state, p, cfg, y);
