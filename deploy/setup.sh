@@ -16,6 +16,18 @@ $sudo apt-get install -y -q --no-install-recommends \
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libcli11-dev libtomlplusplus-dev \
   libpng-dev libfreetype-dev fonts-dejavu-core nlohmann-json3-dev \
   python3 python3-h5py python3-numpy python3-scipy python3-matplotlib
+if [ "$mode" = test ]; then
+  # The deployment tests run a real one-node SLURM and network-namespace "nodes". Keep the
+  # packages' scripts from starting daemons (the tests start their own): policy-rc.d says no.
+  made_policy=0
+  if [ ! -e /usr/sbin/policy-rc.d ]; then
+    printf '#!/bin/sh\nexit 101\n' | $sudo tee /usr/sbin/policy-rc.d >/dev/null
+    $sudo chmod 755 /usr/sbin/policy-rc.d
+    made_policy=1
+  fi
+  $sudo apt-get install -y -q --no-install-recommends slurm-wlm slurmctld slurmd slurm-client munge iproute2
+  if [ $made_policy = 1 ]; then $sudo rm -f /usr/sbin/policy-rc.d; fi
+fi
 
 # Open MPI refuses root and more ranks than cores unless told; tests start a few ranks.
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
@@ -35,7 +47,7 @@ fi
 if command -v nvcc >/dev/null; then
   cmake -S . -B build-cuda -G Ninja -DCMAKE_BUILD_TYPE=Release -DODEATLAS_CUDA=ON -DCMAKE_CUDA_ARCHITECTURES=90
   cmake --build build-cuda -j"$jobs"
-  (cd build-cuda && ctest --output-on-failure -j"$jobs" --timeout 600)
+  (cd build-cuda && ctest --output-on-failure -j"$jobs" --timeout 600 -LE deploy)  # deployment: once is enough
 else
   echo "setup.sh: nvcc not found; the CUDA backend was not compiled" >&2
 fi

@@ -45,3 +45,8 @@ set_tests_properties(scan.mpi PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE LABELS mpi
 add_test(NAME cli.grazing
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_grazing_cli.py $<TARGET_FILE:odeatlas>)
 set_tests_properties(cli.grazing PROPERTIES TIMEOUT 600)
+
+# Deployment: the shipped SLURM batch scripts on a real one-node SLURM cluster (skipped, exit
+# 77, where SLURM is not installed); they start and stop daemons and use the node's cores.
+add_test(NAME deploy.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_slurm.sh $<TARGET_FILE:odeatlas>)
+set_tests_properties(deploy.slurm PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS deploy)

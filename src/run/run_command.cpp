@@ -65,11 +65,19 @@ void broadcast_string(std::string& s, MPI_Comm comm) {
   if (n) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, comm);
 }
 
-/// One backend per rank: a GPU per rank by node-local rank, or the CPU with this rank's share
-/// of the node's cores.
+/// Whether the launcher gave this rank a GPU of its own: srun with --gpus-per-task=1 (or
+/// --gpu-bind) leaves each task one entry in CUDA_VISIBLE_DEVICES.
+bool gpu_bound_per_task(int gpus) {
+  const char* visible = std::getenv("CUDA_VISIBLE_DEVICES");
+  return gpus == 1 && visible && std::getenv("SLURM_LOCALID") && std::string(visible).find(',') == std::string::npos;
+}
+
+/// One backend per rank: a GPU per rank by node-local rank (or the one GPU the launcher bound
+/// to the task), or the CPU with this rank's share of the node's cores.
 std::unique_ptr<Backend> choose_backend(const std::string& wanted, const Ranks& r) {
   const int gpus = cuda_device_count();
   if (wanted == "cuda" || (wanted == "auto" && gpus > 0)) {
+    if (gpu_bound_per_task(gpus)) return make_cuda_backend(0);
     if (r.local_size > gpus)
       throw InputError(std::to_string(r.local_size) + " ranks on this node but " + std::to_string(gpus) +
                        " GPU(s) visible: start one rank per GPU, or choose --backend cpu");
