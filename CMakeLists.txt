@@ -129,8 +129,14 @@ target_link_libraries(odeatlas PRIVATE odeatlas_core)
 target_compile_options(odeatlas PRIVATE ${ODEATLAS_WARNINGS})
 
 include(GNUInstallDirs)
+# `cmake --install build --prefix P`: P/bin/odeatlas, the job files in P/share/odeatlas/jobs,
+# the SLURM and workstation scripts in P/share/odeatlas/deploy, the documents in P/share/doc/odeatlas.
 install(TARGETS odeatlas RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR} OPTIONAL)
+install(DIRECTORY jobs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/jobs)
+install(PROGRAMS deploy/slurm/odeatlas-scan.sbatch deploy/slurm/odeatlas-chain.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/deploy/slurm)
+install(PROGRAMS deploy/workstation/odeatlas-local.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/deploy/workstation)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # --- Tests -------------------------------------------------------------------------------------
 if(ODEATLAS_TESTS)

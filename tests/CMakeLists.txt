@@ -50,3 +50,14 @@ set_tests_properties(cli.grazing PROPERTIES TIMEOUT 600)
 # 77, where SLURM is not installed); they start and stop daemons and use the node's cores.
 add_test(NAME deploy.slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_slurm.sh $<TARGET_FILE:odeatlas>)
 set_tests_properties(deploy.slurm PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS deploy)
+
+# Workstation script (Ctrl-C and resume, one process and two CPU ranks) and `cmake --install`.
+add_test(NAME deploy.workstation
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_workstation.py $<TARGET_FILE:odeatlas> ${CMAKE_BINARY_DIR})
+set_tests_properties(deploy.workstation PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS deploy)
+
+# Several "nodes" as network namespaces, MPI over TCP between them; one node killed mid-scan and
+# the scan resumed on the rest (skipped, exit 77, without CAP_NET_ADMIN).
+add_test(NAME deploy.netns_nodes
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_netns_nodes.sh $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(deploy.netns_nodes PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS deploy)
