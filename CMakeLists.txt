@@ -88,6 +88,7 @@ add_library(odeatlas_core STATIC
   src/atlas/run_log.cpp
   src/backends/backend_factory.cpp
   src/backends/cpu_backend.cpp
+  src/cli/bench_command.cpp
   src/cli/grazing_command.cpp
   src/cli/models_command.cpp
   src/cli/render_command.cpp

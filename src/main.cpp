@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "src/cli/bench_command.hpp"
 #include "src/cli/grazing_command.hpp"
 #include "src/cli/models_command.hpp"
 #include "src/cli/render_command.hpp"
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   CLI::App* run = add_run_command(app, run_args);
   RenderArguments render_args;
   CLI::App* render_cmd = add_render_command(app, render_args);
+  BenchArguments bench_args;
+  CLI::App* bench = add_bench_command(app, bench_args);
   GrazingArguments grazing_args;
   CLI::App* grazing = add_grazing_command(app, grazing_args);
   std::string status_path;
@@ -53,6 +56,7 @@ int main(int argc, char** argv) {
       render(render_args);
       return 0;
     }
+    if (bench->parsed()) return run_bench(bench_args);
     if (grazing->parsed()) {
       extract_grazing_lines(grazing_args);
       return 0;

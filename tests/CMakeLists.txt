@@ -61,3 +61,7 @@ set_tests_properties(deploy.workstation PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE L
 add_test(NAME deploy.netns_nodes
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/test_netns_nodes.sh $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(deploy.netns_nodes PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE SKIP_RETURN_CODE 77 LABELS deploy)
+
+# The benchmark command on shrunk workloads (the numbers themselves: docs/performance.md).
+add_test(NAME cli.bench COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bench_cli.py $<TARGET_FILE:odeatlas>)
+set_tests_properties(cli.bench PROPERTIES TIMEOUT 300)

@@ -68,6 +68,7 @@ struct BatchResult {
   std::vector<double> event_y;          ///< dimension rows: the state just before its affect
   std::vector<double> min_speed;        ///< least |f(t, y)| over the recorded steps
   std::vector<double> winding;          ///< maxima of y1 per section period
+  double kernel_seconds = 0;            ///< the integration itself (GPU: the kernel, without transfers)
 };
 
 struct TraceRequest {

@@ -1,4 +1,5 @@
 // The CPU backend: the same per-problem kernel code, spread over all cores with OpenMP.
+#include <chrono>
 #include <stdexcept>
 
 #include "src/backends/backend.hpp"
@@ -28,9 +29,11 @@ class CpuBackend final : public Backend {
       const Protocol protocol = rq.protocol;
       const std::atomic<bool>* cancel = rq.cancel;
       // Dynamic scheduling: chaotic problems cost many times more than periodic ones.
+      const auto start = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(dynamic, 8)
       for (long long i = 0; i < v.count; ++i)
         if (!cancel || !cancel->load(std::memory_order_relaxed)) solve_problem<Method, Model>(i, v, protocol, settings);
+      r.kernel_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     });
   }
 

@@ -117,10 +117,20 @@ class CudaBackend final : public Backend {
       v.section_periods = rq.section_periods.empty() ? nullptr : periods.get();
       if (v.count > 0) {
         const long long blocks = (v.count + threads_per_block - 1) / threads_per_block;
+        cudaEvent_t begin, end;
+        check(cudaEventCreate(&begin), "cudaEventCreate");
+        check(cudaEventCreate(&end), "cudaEventCreate");
+        check(cudaEventRecord(begin), "cudaEventRecord");
         batch_kernel<Method, Model><<<static_cast<unsigned>(blocks), threads_per_block>>>(
             v, rq.protocol, make_settings<Model::dimension>(rq.solver));
         check(cudaGetLastError(), "batch kernel launch");
+        check(cudaEventRecord(end), "cudaEventRecord");
         check(cudaDeviceSynchronize(), "batch kernel");
+        float ms = 0;
+        check(cudaEventElapsedTime(&ms, begin, end), "cudaEventElapsedTime");
+        r.kernel_seconds = 1e-3 * ms;
+        cudaEventDestroy(begin);
+        cudaEventDestroy(end);
       }
       out.download();
     });

@@ -1,0 +1,166 @@
+// `odeatlas bench` (see bench_command.hpp).
+#include "src/cli/bench_command.hpp"
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "src/backends/backend.hpp"
+#include "src/job/job_parser.hpp"
+#include "src/scan/batch_request.hpp"
+#include "src/scan/scan_space.hpp"
+#include "src/util/errors.hpp"
+
+namespace odeatlas {
+
+CLI::App* add_bench_command(CLI::App& app, BenchArguments& a) {
+  CLI::App* c = app.add_subcommand("bench", "run benchmark jobs (jobs/bench/*.toml) and print one table of rates");
+  c->add_option("jobs", a.jobs, "job files")->required();
+  c->add_option("--set", a.sets, "KEY=VALUE override applied to every job (repeatable)");
+  c->add_option("--backend", a.backend, "auto, cpu, cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
+  c->add_option("--check", a.check, "problems re-run on the CPU backend and compared (default 64; 0: none)");
+  c->add_flag("!--no-end-to-end", a.end_to_end, "skip timing `odeatlas run` with the atlas written");
+  return c;
+}
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+/// `odeatlas run JOB --out TMP --backend B` as a child process (its own MPI), timed; NaN on failure.
+double time_run(const std::string& job, const std::vector<std::string>& sets, const std::string& backend) {
+  const std::string out = (std::filesystem::temp_directory_path() / fmt::format("odeatlas-bench-{}.h5", getpid())).string();
+  std::vector<std::string> args = {"/proc/self/exe", "run", job, "--out", out, "--backend", backend, "--restart",
+                                   "--progress-interval", "0", "--log-level", "warn"};
+  for (const std::string& s : sets) args.insert(args.end(), {"--set", s});
+  std::vector<char*> argv;
+  for (std::string& s : args) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  const auto start = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const double s = seconds_since(start);
+  std::remove(out.c_str());
+  std::remove((out + ".runlog").c_str());
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? s : NAN;
+}
+
+/// The worst relative difference between two backends' results for the same problems, over the
+/// outputs both recorded; statuses must agree.
+struct Comparison {
+  long long status_mismatches = 0;
+  double worst = 0;
+};
+
+void compare(const std::vector<double>& a, const std::vector<double>& b, Comparison& c) {
+  for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    if (std::isnan(a[i]) && std::isnan(b[i])) continue;
+    c.worst = std::fmax(c.worst, std::fabs(a[i] - b[i]) / std::fmax(1.0, std::fabs(a[i])));
+  }
+}
+
+Comparison check_against_cpu(const BatchRequest& full, const BatchResult& result, long long samples) {
+  // Problems spread evenly over the batch, run again on the CPU.
+  BatchRequest rq = full;
+  const long long n = full.count, m = std::min(samples, n);
+  std::vector<long long> pick(static_cast<std::size_t>(m));
+  for (long long k = 0; k < m; ++k) pick[static_cast<std::size_t>(k)] = k * n / m;
+  auto gather = [&](const std::vector<double>& rows, long long per_problem_rows) {
+    std::vector<double> out(static_cast<std::size_t>(per_problem_rows * m));
+    for (long long r = 0; r < per_problem_rows; ++r)
+      for (long long k = 0; k < m; ++k)
+        out[static_cast<std::size_t>(r * m + k)] = rows[static_cast<std::size_t>(r * n + pick[static_cast<std::size_t>(k)])];
+    return out;
+  };
+  const long long dims = static_cast<long long>(full.y0.size()) / std::max(1LL, n);
+  const long long params = static_cast<long long>(full.params.size()) / std::max(1LL, n);
+  rq.count = m;
+  rq.y0 = gather(full.y0, dims);
+  rq.params = gather(full.params, params);
+  if (!full.section_periods.empty()) rq.section_periods = gather(full.section_periods, 1);
+  BatchResult cpu;
+  make_cpu_backend()->run(rq, cpu);
+  Comparison c;
+  for (long long k = 0; k < m; ++k)
+    if (cpu.status[static_cast<std::size_t>(k)] != result.status[static_cast<std::size_t>(pick[static_cast<std::size_t>(k)])])
+      ++c.status_mismatches;
+  const long long d = result.dimension;
+  compare(cpu.y, gather(result.y, d), c);
+  if (!result.maxima.empty()) compare(cpu.maxima, gather(result.maxima, d), c);
+  if (!result.event_y.empty()) compare(cpu.event_y, gather(result.event_y, d), c);
+  return c;
+}
+
+}  // namespace
+
+int run_bench(const BenchArguments& a) {
+  auto backend = make_backend(a.backend);
+  {  // a first tiny batch: GPU context creation is not part of any workload's time
+    BatchRequest warm;
+    warm.model = "harmonic";
+    warm.count = 1;
+    warm.params = {1.0};
+    warm.y0 = {1.0, 0.0};
+    BatchResult r;
+    backend->run(warm, r);
+  }
+  fmt::print("backend: {}\n\n", backend->name());
+  fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9} {:>9} {:>9} {:>10} {:>12} {:>10}\n", "workload", "problems", "accepted",
+             "rhs evals", "kernel s", "batch s", "run s", "steps/s", "prob-per/s", "vs CPU");
+  int rc = 0;
+  for (const std::string& path : a.jobs) {
+    const Job job = load_job(path, a.sets);
+    const ScanSpace space(job);
+    std::vector<long long> problems(static_cast<std::size_t>(space.problem_count()));
+    for (std::size_t i = 0; i < problems.size(); ++i) problems[i] = static_cast<long long>(i);
+    BatchRequest rq = batch_request(job);
+    space.fill(problems, rq);
+    BatchResult r;
+    const auto start = std::chrono::steady_clock::now();
+    backend->run(rq, r);
+    const double batch = seconds_since(start);
+    long long accepted = 0, rhs = 0;
+    for (std::size_t i = 0; i < r.accepted.size(); ++i) {
+      accepted += r.accepted[i];
+      rhs += r.rhs_evaluations[i];
+    }
+    // Forcing periods integrated: each problem's section period times its periods.
+    double periods = 0;
+    const double per_problem = static_cast<double>(job.protocol.transient_periods + job.protocol.recorded_periods);
+    if (job.protocol.section_period > 0 || !rq.section_periods.empty())
+      for (long long i = 0; i < rq.count; ++i)
+        periods += per_problem * (rq.section_periods.empty() ? 1.0 : rq.section_periods[static_cast<std::size_t>(i)]);
+    std::string check = "-";
+    if (a.check > 0 && backend->name() != "cpu") {
+      const Comparison c = check_against_cpu(rq, r, a.check);
+      check = c.status_mismatches ? fmt::format("{} status!", c.status_mismatches) : fmt::format("{:.1e}", c.worst);
+      if (c.status_mismatches || c.worst > 1e-5) rc = 1;
+    }
+    const double run = a.end_to_end ? time_run(path, a.sets, backend->name()) : NAN;
+    fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9.4g} {:>9.4g} {:>9.4g} {:>10.3e} {:>12} {:>10}\n",
+               std::filesystem::path(path).stem().string(), rq.count, accepted, rhs, r.kernel_seconds, batch, run,
+               static_cast<double>(accepted) / r.kernel_seconds, periods > 0 ? fmt::format("{:.3e}", periods / r.kernel_seconds) : "-", check);
+    std::fflush(stdout);
+  }
+  fmt::print("\nkernel s: the integration (GPU: the kernel, transfers excluded); batch s: with transfers;\n"
+             "run s: `odeatlas run` with the atlas written (whole process); prob-per/s: forcing periods per\n"
+             "second of kernel time; vs CPU: worst relative difference on a sample re-run on the CPU.\n");
+  return rc;
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,28 @@
+// `odeatlas bench JOB.toml ...`: fixed workloads (jobs/bench/) integrated as one batch each on a
+// backend, checked against the CPU backend on a sample, optionally timed end to end as
+// `odeatlas run` (atlas written), and summarised in one table (docs/performance.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace odeatlas {
+
+struct BenchArguments {
+  std::vector<std::string> jobs;
+  std::vector<std::string> sets;  ///< --set overrides for every job
+  std::string backend = "auto";
+  long long check = 64;           ///< problems re-run on the CPU backend and compared (0: none)
+  bool end_to_end = true;         ///< also time `odeatlas run` writing the atlas
+};
+
+CLI::App* add_bench_command(CLI::App& app, BenchArguments& args);
+
+/// Prints the table to standard output; returns 0, or 1 when a check against the CPU failed.
+int run_bench(const BenchArguments& args);
+
+}  // namespace odeatlas
