@@ -25,7 +25,8 @@ if [ "$mode" = test ]; then
     $sudo chmod 755 /usr/sbin/policy-rc.d
     made_policy=1
   fi
-  $sudo apt-get install -y -q --no-install-recommends slurm-wlm slurmctld slurmd slurm-client munge iproute2
+  $sudo apt-get install -y -q --no-install-recommends slurm-wlm slurmctld slurmd slurm-client munge iproute2 \
+    libboost-dev  # Boost.odeint: only the CPU benchmark (tests/bench) compares against it
   if [ $made_policy = 1 ]; then $sudo rm -f /usr/sbin/policy-rc.d; fi
 fi
 

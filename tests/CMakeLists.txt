@@ -65,3 +65,11 @@ set_tests_properties(deploy.netns_nodes PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE S
 # The benchmark command on shrunk workloads (the numbers themselves: docs/performance.md).
 add_test(NAME cli.bench COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bench_cli.py $<TARGET_FILE:odeatlas>)
 set_tests_properties(cli.bench PROPERTIES TIMEOUT 300)
+
+# Benchmarks are programs that print numbers, not tests: CPU throughput against Boost.odeint
+# (header-only; built only where Boost is installed).
+find_package(Boost 1.70 QUIET)
+if(Boost_FOUND)
+  add_executable(bench_boost_odeint bench/boost_odeint_km.cpp)
+  target_link_libraries(bench_boost_odeint PRIVATE odeatlas_core Boost::headers)
+endif()
