@@ -152,8 +152,9 @@ int run_bench(const BenchArguments& a) {
       if (c.status_mismatches || c.worst > 1e-5) rc = 1;
     }
     const double run = a.end_to_end ? time_run(path, a.sets, backend->name()) : NAN;
-    fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9.4g} {:>9.4g} {:>9.4g} {:>10.3e} {:>12} {:>10}\n",
-               std::filesystem::path(path).stem().string(), rq.count, accepted, rhs, r.kernel_seconds, batch, run,
+    fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9.4g} {:>9.4g} {:>9} {:>10.3e} {:>12} {:>10}\n",
+               std::filesystem::path(path).stem().string(), rq.count, accepted, rhs, r.kernel_seconds, batch,
+               std::isnan(run) ? std::string(a.end_to_end ? "failed" : "-") : fmt::format("{:.4g}", run),
                static_cast<double>(accepted) / r.kernel_seconds, periods > 0 ? fmt::format("{:.3e}", periods / r.kernel_seconds) : "-", check);
     std::fflush(stdout);
   }
