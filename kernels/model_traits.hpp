@@ -72,6 +72,8 @@ constexpr int coefficient_count_v = detail::coefficient_count<M>::value;
 /// The constructor's values for one problem from its physical parameters (host only).
 template <class M>
 void host_coefficients(const double* parameters, double* c) {
+  static_assert(detail::has_coefficients<M>::value || coefficient_count_v<M> == parameter_count_v<M>,
+                "a model with coefficient_count needs static void coefficients(const double*, double*)");
   if constexpr (detail::has_coefficients<M>::value) {
     M::coefficients(parameters, c);
   } else {

@@ -19,6 +19,6 @@ for _ in $(seq 1 "$links"); do
   dependency=()
   [ -n "$previous" ] && dependency=(--dependency=afterany:"$previous")
   # Each link stops at its warning and leaves the rest to the next one (REQUEUE=0).
-  previous=$(sbatch --parsable "${dependency[@]}" --export=ALL,REQUEUE=0 "$@" "$here/odeatlas-scan.sbatch")
+  previous=$(sbatch --parsable ${dependency[@]+"${dependency[@]}"} --export=ALL,REQUEUE=0 "$@" "$here/odeatlas-scan.sbatch" | cut -d';' -f1)
   echo "$previous"
 done

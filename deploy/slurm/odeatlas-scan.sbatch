@@ -46,15 +46,16 @@ forward() {
 trap forward USR1 TERM
 
 say "scan $JOB -> $ATLAS on $SLURM_JOB_NUM_NODES node(s), $SLURM_NTASKS rank(s), backend $BACKEND"
+set -f  # SETS is split into words but never globbed ([[4,3]] is no pattern)
 # shellcheck disable=SC2086 # SETS is a list of arguments
 "${launch[@]}" "$ODEATLAS" run "$JOB" --out "$ATLAS" --backend "$BACKEND" $SETS &
 pid=$!
-rc=0
-while :; do  # wait returns early when a trap runs: wait again until the launcher has exited
+set +f
+while kill -0 "$pid" 2>/dev/null; do  # wait returns early when a trap runs: wait again
   wait "$pid"
-  rc=$?
-  kill -0 "$pid" 2>/dev/null || break
 done
+wait "$pid"  # the launcher's own exit status, also when it ended while a trap ran
+rc=$?
 
 case $rc in
   0)

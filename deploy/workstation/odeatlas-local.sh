@@ -23,6 +23,9 @@ for candidate in "$(command -v odeatlas || true)" "$here/../../../../bin/odeatla
 done
 [ -x "$odeatlas" ] || { echo "odeatlas-local.sh: no odeatlas binary (set ODEATLAS)" >&2; exit 2; }
 gpus=$(nvidia-smi -L 2>/dev/null | grep -c '^GPU' || true)
+if [ -n "${CUDA_VISIBLE_DEVICES+set}" ]; then  # the GPUs the ranks will see
+  gpus=$(echo "$CUDA_VISIBLE_DEVICES" | tr ',' '\n' | grep -c . || true)
+fi
 backend=${BACKEND:-auto}
 ranks=${RANKS:-$([ "${gpus:-0}" -gt 0 ] && [ "$backend" != cpu ] && echo "$gpus" || echo 1)}
 [[ $ranks =~ ^[1-9][0-9]*$ ]] || { echo "odeatlas-local.sh: RANKS must be a positive integer, not '$ranks'" >&2; exit 2; }
@@ -38,15 +41,15 @@ else
   # mpirun in a session of its own, so that Ctrl-C reaches only this script, which asks the
   # ranks to stop through mpirun (it forwards SIGUSR1): mpirun itself would abort on SIGINT.
   # --oversubscribe: CPU ranks may outnumber cores; --bind-to none: each rank runs its own threads.
-  setsid "${MPIRUN:-mpirun}" -np "$ranks" --oversubscribe --bind-to none "${mpi_env[@]}" \
+  setsid "${MPIRUN:-mpirun}" -np "$ranks" --oversubscribe --bind-to none ${mpi_env[@]+"${mpi_env[@]}"} \
     "$odeatlas" run "$job" --out "$atlas" --backend "$backend" "$@" &
   pid=$!
   trap 'echo "odeatlas-local: stopping (the ranks finish writing)"; kill -USR1 $pid 2>/dev/null' INT TERM
-  while :; do  # wait returns early when the trap runs
+  while kill -0 "$pid" 2>/dev/null; do  # wait returns early when the trap runs
     wait "$pid"
-    rc=$?
-    kill -0 "$pid" 2>/dev/null || break
   done
+  wait "$pid"  # mpirun's own exit status, also when it ended while the trap ran
+  rc=$?
 fi
 case $rc in
   0) echo "odeatlas-local: $atlas is complete" ;;

@@ -16,9 +16,10 @@ struct GridMinimum {
   double value = 0;
 };
 
-/// The lowest local minima of `values` (row-major, nx columns, ny rows; NaN cells never
-/// count), at least `radius` cells apart, lowest first, at most `count`. Equal values in
-/// the 5 x 5 cells around a minimum are averaged into its position.
+/// The lowest local minima of `values` (cells with no lower neighbour among their 8; row-major,
+/// nx columns, ny rows; NaN cells never count), at least `radius` cells apart, lowest first, at
+/// most `count`. A flat minimum is placed at the middle of its connected equal cells (up to two
+/// cells away).
 std::vector<GridMinimum> find_minima(const std::vector<double>& values, std::size_t nx, std::size_t ny, double radius,
                                      std::size_t count);
 

@@ -32,7 +32,10 @@ double GridAxis::coordinate(double index) const {
 
 double GridAxis::half_spacing(double index) const {
   if (values.size() < 2) return 0.5;
-  return 0.5 * std::fabs(coordinate(index + 0.5) - coordinate(index - 0.5));
+  // Within the axis: the cell around the index; at its ends, the nearest whole interval.
+  const double last = static_cast<double>(values.size() - 1);
+  const double centre = std::clamp(index, 0.5, last - 0.5);
+  return 0.5 * std::fabs(coordinate(centre + 0.5) - coordinate(centre - 0.5));
 }
 
 namespace {
@@ -155,14 +158,20 @@ FieldGrid read_field_grid(const FieldQuery& q) {
                      fmt::format("{}", fmt::join(names, ", ")) + ")");
   std::vector<double> v = read_selection(file, q.field, fixed, sizes);
 
+  // Problems not computed yet (status -1, an unfinished atlas) hold unwritten values: NaN them.
+  std::vector<std::string> wheres = q.wheres;
+  if (q.field != "status") wheres.insert(wheres.begin(), "status!=-1");
   // --where FIELD=VALUE masks problems (the mask field's dimensions are a prefix of this one's).
-  for (const std::string& w : q.wheres) {
-    const auto [field, value] = split_assignment(w, "--where");
+  for (const std::string& w : wheres) {
+    const bool unequal = w.find("!=") != std::string::npos;  // only the built-in status!=-1
+    const auto [field, value] = unequal ? std::pair<std::string, std::string>{w.substr(0, w.find("!=")), w.substr(w.find("!=") + 2)}
+                                        : split_assignment(w, "--where");
     const double want = parse_finite(value, "--where " + field);
     if (H5Lexists(file, field.c_str(), H5P_DEFAULT) <= 0) throw InputError("--where: no field '" + field + "'");
     h5::Handle m(H5Dopen2(file, field.c_str(), H5P_DEFAULT), "open " + field);
     h5::Handle ms(H5Dget_space(m), "space");
     const int nm = H5Sget_simple_extent_ndims(ms);
+    if (unequal && static_cast<std::size_t>(nm) > dims.size()) continue;  // a per-grid-point field: no member dimension
     std::vector<hsize_t> msizes(static_cast<std::size_t>(nm));
     H5Sget_simple_extent_dims(ms, msizes.data(), nullptr);
     for (int k = 0; k < nm; ++k)
@@ -174,8 +183,8 @@ FieldGrid read_field_grid(const FieldQuery& q) {
     for (std::size_t k = static_cast<std::size_t>(nm); k < dims.size(); ++k)
       if (fixed[k] < 0) inner *= sizes[k];
     for (std::size_t i = 0; i < v.size(); ++i)
-      if (mask[i / inner] != want) v[i] = NAN;
-    out.selection += fmt::format("{}{} = {}", out.selection.empty() ? "" : ", ", field, value);
+      if ((mask[i / inner] != want) != unequal) v[i] = NAN;
+    if (!unequal) out.selection += fmt::format("{}{} = {}", out.selection.empty() ? "" : ", ", field, value);
   }
 
   // Reduce every free dimension except the two shown (members: the highest period, as the paper).

@@ -56,7 +56,6 @@ std::vector<double> initial_states(const BatchRequest& rq) {
   }
 }
 
-/// The compile-time settings of a dimension-N model from the run-time options.
 /// The model constructor's values of every problem, [coefficient][problem], from the request's
 /// physical parameters [parameter][problem]: host_coefficients once per problem, on the host.
 template <class Model>
@@ -73,6 +72,7 @@ std::vector<double> coefficient_rows(const std::vector<double>& params, long lon
   return out;
 }
 
+/// The compile-time settings of a dimension-N model from the run-time options.
 template <int N>
 SolverSettings<N> make_settings(const SolverOptions& o) {
   SolverSettings<N> s;

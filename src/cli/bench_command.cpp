@@ -48,12 +48,13 @@ double time_run(const std::string& job, const std::vector<std::string>& sets, co
   argv.push_back(nullptr);
   const auto start = std::chrono::steady_clock::now();
   const pid_t pid = fork();
+  if (pid < 0) return NAN;
   if (pid == 0) {
     execv(argv[0], argv.data());
     _exit(127);
   }
   int status = 0;
-  waitpid(pid, &status, 0);
+  if (waitpid(pid, &status, 0) != pid) return NAN;
   const double s = seconds_since(start);
   std::remove(out.c_str());
   std::remove((out + ".runlog").c_str());
@@ -70,7 +71,8 @@ struct Comparison {
 void compare(const std::vector<double>& a, const std::vector<double>& b, Comparison& c) {
   for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
     if (std::isnan(a[i]) && std::isnan(b[i])) continue;
-    c.worst = std::fmax(c.worst, std::fabs(a[i] - b[i]) / std::fmax(1.0, std::fabs(a[i])));
+    if (std::isnan(a[i]) || std::isnan(b[i])) c.worst = HUGE_VAL;  // a value on one backend only
+    else c.worst = std::fmax(c.worst, std::fabs(a[i] - b[i]) / std::fmax(1.0, std::fabs(a[i])));
   }
 }
 
@@ -152,6 +154,7 @@ int run_bench(const BenchArguments& a) {
       if (c.status_mismatches || c.worst > 1e-5) rc = 1;
     }
     const double run = a.end_to_end ? time_run(path, a.sets, backend->name()) : NAN;
+    if (a.end_to_end && std::isnan(run)) rc = 1;
     fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9.4g} {:>9.4g} {:>9} {:>10.3e} {:>12} {:>10}\n",
                std::filesystem::path(path).stem().string(), rq.count, accepted, rhs, r.kernel_seconds, batch,
                std::isnan(run) ? std::string(a.end_to_end ? "failed" : "-") : fmt::format("{:.4g}", run),

@@ -22,7 +22,8 @@ struct BenchArguments {
 
 CLI::App* add_bench_command(CLI::App& app, BenchArguments& args);
 
-/// Prints the table to standard output; returns 0, or 1 when a check against the CPU failed.
+/// Prints the table to standard output; returns 0, or 1 when a check against the CPU or an
+/// end-to-end run failed.
 int run_bench(const BenchArguments& args);
 
 }  // namespace odeatlas

@@ -66,7 +66,9 @@ void extract_grazing_lines(GrazingArguments a) {
   check(a.jumps.zero > 0 && a.jumps.jump > 0 && a.jumps.ratio > 0 && a.jumps.ratio < 1,
         "--zero and --jump must be > 0 and --ratio in (0, 1)");
   check(a.focal_radius >= 0, "--focal-radius must be >= 0");
-  check(a.refinement.levels >= 0 && (a.refinement.levels == 0 || a.refinement.cells >= 8), "--refine must be >= 0, --refine-cells >= 8");
+  check(a.refinement.levels == 0 || a.refinement.levels >= 3,
+        "--refine must be 0 (no refinement) or at least 3 levels (convergence is judged over the finer half)");
+  check(a.refinement.cells >= 8, "--refine-cells must be >= 8");
   if (a.query.selects.empty() && a.query.field == "event_state") a.query.selects = {"component=y2"};
   const FieldGrid grid = read_field_grid(a.query);
   const Job job = atlas_job(a.query.atlas);
@@ -84,9 +86,23 @@ void extract_grazing_lines(GrazingArguments a) {
   if (!has_field(a.query.atlas, "min_speed")) {
     spdlog::warn("{} has no min_speed field: no focal points (add min_speed to the job's fields)", a.query.atlas);
   } else {
-    const FieldGrid speeds = read_field_grid({a.query.atlas, "min_speed", {}, {}, "first", false});
+    // The same problems as the map: its selections and masks, but no component (min_speed has none).
+    FieldQuery sq{a.query.atlas, "min_speed", {}, a.query.wheres, "first", false};
+    for (const std::string& s : a.query.selects)
+      if (s.rfind("component=", 0) != 0) sq.selects.push_back(s);
+    const FieldGrid speeds = read_field_grid(sq);
+    if (speeds.x.name != grid.x.name || speeds.y.name != grid.y.name || speeds.x.size != nx || speeds.y.size != ny)
+      throw InputError(fmt::format("min_speed spans {} x {} but {} spans {} x {} after the selections", speeds.y.name, speeds.x.name,
+                                   a.query.field, grid.y.name, grid.x.name));
     const std::vector<GridMinimum> minima = find_minima(speeds.values, nx, ny, radius, a.candidates);
-    std::unique_ptr<Backend> backend = a.refinement.levels > 0 ? make_backend(a.backend) : nullptr;
+    // Refinement re-integrates the job's problems around a point: jobs of exactly these two axes.
+    bool refine = a.refinement.levels > 0;
+    if (refine && (job.axes.size() != 2 || job.ensemble.present || job.axes[0].targets.size() != 1 || job.axes[1].targets.size() != 1)) {
+      spdlog::warn("{}: focal points are not refined (that needs a job of exactly two single axes and no ensemble); "
+                   "they are the map's minima, to within a cell (as with --refine 0)", a.query.atlas);
+      refine = false;
+    }
+    std::unique_ptr<Backend> backend = refine ? make_backend(a.backend) : nullptr;
     for (const GridMinimum& m : minima) {
       // The map's estimate: the cell of the minimum, the focal point within a cell of it.
       const double x = grid.x.coordinate(m.x), y = grid.y.coordinate(m.y);

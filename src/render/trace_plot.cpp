@@ -57,7 +57,7 @@ std::vector<TraceRow> read_trace(const std::string& path, const TracePlotStyle& 
   return rows;
 }
 
-bool is_trajectory_row(const std::string& kind) { return kind == "step" || kind == "end" || kind == "start" || kind == "sample"; }
+bool is_trajectory_row(const std::string& kind) { return kind == "step" || kind == "end" || kind == "section"; }
 
 }  // namespace
 

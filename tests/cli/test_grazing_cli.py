@@ -123,7 +123,7 @@ class Grazing(unittest.TestCase):
 
     def test_bad_requests_are_one_line_errors(self):
         out = os.path.join(self.dir, "x.json")
-        for args, needle in ((["--ratio", "1.5"], "--ratio"), (["--field", "nope"], "no field"),
+        for args, needle in ((["--ratio", "1.5"], "--ratio"), (["--field", "nope"], "no field"), (["--refine", "2"], "--refine"),
                              (["--refine", "-1"], "--refine"), (["--select", "component=y9"], "labels")):
             p = odeatlas("grazing", self.atlas, "--out", out, *args, check=False)
             self.assertEqual(p.returncode, 2, p.stderr)
@@ -133,6 +133,46 @@ class Grazing(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("no such file", p.stderr)
         self.assertFalse(os.path.exists(out))
+
+
+class UnfinishedAtlas(unittest.TestCase):
+    def test_problems_not_computed_yet_take_part_in_nothing(self):
+        import signal
+        import time
+        d = tempfile.mkdtemp(prefix="odeatlas-partial-")
+        atlas = os.path.join(d, "p.h5")
+        p = subprocess.Popen([BIN, "run", os.path.join(ROOT, "jobs", "prv_grazing_demo.toml"), "--out", atlas, "--set",
+                              "axes.0.linspace=[7.0, 10.0, 256]", "--set", "axes.1.linspace=[0.0, 1.0, 256]",
+                              "--set", "output.tile_size=256", "--backend", "cpu"],
+                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        done = 0
+        for _ in range(400):
+            time.sleep(0.02)
+            if os.path.exists(atlas):
+                s = odeatlas("status", atlas, check=False).stdout
+                line = [l for l in s.splitlines() if l.startswith("tiles:")]
+                done = int(line[0].split()[1]) if line else 0
+                if done >= 20:
+                    break
+        p.send_signal(signal.SIGINT)
+        self.assertEqual(p.wait(timeout=60), 75)
+        out = os.path.join(d, "p.json")
+        odeatlas("grazing", atlas, "--out", out, "--refine", "0")
+        with open(out) as f:
+            res = json.load(f)
+        # Unwritten cells read as 0 on disk; none of that may look like a focal point or a line.
+        self.assertTrue(all(fp["map_min_speed"] > 1e-6 for fp in res["focal_points"]), res["focal_points"])
+        import h5py
+        with h5py.File(atlas, "r") as f:
+            status = f["status"][()]
+            y3 = f["coords/y3"][()]
+        self.assertTrue((status < 0).any() and (status >= 0).any(), "the run was not cut mid-way")
+        for line in res["lines"]:
+            for _, y in line["points"]:
+                fy = (y - y3[0]) / (y3[1] - y3[0])
+                for row in {math.floor(fy + 1e-9), math.ceil(fy - 1e-9)}:  # the cells it lies between
+                    self.assertTrue((status[row] >= 0).all(), f"a line point at y3 = {y} touches uncomputed cells")
+        shutil.rmtree(d)
 
 
 class TraceFigure(unittest.TestCase):
