@@ -22,10 +22,13 @@ std::vector<double> linspace(double low, double high, int n) {
 
 }  // namespace
 
+bool refinable(const Job& job) {
+  return job.axes.size() == 2 && !job.ensemble.present && job.axes[0].targets.size() == 1 && job.axes[1].targets.size() == 1;
+}
+
 RefinedFocalPoint refine_focal_point(const Job& job, std::size_t x_axis, std::size_t y_axis, double x, double y, double half_x,
                                      double half_y, const RefinementSettings& s, Backend& backend) {
-  if (job.axes.size() != 2 || job.ensemble.present || job.axes[x_axis].targets.size() != 1 ||
-      job.axes[y_axis].targets.size() != 1)
+  if (!refinable(job) || x_axis > 1 || y_axis > 1 || x_axis == y_axis)
     throw InputError(job.source + ": refining focal points needs a job with exactly two single axes and no ensemble");
   if (s.levels < 1 || s.cells < 8 || !(s.zoom > 1)) throw InputError("refinement: levels >= 1, cells >= 8 and zoom > 1 needed");
   Job window = job;

@@ -25,6 +25,10 @@ struct RefinedFocalPoint {
   bool converges = false;                       ///< it still shrinks with the window at the finest levels (needs >= 3 levels)
 };
 
+/// Whether refine_focal_point can re-integrate the job's problems: exactly two axes of one
+/// target each and no ensemble.
+bool refinable(const Job& job);
+
 /// Refines the candidate (x, y) of the job's axes `x_axis`, `y_axis` (the job must have just
 /// these two axes, each of one target, and no ensemble), starting from a window of half widths
 /// (half_x, half_y). InputError for jobs it cannot refine.

@@ -97,7 +97,7 @@ void extract_grazing_lines(GrazingArguments a) {
     const std::vector<GridMinimum> minima = find_minima(speeds.values, nx, ny, radius, a.candidates);
     // Refinement re-integrates the job's problems around a point: jobs of exactly these two axes.
     bool refine = a.refinement.levels > 0;
-    if (refine && (job.axes.size() != 2 || job.ensemble.present || job.axes[0].targets.size() != 1 || job.axes[1].targets.size() != 1)) {
+    if (refine && !refinable(job)) {
       spdlog::warn("{}: focal points are not refined (that needs a job of exactly two single axes and no ensemble); "
                    "they are the map's minima, to within a cell (as with --refine 0)", a.query.atlas);
       refine = false;
