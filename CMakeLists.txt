@@ -120,6 +120,12 @@ if(ODEATLAS_WITH_CUDA)
   target_sources(odeatlas_core PRIVATE src/backends/cuda_backend.cu)
   target_compile_definitions(odeatlas_core PUBLIC ODEATLAS_HAVE_CUDA=1)
   target_compile_options(odeatlas_core PRIVATE $<$<COMPILE_LANGUAGE:CUDA>:--expt-relaxed-constexpr -lineinfo>)
+  # Occupancy versus registers: each batch kernel is also compiled with room for this many blocks
+  # of 128 threads per multiprocessor (__launch_bounds__), used for batches larger than the GPU
+  # holds at once (docs/performance.md).
+  set(ODEATLAS_CUDA_MIN_BLOCKS "4" CACHE STRING "Blocks of 128 threads per SM of the occupancy variant of the batch kernels")
+  set_source_files_properties(src/backends/cuda_backend.cu PROPERTIES
+                              COMPILE_DEFINITIONS "ODEATLAS_CUDA_MIN_BLOCKS=${ODEATLAS_CUDA_MIN_BLOCKS}")
   target_link_libraries(odeatlas_core PUBLIC CUDA::cudart_static)
 else()
   target_sources(odeatlas_core PRIVATE src/backends/cuda_backend_unavailable.cpp)

@@ -2,8 +2,10 @@
 // The CPU backend calls this from a loop over problems, the CUDA kernel from one thread each.
 #pragma once
 
-#include "kernels/integrator.hpp"
 #include <math.h>
+
+#include "kernels/early_stop.hpp"
+#include "kernels/integrator.hpp"
 
 #include "kernels/observers.hpp"
 #include "kernels/periodicity.hpp"
@@ -41,6 +43,8 @@ struct BatchView {
   double* min_speed = nullptr;        ///< least |f(t, y)| over the recorded steps (SlowestPassage)
   double* winding = nullptr;          ///< maxima of y1 per section period over the recorded part (TurnCounter)
   double winding_hysteresis = 1e-6;
+  double* convergence = nullptr;      ///< [slot][component][problem]: transient section points (early stop)
+  int* transient_length = nullptr;    ///< section periods of transient run (early stop may end it sooner)
 };
 
 template <class Method, class Model>
@@ -73,14 +77,22 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   }
   LyapunovObserver<Model>& lyapunov = obs.tail.tail.tail.tail.head;
   SlowestPassage<Model>& slowest = obs.tail.tail.tail.tail.tail.head;
-  if (v.min_speed) slowest.model = &model;
+  slowest.enabled = v.min_speed != nullptr;
   TurnCounter<N>& turns = obs.tail.tail.tail.tail.tail.tail.head;
   turns.hysteresis = v.winding_hysteresis;
   lyapunov.t_start = protocol.t0;  // without sections, from the start (w is a unit vector, L = 0)
   lyapunov.started = !(protocol.section_period > 0);
   ProblemState<Model> s;
   start_problem<Method>(model, s, protocol, cfg, y0);
-  if (s.status == Status::running) integrate<Method>(model, s, protocol, cfg, obs);
+  if (s.status == Status::running) {
+    if (protocol.early_stop.window > 0 && v.convergence) {
+      const ConvergenceRing ring{v.convergence, n, i};
+      protocol = integrate_with_early_stop<Method>(model, s, protocol, cfg, obs, ring, v.sample_capacity, v.periods != nullptr);
+    } else {
+      integrate<Method>(model, s, protocol, cfg, obs);
+    }
+  }
+  if (v.transient_length) v.transient_length[i] = protocol.transient_periods;
   if (v.lyapunov) v.lyapunov[i] = lyapunov.exponent;
   if (v.min_speed) v.min_speed[i] = slowest.speed < INFINITY ? slowest.speed : NAN;
   if (v.winding) {

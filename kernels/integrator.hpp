@@ -117,6 +117,18 @@ ODEATLAS_HD void attempt_step(const Model& m, ProblemState<Model>& s, double h, 
   ++s.attempts;
 }
 
+/// f(t, y) at the end (t, y) of the step just attempted: its last stage for FSAL methods.
+template <class Method, class Model>
+ODEATLAS_HD void derivative_after_step(const Model& m, ProblemState<Model>& s, const Stages<Method, Model::dimension>& st,
+                                       double t, const Vec<Model::dimension>& y, Vec<Model::dimension>& f) {
+  if constexpr (Method::fsal) {
+    f = st.k[Method::stages - 1];
+  } else {
+    m.rhs(t, y, f);
+    ++s.rhs_evaluations;
+  }
+}
+
 /// The problem has landed on a section time: count the sample, report it past the transient.
 template <class Model, class Observer>
 ODEATLAS_HD void take_sample(ProblemState<Model>& s, const Protocol& p, Observer& obs) {
@@ -191,12 +203,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     }
     const double t_new = clipped ? target : s.t + h;
     Vec<N> f_new;
-    if constexpr (Method::fsal) {
-      f_new = st.k[Method::stages - 1];
-    } else {
-      m.rhs(t_new, y_new, f_new);
-      ++s.rhs_evaluations;
-    }
+    detail::derivative_after_step<Method>(m, s, st, t_new, y_new, f_new);
     const bool recording = p.section_period > 0 ? s.samples >= p.transient_periods : true;
 
     if constexpr (NE > 0) {
@@ -209,28 +216,21 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
         // state at the event has the method's accuracy, not the interpolant's.
         const double theta = hits.first_theta;
         double t_event = (theta >= 1.0) ? t_new : s.t + theta * h;
-        Vec<N> y_event;
-        if (theta >= 1.0) {
-          y_event = y_new;
-        } else {
+        Vec<N> y_event = y_new, f_event = f_new;
+        if (theta < 1.0) {
           double h_event = theta * h;
           detail::attempt_step<Method>(m, s, h_event, st, y_event, err);
+          detail::derivative_after_step<Method>(m, s, st, t_event, y_event, f_event);
           // One Newton correction on real steps: the interpolant's location error (O(h^4) for
           // the Hermite cubic) becomes second order in itself.
           const double g_event = m.event(hits.first, t_event, y_event);
           if (g_event != 0.0) {
-            Vec<N> f_event;
-            if constexpr (Method::fsal) {
-              f_event = st.k[Method::stages - 1];
-            } else {
-              m.rhs(t_event, y_event, f_event);
-              ++s.rhs_evaluations;
-            }
             const double dt = -g_event / departure_rate(m, hits.first, t_event, y_event, f_event, h_event);
             if (is_finite(dt) && abs_value(dt) < 0.1 * h_event && h_event + dt <= h) {
               h_event += dt;
               t_event = s.t + h_event;
               detail::attempt_step<Method>(m, s, h_event, st, y_event, err);
+              detail::derivative_after_step<Method>(m, s, st, t_event, y_event, f_event);
             }
           }
         }
@@ -243,7 +243,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
         s.y = y_event;
         s.h = h_next;
         ++s.accepted;
-        obs.on_step(s.t, s.y, recording);
+        obs.on_step(s.t, s.y, f_event, recording);
         if (!detail::handle_events(m, s, fires, side_end, p, cfg.events, obs)) break;
         if (sample_target && s.t == target) detail::take_sample(s, p, obs);
         continue;
@@ -260,7 +260,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     s.f = f_new;
     s.h = h_next;
     ++s.accepted;
-    obs.on_step(s.t, s.y, recording);
+    obs.on_step(s.t, s.y, s.f, recording);
     if (sample_target && clipped) detail::take_sample(s, p, obs);
   }
   obs.on_end(s.status, s.t, s.y);

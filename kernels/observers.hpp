@@ -8,14 +8,15 @@
 namespace odeatlas {
 
 // An observer is any type with these four members (all optional through ObserverBase):
-//   on_step(t, y, recording)    after every accepted step (recording: past the transient)
+//   on_step(t, y, f, recording) after every accepted step, with f = f(t, y) (recording: past
+//                               the transient; at an event, the state before its affect)
 //   on_event(e, t, y)           at an event occurrence, with the state just before its affect
 //   on_sample(index, t, y)      at a recorded section sample (index 0 .. recorded_periods-1)
 //   on_end(status, t, y)        once, when the problem ends
 // A model-specific accumulator is just another observer type.
 struct ObserverBase {
   template <int N>
-  ODEATLAS_HD void on_step(double, const Vec<N>&, bool) {}
+  ODEATLAS_HD void on_step(double, const Vec<N>&, const Vec<N>&, bool) {}
   template <int N>
   ODEATLAS_HD void on_event(int, double, const Vec<N>&) {}
   template <int N>
@@ -33,9 +34,9 @@ struct Observers<Head, Tail...> {
   Head head;
   Observers<Tail...> tail;
   template <int N>
-  ODEATLAS_HD void on_step(double t, const Vec<N>& y, bool rec) {
-    head.on_step(t, y, rec);
-    tail.on_step(t, y, rec);
+  ODEATLAS_HD void on_step(double t, const Vec<N>& y, const Vec<N>& f, bool rec) {
+    head.on_step(t, y, f, rec);
+    tail.on_step(t, y, f, rec);
   }
   template <int N>
   ODEATLAS_HD void on_event(int e, double t, const Vec<N>& y) {
@@ -61,7 +62,7 @@ struct RunningExtrema : ObserverBase {
   Vec<N> max;
   Vec<N> min;
   bool seen = false;
-  ODEATLAS_HD void on_step(double, const Vec<N>& y, bool recording) {
+  ODEATLAS_HD void on_step(double, const Vec<N>& y, const Vec<N>&, bool recording) {
     if (!recording) return;
     ODEATLAS_UNROLL
     for (int i = 0; i < N; ++i) {
@@ -114,7 +115,7 @@ template <int N>
 struct MaximumThenMinimum : ObserverBase {
   double max = 0, min_after = 0;
   bool seen = false;
-  ODEATLAS_HD void on_step(double, const Vec<N>& y, bool recording) {
+  ODEATLAS_HD void on_step(double, const Vec<N>& y, const Vec<N>&, bool recording) {
     if (!recording) return;
     if (!seen || y[0] > max) {
       max = y[0];
@@ -138,7 +139,7 @@ struct TurnCounter : ObserverBase {
   double extreme = 0;
   int direction = 0;  ///< +1 rising, -1 falling, 0 not known yet (a maximum needs a rise first)
   bool seen = false;
-  ODEATLAS_HD void on_step(double, const Vec<N>& y, bool recording) {
+  ODEATLAS_HD void on_step(double, const Vec<N>& y, const Vec<N>&, bool recording) {
     if (!recording) return;
     const double v = y[0];
     if (!seen) {
@@ -179,7 +180,7 @@ struct TraceRecorder : ObserverBase {
     }
     ++count;
   }
-  ODEATLAS_HD void on_step(double t, const Vec<N>& y, bool) {
+  ODEATLAS_HD void on_step(double t, const Vec<N>& y, const Vec<N>&, bool) {
     if (steps) put(trace_step, t, y);
   }
   ODEATLAS_HD void on_event(int e, double t, const Vec<N>& y) { put(e, t, y); }

@@ -33,6 +33,18 @@ struct SolverSettings {
   long long max_steps = 100000000;
 };
 
+/// The opt-in early end of a section protocol's transient (kernels/early_stop.hpp): once the
+/// last `window` transient section points repeat with a period p <= max_period to `tolerance`
+/// (relative, as period detection measures it), the transient ends there and only
+/// `recorded` periods (rounded up to the phase of the fixed protocol's end) are recorded.
+struct EarlyStop {
+  int window = 0;            ///< 0: off; else transient section points compared (>= 2 max_period)
+  int max_period = 6;
+  double tolerance = 1e-8;
+  int recorded = 32;         ///< recorded periods after convergence, before rounding up
+  double lyapunov_tolerance = 1e-3;  ///< variational runs: spread allowed of the per-period exponents
+};
+
 /// What to integrate over: the time span, the stroboscopic section, the stopping event.
 struct Protocol {
   double t0 = 0.0;
@@ -42,6 +54,7 @@ struct Protocol {
   int recorded_periods = 0;     ///< samples recorded after the transient
   int stop_event = -1;          ///< >= 0: stop after the stop_count-th occurrence of this event
   long long stop_count = 0;
+  EarlyStop early_stop;
 
   /// The time of the k-th section sample; t_end of a section protocol is section_time(N + M).
   ODEATLAS_HD double section_time(long long k) const { return t0 + double(k) * section_period; }

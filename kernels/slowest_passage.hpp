@@ -16,12 +16,10 @@ namespace odeatlas {
 template <class Model>
 struct SlowestPassage : ObserverBase {
   static constexpr int N = Model::dimension;
-  const Model* model = nullptr;  ///< null: not recorded (no extra right-hand-side evaluations)
+  bool enabled = false;  ///< false: not recorded
   double speed = INFINITY;
-  ODEATLAS_HD void on_step(double t, const Vec<N>& y, bool recording) {
-    if (!model || !recording) return;
-    Vec<N> f;
-    model->rhs(t, y, f);
+  ODEATLAS_HD void on_step(double, const Vec<N>&, const Vec<N>& f, bool recording) {
+    if (!enabled || !recording) return;
     constexpr int M = system_dimension<Model>();
     double s = 0;
     ODEATLAS_UNROLL

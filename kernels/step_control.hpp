@@ -41,11 +41,13 @@ ODEATLAS_HD double error_norm(const Vec<N>& y, const Vec<N>& y_new, const Vec<N>
 }
 
 /// The factor by which to multiply the step that produced `norm`: safety * norm^(-1/(q+1)),
-/// clamped to [min_growth, max_growth]; after a rejection it never exceeds 1.
+/// clamped to [min_growth, max_growth]; after a rejection it never exceeds 1. The power is
+/// exp(-log(norm) / (q + 1)) for the finite norm > 0 it is called with: on the GPU a third of
+/// pow's cost, once per step (docs/performance.md).
 template <int ErrorOrder>
 ODEATLAS_HD double step_factor(double norm, bool accepted, const StepControl& c) {
   double f = c.max_growth;
-  if (norm > 0.0) f = c.safety * pow(norm, -1.0 / (ErrorOrder + 1));
+  if (norm > 0.0) f = c.safety * exp(log(norm) * (-1.0 / (ErrorOrder + 1)));
   f = min_value(c.max_growth, max_value(c.min_growth, f));
   if (!accepted) f = min_value(f, 1.0);
   return f;

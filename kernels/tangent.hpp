@@ -80,7 +80,7 @@ template <class Model>
 struct LyapunovObserver {
   double t_start = 0, log_start = 0, exponent = NAN;
   bool started = false;
-  ODEATLAS_HD void on_step(double, const Vec<Model::dimension>&, bool) {}
+  ODEATLAS_HD void on_step(double, const Vec<Model::dimension>&, const Vec<Model::dimension>&, bool) {}
   ODEATLAS_HD void on_event(int, double, const Vec<Model::dimension>&) {}
   ODEATLAS_HD void on_sample(int index, double t, const Vec<Model::dimension>& y) {
     if constexpr (is_tangent<Model>::value) {

@@ -18,6 +18,7 @@ gtest_discover_tests(test_kernels TEST_PREFIX "kernels.")
 add_executable(test_host
   src/test_backends.cpp
   src/test_diagnostics.cpp
+  src/test_early_stop.cpp
   src/test_grazing_analysis.cpp
   src/test_jobs.cpp
   src/test_options.cpp)
@@ -40,6 +41,11 @@ set_tests_properties(cli.trace PROPERTIES TIMEOUT 300)
 add_test(NAME scan.mpi
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scan/test_scans.py $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(scan.mpi PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE LABELS mpi)
+
+# protocol.early_stop against the fixed protocol on the demo campaign.
+add_test(NAME scan.early_stop
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scan/test_early_stop.py $<TARGET_FILE:odeatlas>)
+set_tests_properties(scan.early_stop PROPERTIES TIMEOUT 900)
 
 # Grazing lines and focal points (against a scipy stable-manifold reference), trace figures.
 add_test(NAME cli.grazing

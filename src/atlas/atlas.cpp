@@ -53,6 +53,7 @@ std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
       case Field::event_state: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "state just before the affect at that occurrence (y2E of the grazing protocol)"}); break;
       case Field::min_speed: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "least phase-space speed |f(t, y)| over the recorded steps (0 in the limit: the trajectory runs into an equilibrium)"}); break;
       case Field::winding: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "winding number: maxima of y1 per section period over the recorded part"}); break;
+      case Field::transient_length: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "section periods of transient run (protocol.early_stop may end it before transient_periods)"}); break;
       case Field::accepted_steps: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, {}, "accepted steps"}); break;
       case Field::rejected_steps: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, {}, "rejected steps"}); break;
       case Field::rhs_evaluations: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, {}, "right-hand-side evaluations"}); break;
@@ -402,6 +403,7 @@ void ParallelAtlas::write_tile(const TileResult& result, int rank) {
       case Field::event_time: write_box(d.id, box, d.trailing, d.mem_type, b.event_t.data()); break;
       case Field::min_speed: write_box(d.id, box, d.trailing, d.mem_type, b.min_speed.data()); break;
       case Field::winding: write_box(d.id, box, d.trailing, d.mem_type, b.winding.data()); break;
+      case Field::transient_length: write_box(d.id, box, d.trailing, d.mem_type, b.transient_length.data()); break;
       case Field::event_state: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.event_y, n, job_.components).data()); break;
       case Field::accepted_steps: write_box(d.id, box, d.trailing, d.mem_type, b.accepted.data()); break;
       case Field::rejected_steps: write_box(d.id, box, d.trailing, d.mem_type, b.rejected.data()); break;

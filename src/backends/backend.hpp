@@ -46,6 +46,7 @@ struct BatchRequest {
   bool record_min_speed = false;   ///< the least phase-space speed over the recorded steps
   bool record_winding = false;     ///< maxima of y1 per section period over the recorded part
   double winding_hysteresis = 1e-6;
+  bool record_transient_length = false;  ///< section periods of transient actually run (early stop)
   /// When set during a run, the remaining problems are skipped (the result is then unusable):
   /// how a signal abandons a tile in flight.
   const std::atomic<bool>* cancel = nullptr;
@@ -68,6 +69,8 @@ struct BatchResult {
   std::vector<double> event_y;          ///< dimension rows: the state just before its affect
   std::vector<double> min_speed;        ///< least |f(t, y)| over the recorded steps
   std::vector<double> winding;          ///< maxima of y1 per section period
+  std::vector<int> transient_length;    ///< section periods of transient run
+  std::vector<double> convergence;      ///< early stop's work space: transient section points (not a result)
   double kernel_seconds = 0;            ///< the integration itself (GPU: the kernel, without transfers)
 };
 
@@ -97,7 +100,8 @@ class Backend {
   virtual TraceResult trace(const TraceRequest& request) = 0;
 };
 
-std::unique_ptr<Backend> make_cpu_backend();
+/// `threads`: the OpenMP threads of its loop over problems (0: omp_get_max_threads()).
+std::unique_ptr<Backend> make_cpu_backend(int threads = 0);
 /// The CUDA backend on GPU `device`; throws std::runtime_error when the build has no CUDA or
 /// that GPU is not usable.
 std::unique_ptr<Backend> make_cuda_backend(int device = 0);

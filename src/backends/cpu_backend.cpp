@@ -1,4 +1,6 @@
 // The CPU backend: the same per-problem kernel code, spread over all cores with OpenMP.
+#include <omp.h>
+
 #include <chrono>
 #include <stdexcept>
 
@@ -10,6 +12,7 @@ namespace {
 
 class CpuBackend final : public Backend {
  public:
+  explicit CpuBackend(int threads) : threads_(threads > 0 ? threads : omp_get_max_threads()) {}
   std::string name() const override { return "cpu"; }
 
   void run(const BatchRequest& rq, BatchResult& r) override {
@@ -30,7 +33,7 @@ class CpuBackend final : public Backend {
       const std::atomic<bool>* cancel = rq.cancel;
       // Dynamic scheduling: chaotic problems cost many times more than periodic ones.
       const auto start = std::chrono::steady_clock::now();
-#pragma omp parallel for schedule(dynamic, 8)
+#pragma omp parallel for schedule(dynamic, 8) num_threads(threads_)
       for (long long i = 0; i < v.count; ++i)
         if (!cancel || !cancel->load(std::memory_order_relaxed)) solve_problem<Method, Model>(i, v, protocol, settings);
       r.kernel_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -58,10 +61,13 @@ class CpuBackend final : public Backend {
     });
     return out;
   }
+
+ private:
+  int threads_;  ///< fixed at construction: a worker thread does not inherit omp_set_num_threads
 };
 
 }  // namespace
 
-std::unique_ptr<Backend> make_cpu_backend() { return std::make_unique<CpuBackend>(); }
+std::unique_ptr<Backend> make_cpu_backend(int threads) { return std::make_unique<CpuBackend>(threads); }
 
 }  // namespace odeatlas

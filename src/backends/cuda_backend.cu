@@ -1,7 +1,9 @@
 // The CUDA backend: one thread per problem running the same kernels/ code as the CPU, state
-// in registers, structure-of-arrays loads once at the start and stores once at the end.
+// in registers, structure-of-arrays loads once at the start and stores once at the end; each
+// backend works on its own stream, so several on one GPU overlap.
 #include <cuda_runtime.h>
 
+#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -15,34 +17,37 @@ void check(cudaError_t e, const char* what) {
   if (e != cudaSuccess) throw std::runtime_error(std::string("CUDA: ") + what + ": " + cudaGetErrorString(e));
 }
 
-/// Owns one device allocation.
+/// Owns one device allocation, ordered on a stream (cudaMallocAsync: freeing does not wait for
+/// the work of other streams, so several tiles can be in flight on one GPU).
 template <class T>
 class DeviceArray {
  public:
-  DeviceArray() = default;
-  explicit DeviceArray(std::size_t n) : n_(n) {
-    if (n) check(cudaMalloc(reinterpret_cast<void**>(&p_), n * sizeof(T)), "cudaMalloc");
+  DeviceArray(std::size_t n, cudaStream_t stream) : n_(n), stream_(stream) {
+    if (n) check(cudaMallocAsync(reinterpret_cast<void**>(&p_), n * sizeof(T), stream_), "cudaMallocAsync");
   }
   DeviceArray(const DeviceArray&) = delete;
   DeviceArray& operator=(const DeviceArray&) = delete;
-  DeviceArray(DeviceArray&& o) noexcept : p_(o.p_), n_(o.n_) { o.p_ = nullptr; o.n_ = 0; }
-  ~DeviceArray() { if (p_) cudaFree(p_); }
+  DeviceArray(DeviceArray&& o) noexcept : p_(o.p_), n_(o.n_), stream_(o.stream_) { o.p_ = nullptr; o.n_ = 0; }
+  ~DeviceArray() { if (p_) cudaFreeAsync(p_, stream_); }
   T* get() const { return p_; }
+  /// Copies on the stream; the host vector must live until the stream is synchronised.
   void upload(const std::vector<T>& h) {
-    if (n_) check(cudaMemcpy(p_, h.data(), n_ * sizeof(T), cudaMemcpyHostToDevice), "upload");
+    if (n_) check(cudaMemcpyAsync(p_, h.data(), n_ * sizeof(T), cudaMemcpyHostToDevice, stream_), "upload");
   }
   void download(std::vector<T>& h) const {
     h.resize(n_);
-    if (n_) check(cudaMemcpy(h.data(), p_, n_ * sizeof(T), cudaMemcpyDeviceToHost), "download");
+    if (n_) check(cudaMemcpyAsync(h.data(), p_, n_ * sizeof(T), cudaMemcpyDeviceToHost, stream_), "download");
   }
 
  private:
   T* p_ = nullptr;
   std::size_t n_ = 0;
+  cudaStream_t stream_;
 };
 
 /// Device mirrors of a BatchResult's vectors, copied back in one place.
 struct DeviceOutputs {
+  cudaStream_t stream;
   std::vector<DeviceArray<double>> doubles;
   std::vector<std::vector<double>*> double_targets;
   std::vector<DeviceArray<long long>> longs;
@@ -58,22 +63,40 @@ struct DeviceOutputs {
     for (std::size_t i = 0; i < doubles.size(); ++i) doubles[i].download(*double_targets[i]);
     for (std::size_t i = 0; i < longs.size(); ++i) longs[i].download(*long_targets[i]);
     for (std::size_t i = 0; i < ints.size(); ++i) ints[i].download(*int_targets[i]);
+    check(cudaStreamSynchronize(stream), "download");
   }
 
  private:
   template <class T>
-  static T* add(std::vector<DeviceArray<T>>& arrays, std::vector<std::vector<T>*>& targets,
-                std::vector<T>& h, long long n) {
-    arrays.emplace_back(static_cast<std::size_t>(n));
+  T* add(std::vector<DeviceArray<T>>& arrays, std::vector<std::vector<T>*>& targets, std::vector<T>& h, long long n) {
+    arrays.emplace_back(static_cast<std::size_t>(n), stream);
     targets.push_back(&h);
     return arrays.back().get();
   }
 };
 
-template <class Method, class Model>
-__global__ void batch_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg) {
-  const long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
-  if (i < v.count) solve_problem<Method, Model>(i, v, p, cfg);
+constexpr int threads_per_block = 128;
+#ifndef ODEATLAS_CUDA_MIN_BLOCKS
+#define ODEATLAS_CUDA_MIN_BLOCKS 4
+#endif
+/// Each batch kernel comes in two register budgets: as many registers as it wants (lowest
+/// latency per step, for batches the GPU holds at once) and room for this many blocks per
+/// multiprocessor (more warps to hide latency, some registers spilled, for larger batches).
+constexpr int occupancy_min_blocks = ODEATLAS_CUDA_MIN_BLOCKS;
+
+/// One thread per problem. With a queue (`next` not null), a thread that finishes takes the next
+/// problem not yet started, so lanes whose problems end early (early stop, short transients,
+/// failures) refill instead of idling until the block's slowest problem ends.
+template <class Method, class Model, int MinBlocks>
+__global__ void __launch_bounds__(threads_per_block, MinBlocks)
+    batch_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, unsigned long long* next) {
+  long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  const long long resident = static_cast<long long>(gridDim.x) * blockDim.x;
+  while (i < v.count) {
+    solve_problem<Method, Model>(i, v, p, cfg);
+    if (!next) break;
+    i = resident + static_cast<long long>(atomicAdd(next, 1ULL));
+  }
 }
 
 template <class Method, class Model>
@@ -85,8 +108,6 @@ __global__ void trace_kernel(const double* params, const double* y0, Protocol p,
   *rows_produced = rec.count;
 }
 
-constexpr int threads_per_block = 128;
-
 class CudaBackend final : public Backend {
  public:
   explicit CudaBackend(int device) : device_(device) {
@@ -96,7 +117,25 @@ class CudaBackend final : public Backend {
     if (device < 0 || device >= n)
       throw std::runtime_error("CUDA backend: GPU " + std::to_string(device) + " requested, " + std::to_string(n) + " visible");
     check(cudaSetDevice(device_), "cudaSetDevice");
+    check(cudaDeviceGetAttribute(&multiprocessors_, cudaDevAttrMultiProcessorCount, device_), "cudaDeviceGetAttribute");
+    check(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking), "cudaStreamCreate");
+    if (const char* s = std::getenv("ODEATLAS_CUDA_SCHEDULE")) {
+      const std::string name = s;
+      if (name == "grid") schedule_ = Schedule::grid;
+      else if (name == "queue") schedule_ = Schedule::queue;
+      else throw std::runtime_error("ODEATLAS_CUDA_SCHEDULE: expected grid or queue, got '" + name + "'");
+    }
+    if (const char* s = std::getenv("ODEATLAS_CUDA_VARIANT")) {
+      const std::string name = s;
+      if (name == "auto") variant_ = Variant::automatic;
+      else if (name == "latency") variant_ = Variant::latency;
+      else if (name == "occupancy") variant_ = Variant::occupancy;
+      else throw std::runtime_error("ODEATLAS_CUDA_VARIANT: expected auto, latency or occupancy, got '" + name + "'");
+    }
   }
+  ~CudaBackend() override { cudaStreamDestroy(stream_); }
+  CudaBackend(const CudaBackend&) = delete;
+  CudaBackend& operator=(const CudaBackend&) = delete;
   std::string name() const override { return "cuda"; }
 
   void run(const BatchRequest& rq, BatchResult& r) override {
@@ -104,11 +143,12 @@ class CudaBackend final : public Backend {
     dispatch(rq.model, rq.solver.method, rq.record_lyapunov, [&](auto method_tag, auto model_tag) {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
-      DeviceOutputs out;
+      DeviceOutputs out{stream_};
       BatchView v = layout_batch<Model>(rq, r, [&](auto& vec, long long n) { return out.alloc(vec, n); });
       const std::vector<double> y0_host = initial_states<Model>(rq);
       const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, rq.count);
-      DeviceArray<double> y0(y0_host.size()), params(coefficients.size()), periods(rq.section_periods.size());
+      DeviceArray<double> y0(y0_host.size(), stream_), params(coefficients.size(), stream_),
+          periods(rq.section_periods.size(), stream_);
       y0.upload(y0_host);
       params.upload(coefficients);
       periods.upload(rq.section_periods);
@@ -116,16 +156,28 @@ class CudaBackend final : public Backend {
       v.params = params.get();
       v.section_periods = rq.section_periods.empty() ? nullptr : periods.get();
       if (v.count > 0) {
-        const long long blocks = (v.count + threads_per_block - 1) / threads_per_block;
+        // The latency variant while the whole batch is resident at once, else the occupancy one.
+        auto kernel = batch_kernel<Method, Model, 1>;
+        const long long latency_capacity = resident_blocks(kernel) * threads_per_block;
+        if (variant_ == Variant::occupancy || (variant_ == Variant::automatic && v.count > latency_capacity))
+          kernel = batch_kernel<Method, Model, occupancy_min_blocks>;
+        long long blocks = (v.count + threads_per_block - 1) / threads_per_block;
+        DeviceArray<unsigned long long> next(1, stream_);
+        unsigned long long* queue = nullptr;
+        if (schedule_ == Schedule::queue && blocks > resident_blocks(kernel)) {
+          blocks = resident_blocks(kernel);
+          check(cudaMemsetAsync(next.get(), 0, sizeof(unsigned long long), stream_), "cudaMemsetAsync");
+          queue = next.get();
+        }
         cudaEvent_t begin, end;
         check(cudaEventCreate(&begin), "cudaEventCreate");
         check(cudaEventCreate(&end), "cudaEventCreate");
-        check(cudaEventRecord(begin), "cudaEventRecord");
-        batch_kernel<Method, Model><<<static_cast<unsigned>(blocks), threads_per_block>>>(
-            v, rq.protocol, make_settings<Model::dimension>(rq.solver));
+        check(cudaEventRecord(begin, stream_), "cudaEventRecord");
+        kernel<<<static_cast<unsigned>(blocks), threads_per_block, 0, stream_>>>(
+            v, rq.protocol, make_settings<Model::dimension>(rq.solver), queue);
         check(cudaGetLastError(), "batch kernel launch");
-        check(cudaEventRecord(end), "cudaEventRecord");
-        check(cudaDeviceSynchronize(), "batch kernel");
+        check(cudaEventRecord(end, stream_), "cudaEventRecord");
+        check(cudaStreamSynchronize(stream_), "batch kernel");
         float ms = 0;
         check(cudaEventElapsedTime(&ms, begin, end), "cudaEventElapsedTime");
         r.kernel_seconds = 1e-3 * ms;
@@ -144,22 +196,22 @@ class CudaBackend final : public Backend {
       using Model = typename decltype(model_tag)::type;
       constexpr int N = Model::dimension;
       const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, 1);
-      DeviceArray<double> params(coefficients.size()), y0(rq.y0.size());
+      DeviceArray<double> params(coefficients.size(), stream_), y0(rq.y0.size(), stream_);
       params.upload(coefficients);
       y0.upload(rq.y0);
-      DeviceArray<int> kinds(static_cast<std::size_t>(rq.max_rows));
-      DeviceArray<double> rows(static_cast<std::size_t>(rq.max_rows * (N + 1)));
-      DeviceArray<long long> counters(3), produced(1);
-      DeviceArray<int> status(1);
+      DeviceArray<int> kinds(static_cast<std::size_t>(rq.max_rows), stream_);
+      DeviceArray<double> rows(static_cast<std::size_t>(rq.max_rows * (N + 1)), stream_);
+      DeviceArray<long long> counters(3, stream_), produced(1, stream_);
+      DeviceArray<int> status(1, stream_);
       TraceRecorder<N> rec;
       rec.kinds = kinds.get();
       rec.rows = rows.get();
       rec.capacity = rq.max_rows;
       rec.steps = rq.steps;
-      trace_kernel<Method, Model><<<1, 1>>>(params.get(), y0.get(), rq.protocol, make_settings<N>(rq.solver),
+      trace_kernel<Method, Model><<<1, 1, 0, stream_>>>(params.get(), y0.get(), rq.protocol, make_settings<N>(rq.solver),
                                             rec, counters.get(), produced.get(), status.get());
       check(cudaGetLastError(), "trace kernel launch");
-      check(cudaDeviceSynchronize(), "trace kernel");
+      check(cudaStreamSynchronize(stream_), "trace kernel");
       std::vector<long long> c, n;
       std::vector<int> st;
       counters.download(c);
@@ -167,13 +219,32 @@ class CudaBackend final : public Backend {
       status.download(st);
       kinds.download(out.kinds);
       rows.download(out.rows);
+      check(cudaStreamSynchronize(stream_), "trace download");
       finish_trace(out, n[0], N, static_cast<Status>(st[0]), c.data());
     });
     return out;
   }
 
  private:
+  /// Blocks of a kernel the whole GPU holds at once.
+  template <class Kernel>
+  long long resident_blocks(Kernel kernel) const {
+    int per_sm = 0;
+    check(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&per_sm, kernel, threads_per_block, 0),
+          "cudaOccupancyMaxActiveBlocksPerMultiprocessor");
+    return static_cast<long long>(per_sm > 0 ? per_sm : 1) * multiprocessors_;
+  }
+
+  /// How problems reach threads: a grid of one thread per problem, or resident threads taking
+  /// problems from a queue (ODEATLAS_CUDA_SCHEDULE=grid|queue; docs/performance.md).
+  enum class Schedule { grid, queue };
+  /// Which register budget runs (ODEATLAS_CUDA_VARIANT=auto|latency|occupancy).
+  enum class Variant { automatic, latency, occupancy };
   int device_;
+  int multiprocessors_ = 0;
+  cudaStream_t stream_ = nullptr;  ///< this backend's work: backends of one GPU (run's workers) overlap
+  Schedule schedule_ = Schedule::queue;
+  Variant variant_ = Variant::automatic;
 };
 
 }  // namespace

@@ -126,6 +126,10 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
     v.winding = alloc(r.winding, n);
     v.winding_hysteresis = rq.winding_hysteresis;
   }
+  const EarlyStop& early = rq.protocol.early_stop;
+  if (early.window > 0 && rq.protocol.section_period > 0 && rq.protocol.transient_periods > 0)
+    v.convergence = alloc(r.convergence, n * ring_slots<Model>() * early.window);
+  if (rq.record_transient_length) v.transient_length = alloc(r.transient_length, n);
   if (rq.record_last_event && NE > 0) {
     v.event_t = alloc(r.event_t, n);
     v.event_y = alloc(r.event_y, n * N);

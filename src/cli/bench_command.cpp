@@ -61,23 +61,39 @@ double time_run(const std::string& job, const std::vector<std::string>& sets, co
   return WIFEXITED(status) && WEXITSTATUS(status) == 0 ? s : NAN;
 }
 
-/// The worst relative difference between two backends' results for the same problems, over the
-/// outputs both recorded; statuses must agree.
+/// How a backend's results compare with the CPU's on a sample of problems. Problems whose CPU
+/// result itself moves by more than the threshold when the tolerances are divided by 10 are
+/// sensitive (chaotic orbits: any change in rounding separates them): only their statuses are
+/// compared; `worst` is the largest relative difference over the others.
 struct Comparison {
   long long status_mismatches = 0;
+  long long sensitive = 0;
   double worst = 0;
 };
 
-void compare(const std::vector<double>& a, const std::vector<double>& b, Comparison& c) {
+constexpr double check_threshold = 1e-5;
+
+/// Per problem (m of them, rows of m values each), the largest relative difference of a and b.
+void compare(const std::vector<double>& a, const std::vector<double>& b, long long m, std::vector<double>& worst) {
   for (std::size_t i = 0; i < std::min(a.size(), b.size()); ++i) {
+    double& w = worst[i % static_cast<std::size_t>(m)];
     if (std::isnan(a[i]) && std::isnan(b[i])) continue;
-    if (std::isnan(a[i]) || std::isnan(b[i])) c.worst = HUGE_VAL;  // a value on one backend only
-    else c.worst = std::fmax(c.worst, std::fabs(a[i] - b[i]) / std::fmax(1.0, std::fabs(a[i])));
+    if (std::isnan(a[i]) || std::isnan(b[i])) w = HUGE_VAL;  // a value on one backend only
+    else w = std::fmax(w, std::fabs(a[i] - b[i]) / std::fmax(1.0, std::fabs(a[i])));
   }
 }
 
+/// Per-problem differences of two results of the same m problems over the outputs both recorded.
+std::vector<double> differences(const BatchResult& a, const BatchResult& b, long long m) {
+  std::vector<double> worst(static_cast<std::size_t>(m), 0.0);
+  compare(a.y, b.y, m, worst);
+  compare(a.maxima, b.maxima, m, worst);
+  compare(a.event_y, b.event_y, m, worst);
+  return worst;
+}
+
 Comparison check_against_cpu(const BatchRequest& full, const BatchResult& result, long long samples) {
-  // Problems spread evenly over the batch, run again on the CPU.
+  // Problems spread evenly over the batch, run again on the CPU, and once more at tolerances / 10.
   BatchRequest rq = full;
   const long long n = full.count, m = std::min(samples, n);
   std::vector<long long> pick(static_cast<std::size_t>(m));
@@ -95,16 +111,24 @@ Comparison check_against_cpu(const BatchRequest& full, const BatchResult& result
   rq.y0 = gather(full.y0, dims);
   rq.params = gather(full.params, params);
   if (!full.section_periods.empty()) rq.section_periods = gather(full.section_periods, 1);
-  BatchResult cpu;
+  BatchResult cpu, tight, picked;
   make_cpu_backend()->run(rq, cpu);
-  Comparison c;
-  for (long long k = 0; k < m; ++k)
-    if (cpu.status[static_cast<std::size_t>(k)] != result.status[static_cast<std::size_t>(pick[static_cast<std::size_t>(k)])])
-      ++c.status_mismatches;
+  BatchRequest tighter = rq;
+  for (double& t : tighter.solver.rtol) t /= 10;
+  for (double& t : tighter.solver.atol) t /= 10;
+  make_cpu_backend()->run(tighter, tight);
   const long long d = result.dimension;
-  compare(cpu.y, gather(result.y, d), c);
-  if (!result.maxima.empty()) compare(cpu.maxima, gather(result.maxima, d), c);
-  if (!result.event_y.empty()) compare(cpu.event_y, gather(result.event_y, d), c);
+  picked.y = gather(result.y, d);
+  if (!result.maxima.empty()) picked.maxima = gather(result.maxima, d);
+  if (!result.event_y.empty()) picked.event_y = gather(result.event_y, d);
+  const std::vector<double> against_cpu = differences(cpu, picked, m), against_tight = differences(cpu, tight, m);
+  Comparison c;
+  for (long long k = 0; k < m; ++k) {
+    const std::size_t i = static_cast<std::size_t>(k);
+    if (cpu.status[i] != result.status[static_cast<std::size_t>(pick[i])]) ++c.status_mismatches;
+    if (against_tight[i] > check_threshold) ++c.sensitive;
+    else c.worst = std::fmax(c.worst, against_cpu[i]);
+  }
   return c;
 }
 
@@ -122,7 +146,7 @@ int run_bench(const BenchArguments& a) {
     backend->run(warm, r);
   }
   fmt::print("backend: {}\n\n", backend->name());
-  fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9} {:>9} {:>9} {:>10} {:>12} {:>10}\n", "workload", "problems", "accepted",
+  fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9} {:>9} {:>9} {:>10} {:>12} {:>16}\n", "workload", "problems", "accepted",
              "rhs evals", "kernel s", "batch s", "run s", "steps/s", "prob-per/s", "vs CPU");
   int rc = 0;
   for (const std::string& path : a.jobs) {
@@ -151,11 +175,12 @@ int run_bench(const BenchArguments& a) {
     if (a.check > 0 && backend->name() != "cpu") {
       const Comparison c = check_against_cpu(rq, r, a.check);
       check = c.status_mismatches ? fmt::format("{} status!", c.status_mismatches) : fmt::format("{:.1e}", c.worst);
-      if (c.status_mismatches || c.worst > 1e-5) rc = 1;
+      if (c.sensitive) check += fmt::format(" ({} chaotic)", c.sensitive);
+      if (c.status_mismatches || c.worst > check_threshold || c.sensitive * 2 > a.check) rc = 1;
     }
     const double run = a.end_to_end ? time_run(path, a.sets, backend->name()) : NAN;
     if (a.end_to_end && std::isnan(run)) rc = 1;
-    fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9.4g} {:>9.4g} {:>9} {:>10.3e} {:>12} {:>10}\n",
+    fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9.4g} {:>9.4g} {:>9} {:>10.3e} {:>12} {:>16}\n",
                std::filesystem::path(path).stem().string(), rq.count, accepted, rhs, r.kernel_seconds, batch,
                std::isnan(run) ? std::string(a.end_to_end ? "failed" : "-") : fmt::format("{:.4g}", run),
                static_cast<double>(accepted) / r.kernel_seconds, periods > 0 ? fmt::format("{:.3e}", periods / r.kernel_seconds) : "-", check);
@@ -163,7 +188,9 @@ int run_bench(const BenchArguments& a) {
   }
   fmt::print("\nkernel s: the integration (GPU: the kernel, transfers excluded); batch s: with transfers;\n"
              "run s: `odeatlas run` with the atlas written (whole process); prob-per/s: forcing periods per\n"
-             "second of kernel time; vs CPU: worst relative difference on a sample re-run on the CPU.\n");
+             "second of kernel time; vs CPU: worst relative difference on a sample re-run on the CPU, over the\n"
+             "problems whose CPU result moves by less than 1e-5 at tolerances / 10 (the others, chaotic, compare\n"
+             "statuses only).\n");
   return rc;
 }
 

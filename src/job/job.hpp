@@ -42,7 +42,7 @@ struct Ensemble {
 /// The per-problem results a job may record, and the per-component ones among them.
 enum class Field {
   status, t_end, y_end, y0, max, min, sections, period, attractor, attractor_count, basin_share, collapse, lyapunov, event_counts, event_time, event_state,
-  min_speed, winding, accepted_steps, rejected_steps, rhs_evaluations
+  min_speed, winding, transient_length, accepted_steps, rejected_steps, rhs_evaluations
 };
 
 struct Job {

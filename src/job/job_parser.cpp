@@ -38,6 +38,7 @@ const char* field_name(Field f) {
     case Field::event_state: return "event_state";
     case Field::min_speed: return "min_speed";
     case Field::winding: return "winding";
+    case Field::transient_length: return "transient_length";
     case Field::accepted_steps: return "accepted_steps";
     case Field::rejected_steps: return "rejected_steps";
     case Field::rhs_evaluations: return "rhs_evaluations";
@@ -52,7 +53,7 @@ constexpr Field all_fields[] = {Field::status,         Field::t_end,          Fi
                                 Field::attractor,      Field::attractor_count, Field::basin_share,
                                 Field::collapse,       Field::lyapunov,       Field::event_counts,
                                 Field::event_time,     Field::event_state,    Field::min_speed,      Field::winding,
-                                Field::accepted_steps,
+                                Field::transient_length, Field::accepted_steps,
                                 Field::rejected_steps, Field::rhs_evaluations};
 
 /// Nodes put in by `--set`, with the override that did it (copies lose their source).
@@ -92,6 +93,11 @@ class Reader {
     if (v < lowest || v > highest)
       fail(n, key, std::to_string(v) + " is out of range [" + std::to_string(lowest) + ", " + std::to_string(highest) + "]");
     return v;
+  }
+
+  bool boolean(const toml::node& n, const std::string& key) const {
+    if (!n.is_boolean()) fail(n, key, std::string("expected true or false, got ") + type_name(n));
+    return n.as_boolean()->get();
   }
 
   std::string string(const toml::node& n, const std::string& key) const {
@@ -329,9 +335,44 @@ void parse_solver(const Reader& r, const toml::table& t, SolverOptions& o, const
   r.located(t, "solver", [&] { validate_solver_options(o, model.dimension); return 0; });
 }
 
+/// protocol.early_stop and its settings; the window's default (4 output.max_period) is filled
+/// in by finish_early_stop once the output table is read.
+void parse_early_stop(const Reader& r, const toml::table& t, Protocol& p) {
+  const toml::node* on = t.get("early_stop");
+  if (!on || !r.boolean(*on, "protocol.early_stop")) {
+    for (const char* k : {"early_stop_tolerance", "early_stop_window", "early_stop_recorded", "early_stop_lyapunov_tolerance"})
+      if (auto* n = t.get(k)) r.fail(*n, std::string("protocol.") + k, "needs protocol.early_stop = true");
+    return;
+  }
+  if (!(p.section_period > 0)) r.fail(*on, "protocol.early_stop", "needs protocol.section_period (it compares section points)");
+  if (t.contains("stop_event")) r.fail(*on, "protocol.early_stop", "cannot be combined with protocol.stop_event");
+  EarlyStop& e = p.early_stop;
+  e.window = -1;
+  if (auto* n = t.get("early_stop_window")) e.window = static_cast<int>(r.integer(*n, "protocol.early_stop_window", 2, 100000));
+  if (auto* n = t.get("early_stop_tolerance")) {
+    e.tolerance = r.number(*n, "protocol.early_stop_tolerance");
+    if (!(e.tolerance > 0)) r.fail(*n, "protocol.early_stop_tolerance", "must be > 0");
+  }
+  if (auto* n = t.get("early_stop_lyapunov_tolerance")) {
+    e.lyapunov_tolerance = r.number(*n, "protocol.early_stop_lyapunov_tolerance");
+    if (!(e.lyapunov_tolerance > 0)) r.fail(*n, "protocol.early_stop_lyapunov_tolerance", "must be > 0");
+  }
+  if (auto* n = t.get("early_stop_recorded"))
+    e.recorded = static_cast<int>(r.integer(*n, "protocol.early_stop_recorded", 1, 1000000000));
+}
+
+void finish_early_stop(Job& job) {
+  EarlyStop& e = job.protocol.early_stop;
+  if (e.window == 0) return;
+  if (e.window < 0) e.window = 4 * job.max_period;
+  e.max_period = std::min(job.max_period, e.window / 2);  // a period p needs 2p points to show
+}
+
 void parse_protocol(const Reader& r, const toml::table& t, Job& job, const ModelInfo& model) {
   Protocol& p = job.protocol;
-  r.only(t, "protocol.", {"t0", "t_end", "section_period", "transient_periods", "recorded_periods", "stop_event", "stop_count"});
+  r.only(t, "protocol.", {"t0", "t_end", "section_period", "transient_periods", "recorded_periods", "stop_event", "stop_count",
+                          "early_stop", "early_stop_tolerance", "early_stop_window", "early_stop_recorded",
+                          "early_stop_lyapunov_tolerance"});
   if (auto* n = t.get("t0")) p.t0 = r.number(*n, "protocol.t0");
   if (auto* n = t.get("section_period")) {
     if (n->is_string()) {
@@ -364,6 +405,7 @@ void parse_protocol(const Reader& r, const toml::table& t, Job& job, const Model
   } else if (auto* c = t.get("stop_count")) {
     r.fail(*c, "protocol.stop_count", "needs protocol.stop_event");
   }
+  parse_early_stop(r, t, p);
   if (auto* n = t.get("t_end")) {
     p.t_end = r.number(*n, "protocol.t_end");
     if (!(p.t_end > p.t0)) r.fail(*n, "protocol.t_end", "must be greater than t0");
@@ -509,7 +551,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
         const bool multistability = name == "attractor" || name == "attractor_count" || name == "basin_share";
         if (multistability && !job.ensemble.present)
           r.fail(item, "output.fields", "'" + name + "' compares ensemble members: it needs [ensemble]");
-        if ((name == "sections" || name == "period" || name == "winding" || multistability) && !(job.protocol.section_period > 0))
+        if ((name == "sections" || name == "period" || name == "winding" || name == "transient_length" || multistability) && !(job.protocol.section_period > 0))
           r.fail(item, "output.fields", "'" + name + "' needs protocol.section_period");
         if (name == "lyapunov" && !model.events.empty())
           r.fail(item, "output.fields", "Lyapunov exponents of " + model.name + " (a model with events) are not available");
@@ -532,6 +574,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
         r.fail(t, "output.tile_size", "must hold a grid point's " + std::to_string(job.ensemble.count) +
                                           " members to compare them (multistability fields)");
   }
+  finish_early_stop(job);
   if (std::find(job.fields.begin(), job.fields.end(), Field::status) == job.fields.end())
     job.fields.insert(job.fields.begin(), Field::status);  // the atlas always says how each problem ended
 

@@ -33,6 +33,8 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   c->add_flag("--restart", a.restart, "start over: replace an atlas of a different (or the same) job");
   c->add_option("--progress-interval", a.progress_seconds, "seconds between progress lines (0: none)");
+  c->add_option("--workers", a.workers, "tiles computed at once per rank, each by its own thread (default: 2 on a GPU, 1 on the CPU)")
+      ->check(CLI::Range(0, 16));
   return c;
 }
 
@@ -72,22 +74,68 @@ bool gpu_bound_per_task(int gpus) {
   return gpus == 1 && visible && std::getenv("SLURM_LOCALID") && std::string(visible).find(',') == std::string::npos;
 }
 
-/// One backend per rank: a GPU per rank by node-local rank (or the one GPU the launcher bound
-/// to the task), or the CPU with this rank's share of the node's cores.
-std::unique_ptr<Backend> choose_backend(const std::string& wanted, const Ranks& r) {
+/// The backends of one rank, one per worker: a GPU per rank by node-local rank (or the one GPU
+/// the launcher bound to the task), or the CPU with this rank's share of the node's cores
+/// split among its workers.
+std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted, int workers, const Ranks& r) {
+  std::vector<std::unique_ptr<Backend>> out;
   const int gpus = cuda_device_count();
   if (wanted == "cuda" || (wanted == "auto" && gpus > 0)) {
-    if (gpu_bound_per_task(gpus)) return make_cuda_backend(0);
-    if (r.local_size > gpus)
+    int device = r.local_rank;
+    if (gpu_bound_per_task(gpus)) device = 0;
+    else if (r.local_size > gpus)
       throw InputError(std::to_string(r.local_size) + " ranks on this node but " + std::to_string(gpus) +
                        " GPU(s) visible: start one rank per GPU, or choose --backend cpu");
-    return make_cuda_backend(r.local_rank);
+    for (int w = 0; w < (workers > 0 ? workers : 2); ++w) out.push_back(make_cuda_backend(device));
+    return out;
   }
-  if (!std::getenv("OMP_NUM_THREADS")) {
-    const int cores = static_cast<int>(std::thread::hardware_concurrency());
-    omp_set_num_threads(std::max(1, cores / std::max(1, r.local_size)));
+  if (workers <= 0) workers = 1;
+  const int cores = std::getenv("OMP_NUM_THREADS") ? omp_get_max_threads() * r.local_size
+                                                   : static_cast<int>(std::thread::hardware_concurrency());
+  const int threads = std::max(1, cores / std::max(1, r.local_size * workers));
+  for (int w = 0; w < workers; ++w) out.push_back(make_cpu_backend(threads));
+  return out;
+}
+
+/// What one worker did.
+struct WorkerTally {
+  long long problems = 0, abandoned = 0;
+  std::string failure;
+};
+
+/// One worker: takes tiles from the scheduler, computes them on its backend and queues them
+/// for the writer, until none is left, a stop is asked for, or something fails.
+void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& writer, const Job& job,
+                   const ScanSpace& space, WorkerTally& tally) {
+  long long finished = 0;
+  try {
+    while (true) {
+      const long long tile = scheduler.next(finished, stop_requested().load());
+      finished = 0;
+      if (tile < 0) break;
+      TileResult result;
+      result.tile = tile;
+      BatchRequest rq = batch_request(job);
+      rq.cancel = &stop_requested();
+      space.fill(space.tile_problems(tile), rq);
+      const auto t0 = std::chrono::steady_clock::now();
+      backend.run(rq, result.batch);
+      result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      if (stop_requested().load()) {  // possibly cut short: recomputed on resume
+        ++tally.abandoned;
+        scheduler.next(0, true);
+        break;
+      }
+      finished = rq.count;
+      tally.problems += rq.count;
+      result.y0 = std::move(rq.y0);
+      writer.push(std::move(result));
+    }
+  } catch (const std::exception& e) {
+    tally.failure = e.what();
+    stop_requested() = true;
+    scheduler.next(0, true);
   }
-  return make_cpu_backend();
 }
 
 int scan(const RunArguments& a, const Ranks& r) {
@@ -114,7 +162,7 @@ int scan(const RunArguments& a, const Ranks& r) {
   broadcast_string(refusal, r.world);
   if (action == static_cast<int>(AtlasAction::refuse)) throw InputError(refusal);
 
-  auto backend = choose_backend(a.backend, r);
+  auto backends = choose_backends(a.backend, a.workers, r);
 
   std::string creation_error;
   if (r.rank == 0 && action == static_cast<int>(AtlasAction::create)) {
@@ -146,7 +194,8 @@ int scan(const RunArguments& a, const Ranks& r) {
     if (r.rank == 0) spdlog::info("{} is complete; nothing to do", a.out);
     return 0;
   }
-  spdlog::debug("backend {} on rank {} (local rank {} of {})", backend->name(), r.rank, r.local_rank, r.local_size);
+  spdlog::debug("backend {} x {} on rank {} (local rank {} of {})", backends.front()->name(), backends.size(), r.rank,
+                r.local_rank, r.local_size);
 
   const auto start = std::chrono::steady_clock::now();
   ParallelAtlas atlas(a.out, r.world, job, space);
@@ -156,34 +205,17 @@ int scan(const RunArguments& a, const Ranks& r) {
   {
     TileScheduler scheduler(r.world, pending, sizes, a.progress_seconds);
     TileWriter writer(atlas, r.rank);
-    long long finished = 0;
-    try {
-      while (true) {
-        const long long tile = scheduler.next(finished, stop_requested().load());
-        finished = 0;
-        if (tile < 0) break;
-        TileResult result;
-        result.tile = tile;
-        BatchRequest rq = batch_request(job);
-        rq.cancel = &stop_requested();
-        space.fill(space.tile_problems(tile), rq);
-        const auto t0 = std::chrono::steady_clock::now();
-        backend->run(rq, result.batch);
-        result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (stop_requested().load()) {  // possibly cut short: recomputed on resume
-          ++abandoned;
-          scheduler.next(0, true);
-          break;
-        }
-        finished = rq.count;
-        my_problems += rq.count;
-        result.y0 = std::move(rq.y0);
-        writer.push(std::move(result));
-      }
-    } catch (const std::exception& e) {
-      failure = e.what();
-      stop_requested() = true;
-      scheduler.next(0, true);
+    std::vector<WorkerTally> tallies(backends.size());
+    std::vector<std::thread> workers;
+    for (std::size_t w = 1; w < backends.size(); ++w)
+      workers.emplace_back(compute_tiles, std::ref(*backends[w]), std::ref(scheduler), std::ref(writer), std::cref(job),
+                           std::cref(space), std::ref(tallies[w]));
+    compute_tiles(*backends[0], scheduler, writer, job, space, tallies[0]);
+    for (std::thread& t : workers) t.join();
+    for (const WorkerTally& t : tallies) {
+      my_problems += t.problems;
+      abandoned += t.abandoned;
+      if (failure.empty()) failure = t.failure;
     }
     try {
       writer.finish();

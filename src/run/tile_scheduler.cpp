@@ -49,6 +49,7 @@ long long TileScheduler::next(long long finished, bool stopping) {
     std::lock_guard<std::mutex> lock(mutex_);
     return take(finished, stopping);
   }
+  std::lock_guard<std::mutex> lock(request_mutex_);
   if (told_done_) return -1;
   long long request[2] = {finished, stopping ? 1 : 0};
   MPI_Send(request, 2, MPI_LONG_LONG, 0, tag_request, comm_);

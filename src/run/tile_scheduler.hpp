@@ -24,7 +24,8 @@ class TileScheduler {
 
   /// The next tile for this rank, or -1 when none is left or a stop was asked for anywhere.
   /// `finished` reports the problems this rank completed since its last call; `stopping`
-  /// says this rank takes no more tiles (it will not ask again).
+  /// says this rank takes no more tiles (it will not ask again). Safe to call from several
+  /// worker threads of a rank: their requests go to rank 0 one at a time.
   long long next(long long finished, bool stopping);
 
   /// Rank 0: waits until every rank has been told there is nothing left. Call before close.
@@ -48,6 +49,7 @@ class TileScheduler {
   double progress_seconds_;
   std::chrono::steady_clock::time_point start_;
   bool told_done_ = false;
+  std::mutex request_mutex_;  ///< ranks other than 0: one request in flight
 };
 
 }  // namespace odeatlas

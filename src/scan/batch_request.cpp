@@ -18,6 +18,7 @@ BatchRequest batch_request(const Job& job) {
     if (f == Field::event_time || f == Field::event_state) rq.record_last_event = true;
     if (f == Field::min_speed) rq.record_min_speed = true;
     if (f == Field::winding) rq.record_winding = true;
+    if (f == Field::transient_length) rq.record_transient_length = true;
   }
   rq.section_points = job.section_points;
   rq.max_period = job.max_period;

@@ -60,7 +60,7 @@ struct RowLog : ObserverBase {
   std::vector<Row> rows;
   bool steps = false;
   void put(int k, double t, const Vec<N>& y) { rows.push_back({k, t, std::vector<double>(y.v, y.v + N)}); }
-  void on_step(double t, const Vec<N>& y, bool) {
+  void on_step(double t, const Vec<N>& y, const Vec<N>&, bool) {
     if (steps) put(trace_step, t, y);
   }
   void on_event(int e, double t, const Vec<N>& y) { put(e, t, y); }

@@ -91,6 +91,22 @@ class Scans(unittest.TestCase):
         run(2, LONG, out, "--set", "output.tile_size=50")
         assert_same(self, self.clean, out, skip=("progress",))
 
+    def test_worker_threads_do_not_change_the_atlas_and_stop_cleanly(self):
+        # --workers N: N tiles in flight per rank (the CUDA default is 2), each on its own backend
+        for np_, workers in ((0, 3), (2, 2)):
+            out = self.path(f"workers{np_}.h5")
+            run(np_, LONG, out, "--workers", str(workers))
+            assert_same(self, self.clean, out)
+        out = self.path("workers_term.h5")
+        p = subprocess.Popen(cmd(0, LONG, out, "--workers", "2"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        time.sleep(0.4 * self.clean_seconds + 0.2)
+        p.send_signal(signal.SIGTERM)
+        _, err = p.communicate(timeout=300)
+        self.assertEqual(p.returncode, 75, err[-1500:])
+        run(0, LONG, out, "--workers", "2")
+        assert_same(self, self.clean, out)
+        run(0, LONG, self.path("bad_workers.h5"), "--workers", "17", expect=2)
+
     def start_then_signal(self, out, np_, sig, delay, target="ranks"):
         p = subprocess.Popen(cmd(np_, LONG, out), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
         time.sleep(delay)

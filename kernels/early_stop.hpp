@@ -1,0 +1,104 @@
+// A section protocol whose transient ends as soon as the attractor is reached: the transient is
+// integrated one section period at a time, its section points kept in a ring, and once the last
+// `window` of them repeat with a period p (detect_period, the same test the period field uses),
+// the recording starts; it lasts long enough for the diagnostics (EarlyStop::recorded periods,
+// at least the kept section points and 2 p, at most the fixed protocol's recorded periods, then
+// rounded up by less than p) and ends at the fixed protocol's phase of
+// the orbit, so the last kept section points are the fixed protocol's in the same order.
+// Problems whose points never repeat (chaos, quasi-periodicity, long periods, slow transients)
+// run the full protocol; with the Lyapunov exponent recorded, so do those whose tangent growth
+// per period has not settled as well.
+#pragma once
+
+#include "kernels/integrator.hpp"
+#include "kernels/periodicity.hpp"
+#include "kernels/tangent.hpp"
+
+namespace odeatlas {
+
+/// Values per transient section point in the ring: the system's components, and for a
+/// variational run the tangent's log growth.
+template <class Model>
+constexpr int ring_slots() {
+  return system_dimension<Model>() + (is_tangent<Model>::value ? 1 : 0);
+}
+
+/// Where a problem's transient section points go: [slot][value][problem], `window` slots.
+struct ConvergenceRing {
+  double* points = nullptr;
+  long long stride = 0;
+  long long problem = 0;
+};
+
+/// For a variational run: whether the Lyapunov exponent has settled too. Over the ring's window,
+/// the exponents of each run of p section periods, (G_k - G_(k-p)) / (p T) from the tangent's log
+/// growth G, must lie within `tol` of each other: w aligns with the dominant Floquet direction at
+/// its own rate, which can be slower than the orbit's convergence, and for a complex pair of
+/// multipliers it never aligns, so the per-period exponents oscillate; within tol, the exponent
+/// over any later whole recording is within tol as well.
+template <int Slots>
+ODEATLAS_HD bool growth_settled(const ConvergenceRing& ring, int window, long long count, int p, double section_period,
+                                double tol) {
+  auto growth = [&](long long k) { return ring.points[((k % window) * Slots + Slots - 1) * ring.stride + ring.problem]; };
+  const long long first = count - window;
+  if (first + p >= count) return false;
+  double low = INFINITY, high = -INFINITY;
+  for (long long k = first + p; k < count; ++k) {
+    const double e = (growth(k) - growth(k - p)) / (p * section_period);
+    low = e < low ? e : low;
+    high = e > high ? e : high;
+  }
+  return high - low <= tol;
+}
+
+/// The recorded periods after a transient that converged with period p at sample `ended`:
+/// at least `needed`, and ending at the fixed protocol's phase (transient + recorded mod p).
+ODEATLAS_HD int shortened_recording(const Protocol& fixed, long long ended, int period, int needed) {
+  const long long fixed_end = static_cast<long long>(fixed.transient_periods) + fixed.recorded_periods;
+  const long long shift = ((fixed_end - ended - needed) % period + period) % period;
+  return static_cast<int>(needed + shift);
+}
+
+/// Runs the section protocol `p` on a started problem with the early end of its transient;
+/// returns the protocol actually run (transient_periods: where the transient ended). `kept`:
+/// section points the recording keeps; `period_needed`: the period field is recorded.
+template <class Method, class Model, class Observer>
+ODEATLAS_HD Protocol integrate_with_early_stop(const Model& m, ProblemState<Model>& s, const Protocol& p,
+                                               const SolverSettings<Model::dimension>& cfg, Observer& obs,
+                                               const ConvergenceRing& ring, int kept, bool period_needed) {
+  constexpr int M = system_dimension<Model>();
+  constexpr bool variational = is_tangent<Model>::value;
+  constexpr int slots = ring_slots<Model>();
+  const EarlyStop& e = p.early_stop;
+  Protocol run = p;
+  Protocol phase = p;
+  while (s.status == Status::running || s.status == Status::completed) {
+    if (s.samples >= p.transient_periods) break;
+    phase.t_end = p.section_time(s.samples + 1);
+    integrate<Method>(m, s, phase, cfg, obs);
+    if (s.status != Status::completed) return run;  // failed in the transient: as the fixed protocol
+    const long long slot = (s.samples - 1) % e.window;
+    ODEATLAS_UNROLL
+    for (int c = 0; c < M; ++c) ring.points[(slot * slots + c) * ring.stride + ring.problem] = s.y[c];
+    if constexpr (variational) ring.points[(slot * slots + M) * ring.stride + ring.problem] = Model::log_growth(s.y);
+    if (s.samples < e.window || s.samples >= p.transient_periods) continue;
+    int period = detect_period<slots, M>(ring.points, ring.stride, ring.problem, e.window, static_cast<int>(s.samples),
+                                         e.max_period, e.tolerance);
+    if constexpr (variational)
+      if (period > 0 && !growth_settled<slots>(ring, e.window, s.samples, period, p.section_period, e.lyapunov_tolerance))
+        period = 0;
+    if (period > 0) {
+      int needed = e.recorded > kept ? e.recorded : kept;
+      if (period_needed && needed < 2 * period) needed = 2 * period;
+      if (needed > p.recorded_periods) needed = p.recorded_periods;  // never longer than the fixed recording
+      run.transient_periods = static_cast<int>(s.samples);
+      run.recorded_periods = shortened_recording(p, s.samples, period, needed);
+      run.t_end = run.section_time(static_cast<long long>(run.transient_periods) + run.recorded_periods);
+      break;
+    }
+  }
+  integrate<Method>(m, s, run, cfg, obs);
+  return run;
+}
+
+}  // namespace odeatlas

@@ -1,0 +1,103 @@
+#!/usr/bin/python3
+"""protocol.early_stop against the fixed protocol on the demo campaign
+(jobs/km_paper_campaign_small.toml, 216 Keller-Miksis problems over three frequency pairs):
+the same statuses and periods everywhere; problems that never converge (chaos, quasi-periodicity)
+bit for bit the same; converged ones with the same last section points (to the convergence
+tolerance), the same extrema of y1 (as the steps sample them) and less work. docs/jobs.md lists
+the differences this allows and docs/validation.md the measured ones.
+Usage: test_early_stop.py ODEATLAS"""
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+import h5py
+import numpy as np
+
+BIN = sys.argv.pop(1)
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+JOB = os.path.join(ROOT, "jobs", "km_paper_campaign_small.toml")
+FIELDS = '["status","period","sections","collapse","winding","transient_length","accepted_steps"'
+PLAIN = "output.fields=" + FIELDS + "]"
+VARIATIONAL = "output.fields=" + FIELDS + ',"lyapunov"]'
+os.environ.setdefault("OMP_NUM_THREADS", "2")
+
+
+def run(out, *sets):
+    args = [BIN, "run", JOB, "--out", out, "--backend", "cpu", "--progress-interval", "0"]
+    for s in sets:
+        args += ["--set", s]
+    p = subprocess.run(args, capture_output=True, text=True, timeout=900)
+    if p.returncode != 0:
+        raise AssertionError(f"exit {p.returncode}: {p.stderr[-2000:]}")
+    with h5py.File(out, "r") as f:
+        return {k: f[k][()] for k in f if isinstance(f[k], h5py.Dataset)}
+
+
+class EarlyStopOnTheDemoCampaign(unittest.TestCase):
+    """Each check on two pairs of runs: without the Lyapunov exponent, and with it (a variational
+    run: its steps differ, and a transient ends only once the exponent has settled too)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.pairs = {}
+        for name, fields in (("plain", PLAIN), ("variational", VARIATIONAL)):
+            fixed = run(os.path.join(cls.tmp.name, name + "_fixed.h5"), fields)
+            early = run(os.path.join(cls.tmp.name, name + "_early.h5"), fields, "protocol.early_stop=true")
+            cls.pairs[name] = (fixed, early)
+
+    def each(self):
+        for name, (fixed, early) in self.pairs.items():
+            with self.subTest(name):
+                yield name, fixed, early, early["transient_length"] < 256
+
+    def test_statuses_and_periods_agree(self):
+        for _, fixed, early, _ in self.each():
+            np.testing.assert_array_equal(fixed["status"], early["status"])
+            np.testing.assert_array_equal(fixed["period"], early["period"])
+            self.assertGreater((fixed["period"] > 0).mean(), 0.5)  # mostly periodic: the test has teeth
+
+    def test_transients_end_only_on_periodic_orbits(self):
+        for name, fixed, early, converged in self.each():
+            np.testing.assert_array_equal(fixed["transient_length"], np.full_like(converged, 256, dtype=np.int32))
+            self.assertGreater(converged.mean(), 0.5 if name == "plain" else 0.15)
+            self.assertTrue(np.all(early["period"][converged] > 0))
+        ended = {name: (early["transient_length"] < 256).sum() for name, (_, early) in self.pairs.items()}
+        self.assertLess(ended["variational"], ended["plain"])  # the exponent settles later than the orbit
+
+    def test_unconverged_problems_are_unchanged(self):
+        for _, fixed, early, converged in self.each():
+            self.assertTrue((~converged).any())
+            for k in fixed:
+                if k in ("transient_length", "coords", "progress"):
+                    continue
+                a, b = fixed[k][~converged], early[k][~converged]
+                self.assertTrue(np.array_equal(a, b, equal_nan=True), k)
+
+    def test_converged_problems_keep_their_section_points(self):
+        for _, fixed, early, converged in self.each():
+            a, b = fixed["sections"][converged], early["sections"][converged]
+            self.assertLess(np.nanmax(np.abs(a - b) / np.maximum(1, np.abs(a))), 1e-5)
+            np.testing.assert_array_equal(np.isnan(a), np.isnan(b))
+
+    def test_converged_problems_keep_their_largest_expansion(self):
+        for _, fixed, early, converged in self.each():
+            a, b = fixed["collapse"][converged][:, 0], early["collapse"][converged][:, 0]
+            self.assertLess(np.max(np.abs(a - b)), 1e-3)  # the steps' sampling of the peak
+
+    def test_converged_problems_keep_their_lyapunov_exponent(self):
+        fixed, early = self.pairs["variational"]
+        converged = early["transient_length"] < 256
+        d = np.abs(fixed["lyapunov"][converged] - early["lyapunov"][converged])
+        self.assertLess(np.median(d), 1e-3)
+        self.assertLess(np.max(d), 1e-2)  # the fixed protocol's own estimate is over 16 periods only
+
+    def test_less_work(self):
+        for _, fixed, early, _ in self.each():
+            self.assertLess(early["accepted_steps"].sum() * 1.1, fixed["accepted_steps"].sum())
+
+
+if __name__ == "__main__":
+    unittest.main()
