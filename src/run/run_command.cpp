@@ -194,8 +194,8 @@ int scan(const RunArguments& a, const Ranks& r) {
     if (r.rank == 0) spdlog::info("{} is complete; nothing to do", a.out);
     return 0;
   }
-  spdlog::debug("backend {} x {} on rank {} (local rank {} of {})", backends.front()->name(), backends.size(), r.rank,
-                r.local_rank, r.local_size);
+  spdlog::debug("backend {} on rank {} (local rank {} of {}), {} worker(s)", backends.front()->name(), r.rank, r.local_rank,
+                r.local_size, backends.size());
 
   const auto start = std::chrono::steady_clock::now();
   ParallelAtlas atlas(a.out, r.world, job, space);

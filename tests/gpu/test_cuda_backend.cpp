@@ -164,6 +164,44 @@ TEST(CudaBackend, FailureStatusesMatchCpu) {
   EXPECT_EQ(g.status[1], int(Status::non_finite));
 }
 
+TEST(CudaBackend, EarlyStopMatchesCpu) {
+  // Damped driven Duffing oscillators settling on periodic orbits (and some not, at large
+  // forcing): the same transient ends, periods and last section points on both backends; in a
+  // batch larger than the GPU holds at once, so the problem queue refills lanes whose
+  // transients ended early.
+  SKIP_WITHOUT_GPU();
+  const long long n = 120000;
+  BatchRequest rq = grid("duffing", "rkck45", n, 1e-9);
+  const double pi = 3.14159265358979323846;
+  rq.protocol.section_period = 2 * pi;
+  rq.protocol.transient_periods = 120;
+  rq.protocol.recorded_periods = 16;
+  rq.protocol.t_end = rq.protocol.section_time(136);
+  rq.protocol.early_stop.window = 24;
+  rq.protocol.early_stop.max_period = 6;
+  rq.protocol.early_stop.tolerance = 1e-7;
+  rq.protocol.early_stop.recorded = 16;
+  rq.record_samples = rq.record_period = rq.record_transient_length = true;
+  rq.section_points = 8;
+  rq.period_tolerance = 1e-5;
+  for (const double v : {0.2, 1.0}) rq.params.insert(rq.params.end(), n, v);  // k, b
+  for (long long i = 0; i < n; ++i) rq.params.push_back(0.1 + 20.0 * double(i % 4000) / 4000);  // a
+  rq.params.insert(rq.params.end(), n, 1.0);  // omega
+  rq.y0.assign(2 * n, 0.0);
+  BatchResult cpu, gpu;
+  run_both(rq, cpu, gpu);
+  long long ended = 0, same = 0;
+  for (long long i = 0; i < n; ++i) {
+    ended += cpu.transient_length[i] < 120;
+    same += cpu.transient_length[i] == gpu.transient_length[i] && cpu.periods[i] == gpu.periods[i];
+  }
+  EXPECT_GT(ended, n / 4);
+  EXPECT_LT(ended, n);
+  EXPECT_GE(same, n - n / 100);  // a few orbits at the tolerance's edge may end one period apart
+  EXPECT_EQ(cpu.status, gpu.status);
+  expect_close(cpu.samples, gpu.samples, 1e-5, "early-stop section points", 0.02);
+}
+
 TEST(CudaBackend, TraceMatchesCpu) {
   SKIP_WITHOUT_GPU();
   TraceRequest rq;
