@@ -99,7 +99,7 @@ class Scans(unittest.TestCase):
             assert_same(self, self.clean, out)
         out = self.path("workers_term.h5")
         p = subprocess.Popen(cmd(0, LONG, out, "--workers", "2"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
-        time.sleep(0.4 * self.clean_seconds + 0.2)
+        time.sleep(0.15 * self.clean_seconds + 0.1)  # two workers: about half the one-rank time
         p.send_signal(signal.SIGTERM)
         _, err = p.communicate(timeout=300)
         self.assertEqual(p.returncode, 75, err[-1500:])
