@@ -33,8 +33,8 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   c->add_flag("--restart", a.restart, "start over: replace an atlas of a different (or the same) job");
   c->add_option("--progress-interval", a.progress_seconds, "seconds between progress lines (0: none)");
-  c->add_option("--workers", a.workers, "tiles computed at once per rank, each by its own thread (default: 2 on a GPU, 1 on the CPU)")
-      ->check(CLI::Range(0, 16));
+  c->add_option("--workers", a.workers, "tiles computed at once per rank, each by its own thread and backend (default 1)")
+      ->check(CLI::Range(1, 16));
   return c;
 }
 
@@ -86,10 +86,9 @@ std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted,
     else if (r.local_size > gpus)
       throw InputError(std::to_string(r.local_size) + " ranks on this node but " + std::to_string(gpus) +
                        " GPU(s) visible: start one rank per GPU, or choose --backend cpu");
-    for (int w = 0; w < (workers > 0 ? workers : 2); ++w) out.push_back(make_cuda_backend(device));
+    for (int w = 0; w < workers; ++w) out.push_back(make_cuda_backend(device));
     return out;
   }
-  if (workers <= 0) workers = 1;
   const int cores = std::getenv("OMP_NUM_THREADS") ? omp_get_max_threads() * r.local_size
                                                    : static_cast<int>(std::thread::hardware_concurrency());
   const int threads = std::max(1, cores / std::max(1, r.local_size * workers));
