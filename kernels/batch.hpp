@@ -85,7 +85,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ProblemState<Model> s;
   start_problem<Method>(model, s, protocol, cfg, y0);
   if (s.status == Status::running) {
-    if (protocol.early_stop.window > 0 && v.convergence) {
+    if (v.convergence) {  // laid out only for an early-stop section protocol with a transient
       const ConvergenceRing ring{v.convergence, n, i};
       protocol = integrate_with_early_stop<Method>(model, s, protocol, cfg, obs, ring, v.sample_capacity, v.periods != nullptr);
     } else {

@@ -70,7 +70,6 @@ struct BatchResult {
   std::vector<double> min_speed;        ///< least |f(t, y)| over the recorded steps
   std::vector<double> winding;          ///< maxima of y1 per section period
   std::vector<int> transient_length;    ///< section periods of transient run
-  std::vector<double> convergence;      ///< early stop's work space: transient section points (not a result)
   double kernel_seconds = 0;            ///< the integration itself (GPU: the kernel, without transfers)
 };
 

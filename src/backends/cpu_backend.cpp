@@ -21,10 +21,17 @@ class CpuBackend final : public Backend {
       using Model = typename decltype(model_tag)::type;
       const auto settings = make_settings<Model::dimension>(rq.solver);
       const std::vector<double> y0 = initial_states<Model>(rq);
-      BatchView v = layout_batch<Model>(rq, r, [](auto& vec, long long size) {
-        vec.assign(static_cast<std::size_t>(size), {});
-        return vec.data();
-      });
+      std::vector<double> work;
+      BatchView v = layout_batch<Model>(
+          rq, r,
+          [](auto& vec, long long size) {
+            vec.assign(static_cast<std::size_t>(size), {});
+            return vec.data();
+          },
+          [&](long long size) {
+            work.assign(static_cast<std::size_t>(size), 0.0);
+            return work.data();
+          });
       const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, rq.count);
       v.y0 = y0.data();
       v.params = coefficients.data();

@@ -4,6 +4,7 @@
 #include <cuda_runtime.h>
 
 #include <cstdlib>
+#include <initializer_list>
 #include <stdexcept>
 #include <string>
 
@@ -15,6 +16,19 @@ namespace {
 
 void check(cudaError_t e, const char* what) {
   if (e != cudaSuccess) throw std::runtime_error(std::string("CUDA: ") + what + ": " + cudaGetErrorString(e));
+}
+
+/// The index of the environment variable's value among `names` (`fallback` when it is unset).
+int choice_from_environment(const char* variable, std::initializer_list<const char*> names, int fallback) {
+  const char* value = std::getenv(variable);
+  if (!value) return fallback;
+  int index = 0;
+  std::string known;
+  for (const char* name : names) {
+    if (std::string(value) == name) return index;
+    known += std::string(index++ ? ", " : "") + name;
+  }
+  throw std::runtime_error(std::string(variable) + ": expected one of " + known + ", got '" + value + "'");
 }
 
 /// Owns one device allocation, ordered on a stream (cudaMallocAsync: freeing does not wait for
@@ -54,10 +68,16 @@ struct DeviceOutputs {
   std::vector<std::vector<long long>*> long_targets;
   std::vector<DeviceArray<int>> ints;
   std::vector<std::vector<int>*> int_targets;
+  std::vector<DeviceArray<double>> work;
 
   double* alloc(std::vector<double>& h, long long n) { return add(doubles, double_targets, h, n); }
   long long* alloc(std::vector<long long>& h, long long n) { return add(longs, long_targets, h, n); }
   int* alloc(std::vector<int>& h, long long n) { return add(ints, int_targets, h, n); }
+  /// Device work space that is not copied back.
+  double* scratch(long long n) {
+    work.emplace_back(static_cast<std::size_t>(n), stream);
+    return work.back().get();
+  }
 
   void download() {
     for (std::size_t i = 0; i < doubles.size(); ++i) doubles[i].download(*double_targets[i]);
@@ -119,19 +139,8 @@ class CudaBackend final : public Backend {
     check(cudaSetDevice(device_), "cudaSetDevice");
     check(cudaDeviceGetAttribute(&multiprocessors_, cudaDevAttrMultiProcessorCount, device_), "cudaDeviceGetAttribute");
     check(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking), "cudaStreamCreate");
-    if (const char* s = std::getenv("ODEATLAS_CUDA_SCHEDULE")) {
-      const std::string name = s;
-      if (name == "grid") schedule_ = Schedule::grid;
-      else if (name == "queue") schedule_ = Schedule::queue;
-      else throw std::runtime_error("ODEATLAS_CUDA_SCHEDULE: expected grid or queue, got '" + name + "'");
-    }
-    if (const char* s = std::getenv("ODEATLAS_CUDA_VARIANT")) {
-      const std::string name = s;
-      if (name == "auto") variant_ = Variant::automatic;
-      else if (name == "latency") variant_ = Variant::latency;
-      else if (name == "occupancy") variant_ = Variant::occupancy;
-      else throw std::runtime_error("ODEATLAS_CUDA_VARIANT: expected auto, latency or occupancy, got '" + name + "'");
-    }
+    schedule_ = static_cast<Schedule>(choice_from_environment("ODEATLAS_CUDA_SCHEDULE", {"grid", "queue"}, 1));
+    variant_ = static_cast<Variant>(choice_from_environment("ODEATLAS_CUDA_VARIANT", {"auto", "latency", "occupancy"}, 0));
   }
   ~CudaBackend() override { cudaStreamDestroy(stream_); }
   CudaBackend(const CudaBackend&) = delete;
@@ -144,7 +153,8 @@ class CudaBackend final : public Backend {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
       DeviceOutputs out{stream_};
-      BatchView v = layout_batch<Model>(rq, r, [&](auto& vec, long long n) { return out.alloc(vec, n); });
+      BatchView v = layout_batch<Model>(
+          rq, r, [&](auto& vec, long long n) { return out.alloc(vec, n); }, [&](long long n) { return out.scratch(n); });
       const std::vector<double> y0_host = initial_states<Model>(rq);
       const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, rq.count);
       DeviceArray<double> y0(y0_host.size(), stream_), params(coefficients.size(), stream_),
@@ -158,14 +168,16 @@ class CudaBackend final : public Backend {
       if (v.count > 0) {
         // The latency variant while the whole batch is resident at once, else the occupancy one.
         auto kernel = batch_kernel<Method, Model, 1>;
-        const long long latency_capacity = resident_blocks(kernel) * threads_per_block;
-        if (variant_ == Variant::occupancy || (variant_ == Variant::automatic && v.count > latency_capacity))
+        long long resident = resident_blocks(kernel);
+        if (variant_ == Variant::occupancy || (variant_ == Variant::automatic && v.count > resident * threads_per_block)) {
           kernel = batch_kernel<Method, Model, occupancy_min_blocks>;
+          resident = resident_blocks(kernel);
+        }
         long long blocks = (v.count + threads_per_block - 1) / threads_per_block;
         DeviceArray<unsigned long long> next(1, stream_);
         unsigned long long* queue = nullptr;
-        if (schedule_ == Schedule::queue && blocks > resident_blocks(kernel)) {
-          blocks = resident_blocks(kernel);
+        if (schedule_ == Schedule::queue && blocks > resident) {
+          blocks = resident;
           check(cudaMemsetAsync(next.get(), 0, sizeof(unsigned long long), stream_), "cudaMemsetAsync");
           queue = next.get();
         }
@@ -237,9 +249,9 @@ class CudaBackend final : public Backend {
 
   /// How problems reach threads: a grid of one thread per problem, or resident threads taking
   /// problems from a queue (ODEATLAS_CUDA_SCHEDULE=grid|queue; docs/performance.md).
-  enum class Schedule { grid, queue };
+  enum class Schedule { grid, queue };  // in the order of choice_from_environment's names
   /// Which register budget runs (ODEATLAS_CUDA_VARIANT=auto|latency|occupancy).
-  enum class Variant { automatic, latency, occupancy };
+  enum class Variant { automatic, latency, occupancy };  // likewise
   int device_;
   int multiprocessors_ = 0;
   cudaStream_t stream_ = nullptr;  ///< this backend's work: backends of one GPU (run's workers) overlap

@@ -88,9 +88,10 @@ SolverSettings<N> make_settings(const SolverOptions& o) {
 }
 
 /// Sizes every output of a batch for a model and points a BatchView at storage allocated by
-/// `alloc(vector&, size)` (host vectors directly, or device mirrors of them).
-template <class Model, class Alloc>
-BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
+/// `alloc(vector&, size)` (host vectors directly, or device mirrors of them), and its work space
+/// (early stop's ring: not a result) at `scratch(size)`.
+template <class Model, class Alloc, class Scratch>
+BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc, Scratch&& scratch) {
   constexpr int N = Model::dimension;
   constexpr int NE = event_count_v<Model>;
   const long long n = rq.count;
@@ -128,7 +129,7 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc) {
   }
   const EarlyStop& early = rq.protocol.early_stop;
   if (early.window > 0 && rq.protocol.section_period > 0 && rq.protocol.transient_periods > 0)
-    v.convergence = alloc(r.convergence, n * ring_slots<Model>() * early.window);
+    v.convergence = scratch(n * ring_slots<Model>() * early.window);
   if (rq.record_transient_length) v.transient_length = alloc(r.transient_length, n);
   if (rq.record_last_event && NE > 0) {
     v.event_t = alloc(r.event_t, n);
