@@ -47,9 +47,18 @@ struct BatchView {
   int* transient_length = nullptr;    ///< section periods of transient run (early stop may end it sooner)
 };
 
+/// Everything a batch problem's integration records along the way.
+template <class Model>
+using BatchObservers = Observers<SectionWriter<Model::dimension>, RunningExtrema<Model::dimension>,
+                                 LastEvent<Model::dimension>, MaximumThenMinimum<Model::dimension>,
+                                 LyapunovObserver<Model>, SlowestPassage<Model>, TurnCounter<Model::dimension>>;
+
+/// Problem i of the batch; `obs` is fresh (value-initialised) storage for its observers, which
+/// the caller places: on the GPU in shared memory, where the state of observers a job does not
+/// use costs no registers (the time loop's registers are the kernel's scarcest resource).
 template <class Method, class Model>
 ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& p,
-                               const SolverSettings<Model::dimension>& cfg) {
+                               const SolverSettings<Model::dimension>& cfg, BatchObservers<Model>& obs) {
   constexpr int N = Model::dimension;
   constexpr int NP = coefficient_count_v<Model>;
   constexpr int NE = event_count_v<Model>;
@@ -62,8 +71,6 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
 
-  Observers<SectionWriter<N>, RunningExtrema<N>, LastEvent<N>, MaximumThenMinimum<N>, LyapunovObserver<Model>,
-            SlowestPassage<Model>, TurnCounter<N>> obs{};
   obs.head.samples = v.samples;
   obs.head.stride = n;
   obs.head.problem = i;
@@ -134,6 +141,14 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
     if (v.event_y) v.event_y[c * n + i] = last.seen ? last.y[c] : nan;
   }
   if (v.event_t) v.event_t[i] = last.seen ? last.t : nan;
+}
+
+/// Problem i of the batch with its observers on the stack (the CPU backend).
+template <class Method, class Model>
+ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& p,
+                               const SolverSettings<Model::dimension>& cfg) {
+  BatchObservers<Model> obs{};
+  solve_problem<Method, Model>(i, v, p, cfg, obs);
 }
 
 /// One trajectory recorded row by row (odeatlas trace), on any backend; `param_values` are the

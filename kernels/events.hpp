@@ -108,26 +108,27 @@ ODEATLAS_HD EventHits<event_count_v<Model>> scan_events(const Model& m, const Pr
       if (last) g_end[e] = g;
       const signed char side = side_end[e];
       const bool on_surface = (side == side_unknown || side == side_reentry);
+      // A crossing to locate between theta_left and theta, from g_from to g (one root-finder
+      // call site per event: the kernel's code and registers stay smaller).
+      bool locate = false;
+      double g_from = g_left[e];
       if (on_surface && abs_value(g) <= c.surface_tolerance) {
         // still on the surface: a later crossing can only start from here
       } else if (on_surface) {
         const signed char arrival = sign_of(g);
         if (side == side_reentry && triggers(directions[e], arrival)) {
-          const double ga = arrival > 0 ? -1e-300 : 1e-300;  // the surface, just before
-          const double th = locate_sign_change(EventAlongStep<Method, Model, N>{m, ext, s.t, h, e},
-                                               theta_left[e], theta, ga, g, width);
-          hit.theta[e] = th;
+          locate = true;
+          g_from = arrival > 0 ? -1e-300 : 1e-300;  // the surface, just before
         }
         side_end[e] = arrival;
       } else if (g != 0.0 && sign_of(g) != side) {
         const signed char arrival = sign_of(g);
-        if (triggers(directions[e], arrival)) {
-          const double th = locate_sign_change(EventAlongStep<Method, Model, N>{m, ext, s.t, h, e},
-                                               theta_left[e], theta, g_left[e], g, width);
-          hit.theta[e] = th;
-        }
+        locate = triggers(directions[e], arrival);
         side_end[e] = arrival;
       }
+      if (locate)
+        hit.theta[e] = locate_sign_change(EventAlongStep<Method, Model, N>{m, ext, s.t, h, e}, theta_left[e], theta,
+                                          g_from, g, width);
       g_left[e] = g;
       theta_left[e] = theta;
     }

@@ -101,7 +101,12 @@ ODEATLAS_HD bool handle_events(const Model& m, ProblemState<Model>& s,
       }
     }
   }
-  if (p.stop_event >= 0 && fires[p.stop_event] && s.event_count[p.stop_event] >= p.stop_count) {
+  // Compared event by event, never indexed by p.stop_event: an array indexed at run time
+  // lives in local memory on the GPU, and so would the whole problem state.
+  bool stop = false;
+  ODEATLAS_UNROLL
+  for (int e = 0; e < NE; ++e) stop = stop || (e == p.stop_event && fires[e] && s.event_count[e] >= p.stop_count);
+  if (stop) {
     s.status = Status::event_limit;
     return false;
   }

@@ -3,13 +3,16 @@
 // backend works on its own stream, so several on one GPU overlap.
 #include <cuda_runtime.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <initializer_list>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
 #include "src/backends/backend.hpp"
 #include "src/backends/dispatch.hpp"
+#include "src/backends/fp64_counters.hpp"
 
 namespace odeatlas {
 namespace {
@@ -106,14 +109,20 @@ constexpr int occupancy_min_blocks = ODEATLAS_CUDA_MIN_BLOCKS;
 
 /// One thread per problem. With a queue (`next` not null), a thread that finishes takes the next
 /// problem not yet started, so lanes whose problems end early (early stop, short transients,
-/// failures) refill instead of idling until the block's slowest problem ends.
+/// failures) refill instead of idling until the block's slowest problem ends. Each thread's
+/// observers live in shared memory (27-37 KB a block): their state, most of it unused by any
+/// one job, would otherwise hold registers through the whole time loop (docs/performance.md).
 template <class Method, class Model, int MinBlocks>
 __global__ void __launch_bounds__(threads_per_block, MinBlocks)
     batch_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, unsigned long long* next) {
+  using Recorders = BatchObservers<Model>;
+  __shared__ __align__(16) unsigned char observer_storage[threads_per_block * sizeof(Recorders)];
+  Recorders& obs = reinterpret_cast<Recorders*>(observer_storage)[threadIdx.x];
   long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   const long long resident = static_cast<long long>(gridDim.x) * blockDim.x;
   while (i < v.count) {
-    solve_problem<Method, Model>(i, v, p, cfg);
+    obs = Recorders{};
+    solve_problem<Method, Model>(i, v, p, cfg, obs);
     if (!next) break;
     i = resident + static_cast<long long>(atomicAdd(next, 1ULL));
   }
@@ -181,21 +190,34 @@ class CudaBackend final : public Backend {
           check(cudaMemsetAsync(next.get(), 0, sizeof(unsigned long long), stream_), "cudaMemsetAsync");
           queue = next.get();
         }
+        // The counters are set up before the timing and started before the begin event: the
+        // kernel's time holds neither (their range only has to enclose the kernel).
+        std::optional<Fp64Counters> counters;
+        if (rq.count_fp64) counters.emplace(device_);
         cudaEvent_t begin, end;
         check(cudaEventCreate(&begin), "cudaEventCreate");
         check(cudaEventCreate(&end), "cudaEventCreate");
+        if (counters) counters->start();
         check(cudaEventRecord(begin, stream_), "cudaEventRecord");
         kernel<<<static_cast<unsigned>(blocks), threads_per_block, 0, stream_>>>(
             v, rq.protocol, make_settings<Model::dimension>(rq.solver), queue);
         check(cudaGetLastError(), "batch kernel launch");
         check(cudaEventRecord(end, stream_), "cudaEventRecord");
         check(cudaStreamSynchronize(stream_), "batch kernel");
+        if (counters) {
+          const Fp64Count count = counters->stop();
+          r.fp64_operations = count.operations;
+          r.fp64_pipe_utilisation = count.pipe_utilisation;
+          r.fp64_unavailable = count.unavailable;
+          r.fp64_peak_flops = fp64_peak_flops(device_);
+        }
         float ms = 0;
         check(cudaEventElapsedTime(&ms, begin, end), "cudaEventElapsedTime");
         r.kernel_seconds = 1e-3 * ms;
         cudaEventDestroy(begin);
         cudaEventDestroy(end);
       }
+      if (v.count == 0 && rq.count_fp64) r.fp64_unavailable = "empty batch: no kernel ran";
       out.download();
     });
   }
@@ -238,13 +260,25 @@ class CudaBackend final : public Backend {
   }
 
  private:
-  /// Blocks of a kernel the whole GPU holds at once.
+  /// Blocks of a kernel the whole GPU holds at once. The kernel's shared-memory carveout is set
+  /// to what those blocks need (their observers), so the rest of each multiprocessor's unified
+  /// L1/shared memory stays L1 cache for the registers it spills.
   template <class Kernel>
   long long resident_blocks(Kernel kernel) const {
     int per_sm = 0;
     check(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&per_sm, kernel, threads_per_block, 0),
           "cudaOccupancyMaxActiveBlocksPerMultiprocessor");
-    return static_cast<long long>(per_sm > 0 ? per_sm : 1) * multiprocessors_;
+    per_sm = per_sm > 0 ? per_sm : 1;
+    cudaFuncAttributes attributes{};
+    check(cudaFuncGetAttributes(&attributes, kernel), "cudaFuncGetAttributes");
+    int shared_per_sm = 0, reserved_per_block = 0;
+    check(cudaDeviceGetAttribute(&shared_per_sm, cudaDevAttrMaxSharedMemoryPerMultiprocessor, device_), "cudaDeviceGetAttribute");
+    check(cudaDeviceGetAttribute(&reserved_per_block, cudaDevAttrReservedSharedMemoryPerBlock, device_), "cudaDeviceGetAttribute");
+    const long long needed = static_cast<long long>(per_sm) * (static_cast<long long>(attributes.sharedSizeBytes) + reserved_per_block);
+    const int percent = shared_per_sm > 0 ? static_cast<int>(std::min(100LL, (100 * needed + shared_per_sm - 1) / shared_per_sm)) : -1;
+    check(cudaFuncSetAttribute(kernel, cudaFuncAttributePreferredSharedMemoryCarveout, percent),
+          "cudaFuncSetAttribute(carveout)");
+    return static_cast<long long>(per_sm) * multiprocessors_;
   }
 
   /// How problems reach threads: a grid of one thread per problem, or resident threads taking
