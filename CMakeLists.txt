@@ -34,6 +34,15 @@ if(ODEATLAS_WITH_CUDA)
   set(CMAKE_CUDA_STANDARD 17)
   set(CMAKE_CUDA_STANDARD_REQUIRED ON)
   find_package(CUDAToolkit REQUIRED)
+  # CUPTI's range profiler (CUDA 12.6 and later) counts the FP64 work of bench's kernels. The
+  # driver library is not linked with it: its one driver call goes through cudart's entry
+  # point, so that odeatlas still starts on machines without an NVIDIA driver.
+  set(ODEATLAS_WITH_CUPTI OFF)
+  if(TARGET CUDA::cupti AND EXISTS "${CUDAToolkit_CUPTI_INCLUDE_DIR}/cupti_range_profiler.h")
+    set(ODEATLAS_WITH_CUPTI ON)
+  else()
+    message(STATUS "odeatlas: no CUPTI range profiler in CUDA ${CUDAToolkit_VERSION}: bench counts no FP64 operations")
+  endif()
   set(ODEATLAS_CUDA_DESCRIPTION "yes (CUDA ${CUDAToolkit_VERSION}, architectures ${CMAKE_CUDA_ARCHITECTURES})")
 else()
   set(ODEATLAS_CUDA_DESCRIPTION "no")
@@ -127,6 +136,12 @@ if(ODEATLAS_WITH_CUDA)
   set_source_files_properties(src/backends/cuda_backend.cu PROPERTIES
                               COMPILE_DEFINITIONS "ODEATLAS_CUDA_MIN_BLOCKS=${ODEATLAS_CUDA_MIN_BLOCKS}")
   target_link_libraries(odeatlas_core PUBLIC CUDA::cudart_static)
+  # FP64 hardware counters of `odeatlas bench`; without CUPTI, a stand-in that says so.
+  target_sources(odeatlas_core PRIVATE src/backends/fp64_counters.cpp)
+  if(ODEATLAS_WITH_CUPTI)
+    set_property(SOURCE src/backends/fp64_counters.cpp APPEND PROPERTY COMPILE_DEFINITIONS ODEATLAS_HAVE_CUPTI=1)
+    target_link_libraries(odeatlas_core PRIVATE CUDA::cupti)
+  endif()
 else()
   target_sources(odeatlas_core PRIVATE src/backends/cuda_backend_unavailable.cpp)
 endif()

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <atomic>
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,10 @@ struct BatchRequest {
   bool record_winding = false;     ///< maxima of y1 per section period over the recorded part
   double winding_hysteresis = 1e-6;
   bool record_transient_length = false;  ///< section periods of transient actually run (early stop)
+  /// Count the FP64 operations of the batch kernel with the GPU's hardware counters (CUDA
+  /// only; the CPU backend ignores it). The counted run is the timed run, in one pass; off
+  /// under an outside profiler such as Nsight Compute, which the counters would contend with.
+  bool count_fp64 = false;
   /// When set during a run, the remaining problems are skipped (the result is then unusable):
   /// how a signal abandons a tile in flight.
   const std::atomic<bool>* cancel = nullptr;
@@ -71,6 +76,11 @@ struct BatchResult {
   std::vector<double> winding;          ///< maxima of y1 per section period
   std::vector<int> transient_length;    ///< section periods of transient run
   double kernel_seconds = 0;            ///< the integration itself (GPU: the kernel, without transfers)
+  // With BatchRequest::count_fp64 on a GPU (all NaN otherwise):
+  double fp64_operations = NAN;        ///< FP64 operations of the kernel (2 x FMA + add + mul)
+  double fp64_pipe_utilisation = NAN;  ///< FP64 pipe busy, % of peak while SMs were active (NaN: not counted)
+  double fp64_peak_flops = NAN;        ///< the GPU's FP64 peak, FLOP/s (NaN: not known for this GPU)
+  std::string fp64_unavailable;        ///< why fp64_operations is NaN although counting was asked
 };
 
 struct TraceRequest {

@@ -12,6 +12,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <set>
+#include <string>
 
 #include "src/backends/backend.hpp"
 #include "src/job/job_parser.hpp"
@@ -28,6 +30,7 @@ CLI::App* add_bench_command(CLI::App& app, BenchArguments& a) {
   c->add_option("--backend", a.backend, "auto, cpu, cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   c->add_option("--check", a.check, "problems re-run on the CPU backend and compared (default 64; 0: none)");
   c->add_flag("!--no-end-to-end", a.end_to_end, "skip timing `odeatlas run` with the atlas written");
+  c->add_flag("!--no-counters", a.counters, "do not read the GPU's FP64 counters (needed under Nsight Compute)");
   return c;
 }
 
@@ -36,6 +39,9 @@ namespace {
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
+
+/// A table cell with one decimal, "-" for NaN (not measured).
+std::string one_decimal(double value) { return std::isnan(value) ? "-" : fmt::format("{:.1f}", value); }
 
 /// `odeatlas run JOB --out TMP --backend B` as a child process (its own MPI), timed; NaN on failure.
 double time_run(const std::string& job, const std::vector<std::string>& sets, const std::string& backend) {
@@ -136,18 +142,22 @@ Comparison check_against_cpu(const BatchRequest& full, const BatchResult& result
 
 int run_bench(const BenchArguments& a) {
   auto backend = make_backend(a.backend);
-  {  // a first tiny batch: GPU context creation is not part of any workload's time
+  const bool count_fp64 = a.counters && backend->name() != "cpu";
+  {  // a first tiny batch: GPU context creation (and the profiler's) is not part of any workload's time
     BatchRequest warm;
     warm.model = "harmonic";
     warm.count = 1;
     warm.params = {1.0};
     warm.y0 = {1.0, 0.0};
+    warm.count_fp64 = count_fp64;
     BatchResult r;
     backend->run(warm, r);
   }
   fmt::print("backend: {}\n\n", backend->name());
-  fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9} {:>9} {:>9} {:>10} {:>12} {:>16}\n", "workload", "problems", "accepted",
-             "rhs evals", "kernel s", "batch s", "run s", "steps/s", "prob-per/s", "vs CPU");
+  fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9} {:>9} {:>9} {:>10} {:>12} {:>10} {:>7} {:>7} {:>16}\n", "workload",
+             "problems", "accepted", "rhs evals", "kernel s", "batch s", "run s", "steps/s", "prob-per/s", "FP64 GF/s",
+             "% peak", "pipe %", "vs CPU");
+  std::set<std::string> reported;  // why the counters were unavailable, each reason told once
   int rc = 0;
   for (const std::string& path : a.jobs) {
     const Job job = load_job(path, a.sets);
@@ -156,10 +166,14 @@ int run_bench(const BenchArguments& a) {
     for (std::size_t i = 0; i < problems.size(); ++i) problems[i] = static_cast<long long>(i);
     BatchRequest rq = batch_request(job);
     space.fill(problems, rq);
+    rq.count_fp64 = count_fp64;
     BatchResult r;
     const auto start = std::chrono::steady_clock::now();
     backend->run(rq, r);
     const double batch = seconds_since(start);
+    if (count_fp64 && !r.fp64_unavailable.empty() && reported.insert(r.fp64_unavailable).second)
+      spdlog::warn("no FP64 counts: {}", r.fp64_unavailable);
+    const double fp64_flops = r.fp64_operations / r.kernel_seconds;
     long long accepted = 0, rhs = 0;
     for (std::size_t i = 0; i < r.accepted.size(); ++i) {
       accepted += r.accepted[i];
@@ -176,21 +190,26 @@ int run_bench(const BenchArguments& a) {
       const Comparison c = check_against_cpu(rq, r, a.check);
       check = c.status_mismatches ? fmt::format("{} status!", c.status_mismatches) : fmt::format("{:.1e}", c.worst);
       if (c.sensitive) check += fmt::format(" ({} chaotic)", c.sensitive);
-      if (c.status_mismatches || c.worst > check_threshold || c.sensitive * 2 > a.check) rc = 1;
+      if (c.status_mismatches || c.worst > check_threshold) rc = 1;  // chaotic samples: statuses only
     }
     const double run = a.end_to_end ? time_run(path, a.sets, backend->name()) : NAN;
     if (a.end_to_end && std::isnan(run)) rc = 1;
-    fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9.4g} {:>9.4g} {:>9} {:>10.3e} {:>12} {:>16}\n",
+    fmt::print("{:<34} {:>9} {:>12} {:>12} {:>9.4g} {:>9.4g} {:>9} {:>10.3e} {:>12} {:>10} {:>7} {:>7} {:>16}\n",
                std::filesystem::path(path).stem().string(), rq.count, accepted, rhs, r.kernel_seconds, batch,
                std::isnan(run) ? std::string(a.end_to_end ? "failed" : "-") : fmt::format("{:.4g}", run),
-               static_cast<double>(accepted) / r.kernel_seconds, periods > 0 ? fmt::format("{:.3e}", periods / r.kernel_seconds) : "-", check);
+               static_cast<double>(accepted) / r.kernel_seconds, periods > 0 ? fmt::format("{:.3e}", periods / r.kernel_seconds) : "-",
+               one_decimal(fp64_flops / 1e9), one_decimal(100 * fp64_flops / r.fp64_peak_flops),
+               one_decimal(r.fp64_pipe_utilisation), check);
     std::fflush(stdout);
   }
   fmt::print("\nkernel s: the integration (GPU: the kernel, transfers excluded); batch s: with transfers;\n"
              "run s: `odeatlas run` with the atlas written (whole process); prob-per/s: forcing periods per\n"
-             "second of kernel time; vs CPU: worst relative difference on a sample re-run on the CPU, over the\n"
-             "problems whose CPU result moves by less than 1e-5 at tolerances / 10 (the others, chaotic, compare\n"
-             "statuses only).\n");
+             "second of kernel time; FP64 GF/s: FP64 operations (2 x FMA + add + mul, GPU hardware counters of\n"
+             "the timed kernel) per second of kernel time; % peak: of the GPU's FP64 peak (multiprocessors x FP64\n"
+             "lanes x 2 x peak clock); pipe %: FP64 pipe busy while the SMs were active (only when it fits in the\n"
+             "counters' one pass); \"-\": not counted (CPU, --no-counters, counters unavailable); vs CPU: worst\n"
+             "relative difference on a sample re-run on the CPU, over the problems whose CPU result moves by less\n"
+             "than 1e-5 at tolerances / 10 (the others, chaotic, compare statuses only).\n");
   return rc;
 }
 

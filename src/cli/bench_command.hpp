@@ -1,6 +1,7 @@
 // `odeatlas bench JOB.toml ...`: fixed workloads (jobs/bench/) integrated as one batch each on a
 // backend, checked against the CPU backend on a sample, optionally timed end to end as
-// `odeatlas run` (atlas written), and summarised in one table (docs/performance.md).
+// `odeatlas run` (atlas written), their FP64 rate counted on a GPU, and summarised in one table
+// (docs/performance.md).
 #pragma once
 
 #include <string>
@@ -18,6 +19,9 @@ struct BenchArguments {
   std::string backend = "auto";
   long long check = 64;           ///< problems re-run on the CPU backend and compared (0: none)
   bool end_to_end = true;         ///< also time `odeatlas run` writing the atlas
+  /// Count the FP64 operations of GPU kernels with the hardware counters (off under an outside
+  /// profiler such as Nsight Compute, which holds them).
+  bool counters = true;
 };
 
 CLI::App* add_bench_command(CLI::App& app, BenchArguments& args);
