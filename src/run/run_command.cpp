@@ -33,8 +33,9 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   c->add_flag("--restart", a.restart, "start over: replace an atlas of a different (or the same) job");
   c->add_option("--progress-interval", a.progress_seconds, "seconds between progress lines (0: none)");
-  c->add_option("--workers", a.workers, "tiles computed at once per rank, each by its own thread and backend (default 1)")
-      ->check(CLI::Range(1, 16));
+  c->add_option("--workers", a.workers,
+                "tiles computed at once per rank, each by its own thread and backend (default 0: two on a GPU, one on the CPU)")
+      ->check(CLI::Range(0, 16));
   return c;
 }
 
@@ -81,6 +82,9 @@ std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted,
   std::vector<std::unique_ptr<Backend>> out;
   const int gpus = cuda_device_count();
   if (wanted == "cuda" || (wanted == "auto" && gpus > 0)) {
+    // Two tiles in flight per GPU by default: one tile's slowest problems overlap the next
+    // tile's start, transfers and writing (docs/performance.md: within 5 % of the kernel time).
+    if (workers == 0) workers = 2;
     int device = r.local_rank;
     if (gpu_bound_per_task(gpus)) device = 0;
     else if (r.local_size > gpus)
@@ -91,6 +95,7 @@ std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted,
   }
   const int cores = std::getenv("OMP_NUM_THREADS") ? omp_get_max_threads() * r.local_size
                                                    : static_cast<int>(std::thread::hardware_concurrency());
+  if (workers == 0) workers = 1;
   const int threads = std::max(1, cores / std::max(1, r.local_size * workers));
   for (int w = 0; w < workers; ++w) out.push_back(make_cpu_backend(threads));
   return out;
@@ -137,9 +142,16 @@ void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& write
   }
 }
 
+/// Seconds since `since`, for the start-up phases' debug lines.
+double seconds_since(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
 int scan(const RunArguments& a, const Ranks& r) {
+  auto phase = std::chrono::steady_clock::now();
   const Job job = load_job(a.job, a.sets);
   const ScanSpace space(job);
+  spdlog::debug("job read in {:.3f} s", seconds_since(phase));
 
   // Rank 0 decides what happens to the atlas; every rank learns it.
   int action = static_cast<int>(AtlasAction::create);
@@ -161,14 +173,18 @@ int scan(const RunArguments& a, const Ranks& r) {
   broadcast_string(refusal, r.world);
   if (action == static_cast<int>(AtlasAction::refuse)) throw InputError(refusal);
 
+  phase = std::chrono::steady_clock::now();
   auto backends = choose_backends(a.backend, a.workers, r);
+  spdlog::debug("backend ready in {:.3f} s", seconds_since(phase));
 
   std::string creation_error;
   if (r.rank == 0 && action == static_cast<int>(AtlasAction::create)) {
     try {
+      phase = std::chrono::steady_clock::now();
       create_atlas(a.out, job, space);
       spdlog::info("created {}: {} problems in {} tiles of up to {} (dimensions {})", a.out, space.problem_count(),
                    space.tile_count(), job.tile_size, fmt::join(space.dim_names(), " x "));
+      spdlog::debug("atlas created in {:.3f} s", seconds_since(phase));
     } catch (const std::exception& e) {
       creation_error = e.what();
     }
@@ -225,7 +241,9 @@ int scan(const RunArguments& a, const Ranks& r) {
     for (int s = 0; s < atlas_status_columns; ++s) counts[s] = writer.status_counts()[s];
     scheduler.finish();
   }
+  phase = std::chrono::steady_clock::now();
   atlas.close();
+  spdlog::debug("atlas closed in {:.3f} s", seconds_since(phase));
 
   long long totals[3 + atlas_status_columns] = {written, my_problems, abandoned};
   for (int s = 0; s < atlas_status_columns; ++s) totals[3 + s] = counts[s];
@@ -253,12 +271,20 @@ int scan(const RunArguments& a, const Ranks& r) {
 }  // namespace
 
 int run_scan(const RunArguments& a, const std::string& log_level) {
+  // Starting the CUDA driver takes a good part of a second on a GPU machine: it runs while MPI
+  // starts (it touches no device, so the rank-to-GPU choice is still made later).
+  const auto process_start = std::chrono::steady_clock::now();
+  std::thread cuda_start;
+  if (a.backend != "cpu") cuda_start = std::thread([] { cuda_device_count(); });
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);
+  const double mpi_seconds = seconds_since(process_start);
+  if (cuda_start.joinable()) cuda_start.join();
   const Ranks r = discover_ranks();
   int code = 0;
   try {
     init_logging(r.rank, log_level);
+    spdlog::debug("MPI started in {:.3f} s, CUDA driver by {:.3f} s", mpi_seconds, seconds_since(process_start));
     if (provided < MPI_THREAD_MULTIPLE && r.size > 1)
       throw std::runtime_error("the MPI library does not provide MPI_THREAD_MULTIPLE, which scans over several ranks need");
     install_stop_handlers();

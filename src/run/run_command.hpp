@@ -17,7 +17,7 @@ struct RunArguments {
   std::string backend = "auto";
   bool restart = false;
   double progress_seconds = 10;
-  int workers = 1;  ///< tiles in flight per rank, each on its own thread and backend (a GPU: its own stream)
+  int workers = 0;  ///< tiles in flight per rank, each on its own thread and backend (a GPU: its own stream); 0: 2 on a GPU, 1 on the CPU
 };
 
 CLI::App* add_run_command(CLI::App& app, RunArguments& args);
