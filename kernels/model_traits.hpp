@@ -69,6 +69,11 @@ struct has_coefficients<M, std::void_t<decltype(M::coefficients(nullptr, nullptr
 template <class M>
 constexpr int coefficient_count_v = detail::coefficient_count<M>::value;
 
+/// Whether the model computes its constructor's values from its parameters (else it takes the
+/// parameters as they are).
+template <class M>
+constexpr bool has_host_coefficients_v = detail::has_coefficients<M>::value;
+
 /// The constructor's values for one problem from its physical parameters (host only).
 template <class M>
 void host_coefficients(const double* parameters, double* c) {

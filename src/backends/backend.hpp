@@ -35,6 +35,12 @@ struct BatchRequest {
   /// Per-problem section periods (a global section of dual-frequency forcing); empty: all use
   /// protocol.section_period. With them, each problem ends after its own transient + recorded periods.
   std::vector<double> section_periods;
+  // What to keep. The final state, rejected steps and event counts are kept unless turned off
+  // (a scan keeps only what its fields need: a tile of a million problems spends more time
+  // allocating and copying unused outputs than integrating); the rest only when asked for.
+  bool record_final_state = true;   ///< t and y at the end
+  bool record_rejected = true;      ///< rejected steps per problem
+  bool record_event_counts = true;  ///< occurrences of each event per problem
   bool record_samples = false;  ///< keep the last recorded section samples
   int section_points = 0;       ///< how many of them (0: all recorded)
   bool record_period = false;   ///< detect the period of the attractor from them

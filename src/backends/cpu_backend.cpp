@@ -20,7 +20,8 @@ class CpuBackend final : public Backend {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
       const auto settings = make_settings<Model::dimension>(rq.solver);
-      const std::vector<double> y0 = initial_states<Model>(rq);
+      std::vector<double> y0_storage, coefficient_storage;
+      const std::vector<double>& y0 = initial_states<Model>(rq, y0_storage);
       std::vector<double> work;
       BatchView v = layout_batch<Model>(
           rq, r,
@@ -32,7 +33,7 @@ class CpuBackend final : public Backend {
             work.assign(static_cast<std::size_t>(size), 0.0);
             return work.data();
           });
-      const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, rq.count);
+      const std::vector<double>& coefficients = coefficient_rows<Model>(rq.params, rq.count, coefficient_storage);
       v.y0 = y0.data();
       v.params = coefficients.data();
       v.section_periods = rq.section_periods.empty() ? nullptr : rq.section_periods.data();
@@ -61,7 +62,8 @@ class CpuBackend final : public Backend {
       rec.capacity = rq.max_rows;
       rec.steps = rq.steps;
       long long counters[3];
-      const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, 1);
+      std::vector<double> coefficient_storage;
+      const std::vector<double>& coefficients = coefficient_rows<Model>(rq.params, 1, coefficient_storage);
       const Status s = trace_problem<Method, Model>(coefficients.data(), rq.y0.data(), rq.protocol,
                                                     make_settings<N>(rq.solver), rec, counters);
       finish_trace(out, rec.count, N, s, counters);

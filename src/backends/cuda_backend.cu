@@ -164,8 +164,9 @@ class CudaBackend final : public Backend {
       DeviceOutputs out{stream_};
       BatchView v = layout_batch<Model>(
           rq, r, [&](auto& vec, long long n) { return out.alloc(vec, n); }, [&](long long n) { return out.scratch(n); });
-      const std::vector<double> y0_host = initial_states<Model>(rq);
-      const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, rq.count);
+      std::vector<double> y0_storage, coefficient_storage;
+      const std::vector<double>& y0_host = initial_states<Model>(rq, y0_storage);
+      const std::vector<double>& coefficients = coefficient_rows<Model>(rq.params, rq.count, coefficient_storage);
       DeviceArray<double> y0(y0_host.size(), stream_), params(coefficients.size(), stream_),
           periods(rq.section_periods.size(), stream_);
       y0.upload(y0_host);
@@ -229,7 +230,8 @@ class CudaBackend final : public Backend {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
       constexpr int N = Model::dimension;
-      const std::vector<double> coefficients = coefficient_rows<Model>(rq.params, 1);
+      std::vector<double> coefficient_storage;
+      const std::vector<double>& coefficients = coefficient_rows<Model>(rq.params, 1, coefficient_storage);
       DeviceArray<double> params(coefficients.size(), stream_), y0(rq.y0.size(), stream_);
       params.upload(coefficients);
       y0.upload(rq.y0);

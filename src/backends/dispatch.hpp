@@ -41,35 +41,42 @@ void dispatch(const std::string& model, const std::string& method, F&& f) {
 }
 
 /// The initial states in the layout of the model actually run: for Tangent<Model>, each
-/// problem's y, then w = (1, ..., 1)/sqrt(n), then L = 0.
+/// problem's y, then w = (1, ..., 1)/sqrt(n), then L = 0 (built in `storage`); otherwise the
+/// request's own rows, not copied (a million-problem tile's copy costs more than its kernel).
 template <class Model>
-std::vector<double> initial_states(const BatchRequest& rq) {
+const std::vector<double>& initial_states(const BatchRequest& rq, std::vector<double>& storage) {
   if constexpr (!is_tangent<Model>::value) {
     return rq.y0;
   } else {
     constexpr int N = Model::inner_dimension;
     const std::size_t n = static_cast<std::size_t>(rq.count);
-    std::vector<double> y(static_cast<std::size_t>(Model::dimension) * n, 0.0);
-    for (std::size_t k = 0; k < N * n; ++k) y[k] = rq.y0[k];
-    for (std::size_t k = N * n; k < 2 * N * n; ++k) y[k] = 1.0 / std::sqrt(double(N));
-    return y;
+    storage.assign(static_cast<std::size_t>(Model::dimension) * n, 0.0);
+    for (std::size_t k = 0; k < N * n; ++k) storage[k] = rq.y0[k];
+    for (std::size_t k = N * n; k < 2 * N * n; ++k) storage[k] = 1.0 / std::sqrt(double(N));
+    return storage;
   }
 }
 
 /// The model constructor's values of every problem, [coefficient][problem], from the request's
-/// physical parameters [parameter][problem]: host_coefficients once per problem, on the host.
+/// physical parameters [parameter][problem]: host_coefficients once per problem, on the host,
+/// into `storage`; a model whose constructor takes its parameters as they are gets `params`
+/// itself, not copied.
 template <class Model>
-std::vector<double> coefficient_rows(const std::vector<double>& params, long long count) {
+const std::vector<double>& coefficient_rows(const std::vector<double>& params, long long count, std::vector<double>& storage) {
   constexpr int NP = parameter_count_v<Model>, NC = coefficient_count_v<Model>;
-  const std::size_t n = static_cast<std::size_t>(count);
-  std::vector<double> out(static_cast<std::size_t>(NC) * n);
-  double p[NP], c[NC];
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < NP; ++k) p[k] = params[static_cast<std::size_t>(k) * n + i];
-    host_coefficients<Model>(p, c);
-    for (int k = 0; k < NC; ++k) out[static_cast<std::size_t>(k) * n + i] = c[k];
+  if constexpr (!has_host_coefficients_v<Model>) {
+    return params;
+  } else {
+    const std::size_t n = static_cast<std::size_t>(count);
+    storage.resize(static_cast<std::size_t>(NC) * n);
+    double p[NP], c[NC];
+    for (std::size_t i = 0; i < n; ++i) {
+      for (int k = 0; k < NP; ++k) p[k] = params[static_cast<std::size_t>(k) * n + i];
+      host_coefficients<Model>(p, c);
+      for (int k = 0; k < NC; ++k) storage[static_cast<std::size_t>(k) * n + i] = c[k];
+    }
+    return storage;
   }
-  return out;
 }
 
 /// The compile-time settings of a dimension-N model from the run-time options.
@@ -98,13 +105,15 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc, Sc
   BatchView v;
   v.count = n;
   r.dimension = N;
-  v.t = alloc(r.t, n);
-  v.y = alloc(r.y, n * N);
+  if (rq.record_final_state) {
+    v.t = alloc(r.t, n);
+    v.y = alloc(r.y, n * N);
+  }
   v.status = alloc(r.status, n);
   v.accepted = alloc(r.accepted, n);
-  v.rejected = alloc(r.rejected, n);
+  if (rq.record_rejected) v.rejected = alloc(r.rejected, n);
   v.rhs_evaluations = alloc(r.rhs_evaluations, n);
-  v.event_counts = NE > 0 ? alloc(r.event_counts, n * NE) : nullptr;
+  v.event_counts = NE > 0 && rq.record_event_counts ? alloc(r.event_counts, n * NE) : nullptr;
   if ((rq.record_samples || rq.record_period) && rq.protocol.section_period > 0 && rq.protocol.recorded_periods > 0) {
     v.sample_capacity = rq.section_points > 0 ? std::min(rq.section_points, rq.protocol.recorded_periods)
                                               : rq.protocol.recorded_periods;

@@ -165,6 +165,7 @@ int run_bench(const BenchArguments& a) {
     std::vector<long long> problems(static_cast<std::size_t>(space.problem_count()));
     for (std::size_t i = 0; i < problems.size(); ++i) problems[i] = static_cast<long long>(i);
     BatchRequest rq = batch_request(job);
+    rq.record_final_state = true;  // the CPU check compares final states
     space.fill(problems, rq);
     rq.count_fp64 = count_fp64;
     BatchResult r;

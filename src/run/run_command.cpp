@@ -119,12 +119,15 @@ void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& write
       if (tile < 0) break;
       TileResult result;
       result.tile = tile;
+      const auto filling = std::chrono::steady_clock::now();
       BatchRequest rq = batch_request(job);
       rq.cancel = &stop_requested();
       space.fill(space.tile_problems(tile), rq);
       const auto t0 = std::chrono::steady_clock::now();
       backend.run(rq, result.batch);
       result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      spdlog::debug("tile {}: {} problems set up in {:.3f} s, computed in {:.3f} s (kernel {:.3f} s)", tile, rq.count,
+                    std::chrono::duration<double>(t0 - filling).count(), result.seconds, result.batch.kernel_seconds);
       if (stop_requested().load()) {  // possibly cut short: recomputed on resume
         ++tally.abandoned;
         scheduler.next(0, true);

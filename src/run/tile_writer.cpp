@@ -1,6 +1,10 @@
 // Writes finished tiles on its own thread.
 #include "src/run/tile_writer.hpp"
 
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+
 namespace odeatlas {
 
 TileWriter::TileWriter(ParallelAtlas& atlas, int rank) : atlas_(atlas), rank_(rank), thread_([this] { loop(); }) {}
@@ -44,7 +48,10 @@ void TileWriter::loop() {
     }
     cv_.notify_all();
     try {
+      const auto start = std::chrono::steady_clock::now();
       atlas_.write_tile(r, rank_);
+      spdlog::debug("tile {} written in {:.3f} s", r.tile,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
       ++written_;
       for (int s : r.batch.status)
         if (s >= 0 && s < atlas_status_columns) ++counts_[s];

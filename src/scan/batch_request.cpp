@@ -8,7 +8,11 @@ BatchRequest batch_request(const Job& job) {
   rq.model = job.model;
   rq.solver = job.solver;
   rq.protocol = job.protocol;
+  rq.record_final_state = rq.record_rejected = rq.record_event_counts = false;
   for (Field f : job.fields) {
+    if (f == Field::t_end || f == Field::y_end) rq.record_final_state = true;
+    if (f == Field::rejected_steps) rq.record_rejected = true;
+    if (f == Field::event_counts) rq.record_event_counts = true;
     if (f == Field::sections) rq.record_samples = true;
     if (f == Field::period || f == Field::attractor || f == Field::attractor_count || f == Field::basin_share)
       rq.record_period = true;

@@ -81,9 +81,11 @@ void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch
   const ModelInfo* model = job_.global_section ? &find_model(job_.model) : nullptr;
   batch.section_periods.assign(model ? static_cast<std::size_t>(n) : 0, 0.0);
   const long long members = job_.ensemble.present ? job_.ensemble.count : 1;
+  std::vector<double> p, y;  // one problem's values; reassigned, never reallocated, per problem
   for (long long i = 0; i < n; ++i) {
     const long long problem = problems[static_cast<std::size_t>(i)];
-    std::vector<double> p = job_.parameters, y = job_.initial_state;
+    p = job_.parameters;
+    y = job_.initial_state;
     long long point = problem / members;  // grid point, row-major over the axes
     for (std::size_t a = job_.axes.size(); a-- > 0;) {
       const Axis& axis = job_.axes[a];

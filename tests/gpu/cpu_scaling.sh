@@ -7,7 +7,7 @@ set -u
 . "$(dirname "$0")/bundle_env.sh"
 n=${2:-1024}
 cores=$(nproc)
-bench_boost_odeint 64 40 2>&1 | tee "$out/boost.txt"
+bench_boost_odeint 64 40 3 2>&1 | tee "$out/boost.txt"
 for t in 1 4 16; do
   [ "$t" -le "$cores" ] || break
   echo "== $t threads" | tee -a "$out/cpu_scaling.txt"

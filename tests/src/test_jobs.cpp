@@ -6,7 +6,9 @@
 #include <functional>
 #include <set>
 
+#include "src/backends/backend.hpp"
 #include "src/job/job_parser.hpp"
+#include "src/scan/batch_request.hpp"
 #include "src/scan/counter_rng.hpp"
 #include "src/scan/scan_space.hpp"
 #include "src/util/errors.hpp"
@@ -262,6 +264,39 @@ TEST(ShippedJobs, TheCampaignJobsParseWithTheirSizes) {
     EXPECT_EQ(ScanSpace(prv).problem_count(), 1024LL * 1024);
     EXPECT_EQ(prv.protocol.stop_count, k + 1);
   }
+}
+
+}  // namespace
+}  // namespace odeatlas
+
+namespace odeatlas {
+namespace {
+
+// A scan keeps only the outputs its fields need; the backends then leave the others unallocated.
+TEST(BatchRequest, KeepsOnlyWhatTheFieldsNeed) {
+  const BatchRequest plain = batch_request(parse_job(base, "job.toml", {}));
+  EXPECT_FALSE(plain.record_final_state);
+  EXPECT_FALSE(plain.record_rejected);
+  EXPECT_FALSE(plain.record_event_counts);
+  EXPECT_TRUE(plain.record_samples);
+  const BatchRequest full = batch_request(
+      parse_job(base, "job.toml", {R"(output.fields=["status", "y_end", "rejected_steps"])"}));
+  EXPECT_TRUE(full.record_final_state);
+  EXPECT_TRUE(full.record_rejected);
+  EXPECT_FALSE(full.record_event_counts);
+  EXPECT_FALSE(full.record_samples);
+
+  // Through a backend: what was not asked for stays empty, what was is there for every problem.
+  const Job job = parse_job(base, "job.toml", {R"(output.fields=["status", "t_end"])"});
+  const ScanSpace space(job);
+  BatchRequest rq = batch_request(job);
+  space.fill(space.tile_problems(0), rq);
+  BatchResult r;
+  make_cpu_backend(1)->run(rq, r);
+  EXPECT_EQ(r.t.size(), static_cast<std::size_t>(rq.count));
+  EXPECT_EQ(r.y.size(), static_cast<std::size_t>(2 * rq.count));
+  EXPECT_TRUE(r.rejected.empty());
+  EXPECT_EQ(r.status.size(), static_cast<std::size_t>(rq.count));
 }
 
 }  // namespace
