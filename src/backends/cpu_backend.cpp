@@ -6,6 +6,7 @@
 
 #include "src/backends/backend.hpp"
 #include "src/backends/dispatch.hpp"
+#include "src/util/clock.hpp"
 
 namespace odeatlas {
 namespace {
@@ -44,7 +45,7 @@ class CpuBackend final : public Backend {
 #pragma omp parallel for schedule(dynamic, 8) num_threads(threads_)
       for (long long i = 0; i < v.count; ++i)
         if (!cancel || !cancel->load(std::memory_order_relaxed)) solve_problem<Method, Model>(i, v, protocol, settings);
-      r.kernel_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      r.kernel_seconds = seconds_since(start);
     });
   }
 

@@ -9,6 +9,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <unordered_map>
 
 #include "src/backends/backend.hpp"
 #include "src/backends/dispatch.hpp"
@@ -147,6 +148,9 @@ class CudaBackend final : public Backend {
       throw std::runtime_error("CUDA backend: GPU " + std::to_string(device) + " requested, " + std::to_string(n) + " visible");
     check(cudaSetDevice(device_), "cudaSetDevice");
     check(cudaDeviceGetAttribute(&multiprocessors_, cudaDevAttrMultiProcessorCount, device_), "cudaDeviceGetAttribute");
+    check(cudaDeviceGetAttribute(&shared_per_sm_, cudaDevAttrMaxSharedMemoryPerMultiprocessor, device_), "cudaDeviceGetAttribute");
+    check(cudaDeviceGetAttribute(&reserved_shared_per_block_, cudaDevAttrReservedSharedMemoryPerBlock, device_),
+          "cudaDeviceGetAttribute");
     check(cudaStreamCreateWithFlags(&stream_, cudaStreamNonBlocking), "cudaStreamCreate");
     schedule_ = static_cast<Schedule>(choice_from_environment("ODEATLAS_CUDA_SCHEDULE", {"grid", "queue"}, 1));
     variant_ = static_cast<Variant>(choice_from_environment("ODEATLAS_CUDA_VARIANT", {"auto", "latency", "occupancy"}, 0));
@@ -262,25 +266,24 @@ class CudaBackend final : public Backend {
   }
 
  private:
-  /// Blocks of a kernel the whole GPU holds at once. The kernel's shared-memory carveout is set
-  /// to what those blocks need (their observers), so the rest of each multiprocessor's unified
-  /// L1/shared memory stays L1 cache for the registers it spills.
+  /// Blocks of a kernel the whole GPU holds at once, worked out on the kernel's first batch. Its
+  /// shared-memory carveout is set then to what those blocks need (their observers), so the rest
+  /// of each multiprocessor's unified L1/shared memory stays L1 cache for the registers it spills.
   template <class Kernel>
-  long long resident_blocks(Kernel kernel) const {
+  long long resident_blocks(Kernel kernel) {
+    const void* key = reinterpret_cast<const void*>(kernel);
+    if (const auto found = resident_.find(key); found != resident_.end()) return found->second;
     int per_sm = 0;
     check(cudaOccupancyMaxActiveBlocksPerMultiprocessor(&per_sm, kernel, threads_per_block, 0),
           "cudaOccupancyMaxActiveBlocksPerMultiprocessor");
     per_sm = per_sm > 0 ? per_sm : 1;
     cudaFuncAttributes attributes{};
     check(cudaFuncGetAttributes(&attributes, kernel), "cudaFuncGetAttributes");
-    int shared_per_sm = 0, reserved_per_block = 0;
-    check(cudaDeviceGetAttribute(&shared_per_sm, cudaDevAttrMaxSharedMemoryPerMultiprocessor, device_), "cudaDeviceGetAttribute");
-    check(cudaDeviceGetAttribute(&reserved_per_block, cudaDevAttrReservedSharedMemoryPerBlock, device_), "cudaDeviceGetAttribute");
-    const long long needed = static_cast<long long>(per_sm) * (static_cast<long long>(attributes.sharedSizeBytes) + reserved_per_block);
-    const int percent = shared_per_sm > 0 ? static_cast<int>(std::min(100LL, (100 * needed + shared_per_sm - 1) / shared_per_sm)) : -1;
+    const long long needed = static_cast<long long>(per_sm) * (static_cast<long long>(attributes.sharedSizeBytes) + reserved_shared_per_block_);
+    const int percent = shared_per_sm_ > 0 ? static_cast<int>(std::min(100LL, (100 * needed + shared_per_sm_ - 1) / shared_per_sm_)) : -1;
     check(cudaFuncSetAttribute(kernel, cudaFuncAttributePreferredSharedMemoryCarveout, percent),
           "cudaFuncSetAttribute(carveout)");
-    return static_cast<long long>(per_sm) * multiprocessors_;
+    return resident_[key] = static_cast<long long>(per_sm) * multiprocessors_;
   }
 
   /// How problems reach threads: a grid of one thread per problem, or resident threads taking
@@ -290,6 +293,8 @@ class CudaBackend final : public Backend {
   enum class Variant { automatic, latency, occupancy };  // likewise
   int device_;
   int multiprocessors_ = 0;
+  int shared_per_sm_ = 0, reserved_shared_per_block_ = 0;  ///< bytes
+  std::unordered_map<const void*, long long> resident_;    ///< resident_blocks of each kernel run so far
   cudaStream_t stream_ = nullptr;  ///< this backend's work: backends of one GPU (run's workers) overlap
   Schedule schedule_ = Schedule::queue;
   Variant variant_ = Variant::automatic;

@@ -19,6 +19,7 @@
 #include "src/job/job_parser.hpp"
 #include "src/scan/batch_request.hpp"
 #include "src/scan/scan_space.hpp"
+#include "src/util/clock.hpp"
 #include "src/util/errors.hpp"
 
 namespace odeatlas {
@@ -35,10 +36,6 @@ CLI::App* add_bench_command(CLI::App& app, BenchArguments& a) {
 }
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 /// A table cell with one decimal, "-" for NaN (not measured).
 std::string one_decimal(double value) { return std::isnan(value) ? "-" : fmt::format("{:.1f}", value); }

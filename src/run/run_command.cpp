@@ -19,6 +19,7 @@
 #include "src/run/tile_writer.hpp"
 #include "src/scan/batch_request.hpp"
 #include "src/scan/scan_space.hpp"
+#include "src/util/clock.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/logging.hpp"
 
@@ -125,7 +126,7 @@ void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& write
       space.fill(space.tile_problems(tile), rq);
       const auto t0 = std::chrono::steady_clock::now();
       backend.run(rq, result.batch);
-      result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      result.seconds = seconds_since(t0);
       spdlog::debug("tile {}: {} problems set up in {:.3f} s, computed in {:.3f} s (kernel {:.3f} s)", tile, rq.count,
                     std::chrono::duration<double>(t0 - filling).count(), result.seconds, result.batch.kernel_seconds);
       if (stop_requested().load()) {  // possibly cut short: recomputed on resume
@@ -143,11 +144,6 @@ void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& write
     stop_requested() = true;
     scheduler.next(0, true);
   }
-}
-
-/// Seconds since `since`, for the start-up phases' debug lines.
-double seconds_since(std::chrono::steady_clock::time_point since) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
 
 int scan(const RunArguments& a, const Ranks& r) {
@@ -255,7 +251,7 @@ int scan(const RunArguments& a, const Ranks& r) {
   int local_flags[2] = {stop_requested().load() ? 1 : 0, failure.empty() ? 0 : 1}, flags[2];
   MPI_Allreduce(local_flags, flags, 2, MPI_INT, MPI_MAX, r.world);
   if (!failure.empty()) spdlog::error("{}", failure);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double seconds = seconds_since(start);
   const bool complete = sums[0] == static_cast<long long>(pending.size());
   if (r.rank == 0) {
     std::string status_text;

@@ -3,7 +3,7 @@
 
 #include <spdlog/spdlog.h>
 
-#include <chrono>
+#include "src/util/clock.hpp"
 
 namespace odeatlas {
 
@@ -50,8 +50,7 @@ void TileWriter::loop() {
     try {
       const auto start = std::chrono::steady_clock::now();
       atlas_.write_tile(r, rank_);
-      spdlog::debug("tile {} written in {:.3f} s", r.tile,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+      spdlog::debug("tile {} written in {:.3f} s", r.tile, seconds_since(start));
       ++written_;
       for (int s : r.batch.status)
         if (s >= 0 && s < atlas_status_columns) ++counts_[s];
