@@ -94,7 +94,9 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   if (s.status == Status::running) {
     if (v.convergence) {  // laid out only for an early-stop section protocol with a transient
       const ConvergenceRing ring{v.convergence, n, i};
-      protocol = integrate_with_early_stop<Method>(model, s, protocol, cfg, obs, ring, v.sample_capacity, v.periods != nullptr);
+      const EarlyStopRun run = integrate_with_early_stop<Method>(model, s, protocol, cfg, obs, ring, v.sample_capacity, v.periods != nullptr);
+      protocol = run.protocol;
+      if (is_finite(run.exponent) && s.status == Status::completed) lyapunov.exponent = run.exponent;
     } else {
       integrate<Method>(model, s, protocol, cfg, obs);
     }

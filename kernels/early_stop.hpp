@@ -6,10 +6,13 @@
 // rounded up by less than p) and ends at the fixed protocol's phase of
 // the orbit, so the last kept section points are the fixed protocol's in the same order.
 // Problems whose points never repeat (chaos, quasi-periodicity, long periods, slow transients)
-// run the full protocol; with the Lyapunov exponent recorded, so do those whose tangent growth
-// per period has not settled as well.
+// run the full protocol. With the Lyapunov exponent recorded, the exponent must have settled as
+// well: either the Floquet exponent from the tangent vectors (floquet.hpp) agrees between disjoint
+// parts of the window, and is then the exponent recorded (exact for the converged orbit), or the
+// tangent's growth per period has settled (the vector aligned with one Floquet direction).
 #pragma once
 
+#include "kernels/floquet.hpp"
 #include "kernels/integrator.hpp"
 #include "kernels/periodicity.hpp"
 #include "kernels/tangent.hpp"
@@ -17,10 +20,10 @@
 namespace odeatlas {
 
 /// Values per transient section point in the ring: the system's components, and for a
-/// variational run the tangent's log growth.
+/// variational run the tangent's direction (unit vector) and log growth after them.
 template <class Model>
 constexpr int ring_slots() {
-  return system_dimension<Model>() + (is_tangent<Model>::value ? 1 : 0);
+  return is_tangent<Model>::value ? 2 * system_dimension<Model>() + 1 : system_dimension<Model>();
 }
 
 /// Where a problem's transient section points go: [slot][value][problem], `window` slots.
@@ -51,6 +54,35 @@ ODEATLAS_HD bool growth_settled(const ConvergenceRing& ring, int window, long lo
   return high - low <= tol;
 }
 
+/// For a variational run whose points repeat with period p: the Floquet exponent over the
+/// ring's window, when two estimates from disjoint samples agree to `tol` (the orbit, and with it
+/// the monodromy matrix, has settled): for p = 1 the two halves of the window, for longer periods
+/// the orbit seen from its last two section phases (their monodromy matrices are conjugate: the
+/// same multipliers). NaN otherwise, or when the vectors span too few directions.
+template <int M, int Slots>
+ODEATLAS_HD double settled_floquet_exponent(const ConvergenceRing& ring, int window, long long count, int p,
+                                            double section_period, double tol) {
+  auto value = [&](long long k, int c) { return ring.points[((k % window) * Slots + c) * ring.stride + ring.problem]; };
+  auto direction = [&](long long k, int c) { return value(k, M + c); };
+  auto growth = [&](long long k) { return value(k, Slots - 1); };
+  const long long first = count - window, middle = first + window / 2;
+  const double last_phase = floquet_exponent<M>(direction, growth, first, count - 1, p, section_period);
+  const double other = p == 1 ? floquet_exponent<M>(direction, growth, first, middle - 1, p, section_period)
+                              : floquet_exponent<M>(direction, growth, first, count - 2, p, section_period);
+  if (p == 1) {
+    const double late = floquet_exponent<M>(direction, growth, middle, count - 1, p, section_period);
+    return abs_value(other - late) <= tol ? last_phase : NAN;
+  }
+  return abs_value(other - last_phase) <= tol ? last_phase : NAN;
+}
+
+/// What integrate_with_early_stop ran: the protocol (transient_periods: where the transient
+/// ended), and for a variational run ended by a settled Floquet exponent, that exponent.
+struct EarlyStopRun {
+  Protocol protocol;
+  double exponent = NAN;  ///< the settled Floquet exponent (NaN: none)
+};
+
 /// The recorded periods after a transient that converged with period p at sample `ended`:
 /// at least `needed`, and ending at the fixed protocol's phase (transient + recorded mod p).
 ODEATLAS_HD int shortened_recording(const Protocol& fixed, long long ended, int period, int needed) {
@@ -60,33 +92,44 @@ ODEATLAS_HD int shortened_recording(const Protocol& fixed, long long ended, int 
 }
 
 /// Runs the section protocol `p` on a started problem with the early end of its transient;
-/// returns the protocol actually run (transient_periods: where the transient ended). `kept`:
+/// returns what it ran. `kept`:
 /// section points the recording keeps; `period_needed`: the period field is recorded.
 template <class Method, class Model, class Observer>
-ODEATLAS_HD Protocol integrate_with_early_stop(const Model& m, ProblemState<Model>& s, const Protocol& p,
+ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<Model>& s, const Protocol& p,
                                                const SolverSettings<Model::dimension>& cfg, Observer& obs,
                                                const ConvergenceRing& ring, int kept, bool period_needed) {
   constexpr int M = system_dimension<Model>();
   constexpr bool variational = is_tangent<Model>::value;
   constexpr int slots = ring_slots<Model>();
   const EarlyStop& e = p.early_stop;
-  Protocol run = p;
+  EarlyStopRun result{p};
+  Protocol& run = result.protocol;
   Protocol phase = p;
   while (s.status == Status::running || s.status == Status::completed) {
     if (s.samples >= p.transient_periods) break;
     phase.t_end = p.section_time(s.samples + 1);
     integrate<Method>(m, s, phase, cfg, obs);
-    if (s.status != Status::completed) return run;  // failed in the transient: as the fixed protocol
+    if (s.status != Status::completed) return result;  // failed in the transient: as the fixed protocol
     const long long slot = (s.samples - 1) % e.window;
     ODEATLAS_UNROLL
     for (int c = 0; c < M; ++c) ring.points[(slot * slots + c) * ring.stride + ring.problem] = s.y[c];
-    if constexpr (variational) ring.points[(slot * slots + M) * ring.stride + ring.problem] = Model::log_growth(s.y);
+    if constexpr (variational) {
+      const double length = sqrt(Model::norm2(s.y));
+      ODEATLAS_UNROLL
+      for (int c = 0; c < M; ++c) ring.points[(slot * slots + M + c) * ring.stride + ring.problem] = s.y[M + c] / length;
+      ring.points[(slot * slots + 2 * M) * ring.stride + ring.problem] = Model::log_growth(s.y);
+    }
     if (s.samples < e.window || s.samples >= p.transient_periods) continue;
     int period = detect_period<slots, M>(ring.points, ring.stride, ring.problem, e.window, static_cast<int>(s.samples),
                                          e.max_period, e.tolerance);
     if constexpr (variational)
-      if (period > 0 && !growth_settled<slots>(ring, e.window, s.samples, period, p.section_period, e.lyapunov_tolerance))
-        period = 0;
+      if (period > 0) {
+        result.exponent = settled_floquet_exponent<M, slots>(ring, e.window, s.samples, period, p.section_period,
+                                                                     e.lyapunov_tolerance);
+        if (!is_finite(result.exponent) &&
+            !growth_settled<slots>(ring, e.window, s.samples, period, p.section_period, e.lyapunov_tolerance))
+          period = 0;
+      }
     if (period > 0) {
       int needed = e.recorded > kept ? e.recorded : kept;
       if (period_needed && needed < 2 * period) needed = 2 * period;
@@ -98,7 +141,7 @@ ODEATLAS_HD Protocol integrate_with_early_stop(const Model& m, ProblemState<Mode
     }
   }
   integrate<Method>(m, s, run, cfg, obs);
-  return run;
+  return result;
 }
 
 }  // namespace odeatlas

@@ -7,6 +7,7 @@ add_executable(test_kernels
   kernels/test_convergence.cpp
   kernels/test_continuous_extension.cpp
   kernels/test_events.cpp
+  kernels/test_floquet.cpp
   kernels/test_keller_miksis.cpp
   kernels/test_pressure_relief_valve.cpp
   kernels/test_sections.cpp

@@ -47,6 +47,8 @@ class EarlyStopOnTheDemoCampaign(unittest.TestCase):
             fixed = run(os.path.join(cls.tmp.name, name + "_fixed.h5"), fields)
             early = run(os.path.join(cls.tmp.name, name + "_early.h5"), fields, "protocol.early_stop=true")
             cls.pairs[name] = (fixed, early)
+        # the exponents' reference: the fixed protocol recording 1024 periods instead of 16
+        cls.long = run(os.path.join(cls.tmp.name, "long.h5"), VARIATIONAL, "protocol.recorded_periods=1024")
 
     def each(self):
         for name, (fixed, early) in self.pairs.items():
@@ -62,10 +64,13 @@ class EarlyStopOnTheDemoCampaign(unittest.TestCase):
     def test_transients_end_only_on_periodic_orbits(self):
         for name, fixed, early, converged in self.each():
             np.testing.assert_array_equal(fixed["transient_length"], np.full_like(converged, 256, dtype=np.int32))
-            self.assertGreater(converged.mean(), 0.5 if name == "plain" else 0.15)
+            self.assertGreater(converged.mean(), 0.5)
             self.assertTrue(np.all(early["period"][converged] > 0))
+        # the Floquet exponent settles with the orbit, complex multipliers included (with the
+        # growth test alone, 59 ended); fewer than without it: the variational run's other steps
+        # repeat its section points to the job's 1e-8 less often at solver tolerance 1e-8
         ended = {name: (early["transient_length"] < 256).sum() for name, (_, early) in self.pairs.items()}
-        self.assertLess(ended["variational"], ended["plain"])  # the exponent settles later than the orbit
+        self.assertGreater(ended["variational"], 0.7 * ended["plain"])
 
     def test_unconverged_problems_are_unchanged(self):
         for _, fixed, early, converged in self.each():
@@ -87,12 +92,22 @@ class EarlyStopOnTheDemoCampaign(unittest.TestCase):
             a, b = fixed["collapse"][converged][:, 0], early["collapse"][converged][:, 0]
             self.assertLess(np.max(np.abs(a - b)), 1e-3)  # the steps' sampling of the peak
 
-    def test_converged_problems_keep_their_lyapunov_exponent(self):
+    def test_converged_problems_have_the_long_runs_lyapunov_exponent(self):
         fixed, early = self.pairs["variational"]
         converged = early["transient_length"] < 256
-        d = np.abs(fixed["lyapunov"][converged] - early["lyapunov"][converged])
-        self.assertLess(np.median(d), 1e-3)
-        self.assertLess(np.max(d), 1e-2)  # the fixed protocol's own estimate is over 16 periods only
+        reference = self.long["lyapunov"][converged]
+        d = np.abs(early["lyapunov"][converged] - reference)
+        short = np.abs(fixed["lyapunov"][converged] - reference)  # the fixed protocol over 16 periods
+        self.assertLess(np.median(d), 1e-4)
+        self.assertLess(np.percentile(d, 90), 1e-3)
+        self.assertLess(np.median(d) * 20, np.median(short))  # the Floquet exponent beats a 16-period slope
+        # both members of a pair that reach the same orbit get the same exponent (the orbit's)
+        a, b = early["lyapunov"][..., 0], early["lyapunov"][..., 1]  # the Floquet exponent is the orbit's
+        same = (early["transient_length"][..., 0] < 256) & (early["transient_length"][..., 1] < 256)
+        same &= np.all(np.abs(early["sections"][..., 0, :, :] - early["sections"][..., 1, :, :]) < 1e-6, axis=(-2, -1))
+        self.assertGreater(same.sum(), 10)
+        self.assertLess(np.median(np.abs(a - b)[same]), 1e-7)
+        self.assertLess(np.max(np.abs(a - b)[same]), 1e-3)  # real multipliers: a settled slope, to 1e-3
 
     def test_less_work(self):
         for _, fixed, early, _ in self.each():

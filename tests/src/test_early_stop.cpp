@@ -141,6 +141,40 @@ TEST(EarlyStop, ShortWindowOnlyEndsOnShortPeriods) {
   EXPECT_EQ(c.transient_length[0], 4);
 }
 
+/// The variational run of a linear Duffing oscillator x'' + k x' + x = cos t: its exponent is
+/// known in closed form, and its transient converges at the same rate.
+BatchRequest linear_oscillator(double k, int transient) {
+  BatchRequest rq = sectioned("duffing", {k, 0.0, 1.0, 1.0}, {0.5, 0.0}, 2 * pi, transient, 64);
+  rq.record_lyapunov = true;
+  return rq;
+}
+
+TEST(EarlyStop, ComplexFloquetPairEndsEarlyWithTheExactExponent) {
+  // k = 0.2: multipliers e^((-0.1 +- i sqrt(0.99)) 2 pi), a complex pair; the tangent vector
+  // rotates for ever, so only the monodromy recurrence settles (kernels/floquet.hpp).
+  const BatchRequest fixed = linear_oscillator(0.2, 400);
+  const BatchResult a = run_cpu(fixed);
+  const BatchResult b = run_cpu(with_early_stop(fixed));
+  ASSERT_EQ(b.status[0], static_cast<int>(Status::completed));
+  EXPECT_EQ(a.transient_length[0], 400);
+  EXPECT_LT(b.transient_length[0], 120);
+  EXPECT_EQ(b.periods[0], 1);
+  EXPECT_NEAR(b.lyapunov[0], -0.1, 1e-7);  // exact for the orbit
+  EXPECT_NEAR(a.lyapunov[0], -0.1, 2e-3);  // the fixed protocol's slope over 64 periods oscillates
+  EXPECT_LT(b.accepted[0] * 3, a.accepted[0]);
+}
+
+TEST(EarlyStop, RealFloquetMultipliersEndEarlyOnTheSettledGrowth) {
+  // k = 3, overdamped: exponents (-3 +- sqrt 5) / 2; the tangent vector aligns with the slower
+  // direction within a period, so the recurrence is undetermined and the growth test decides.
+  const double exact = (-3.0 + std::sqrt(5.0)) / 2;
+  const BatchRequest fixed = linear_oscillator(3.0, 200);
+  const BatchResult b = run_cpu(with_early_stop(fixed));
+  EXPECT_LT(b.transient_length[0], 60);
+  EXPECT_NEAR(b.lyapunov[0], exact, 1e-6);
+  EXPECT_NEAR(run_cpu(fixed).lyapunov[0], exact, 1e-6);
+}
+
 Job early_stop_job(const std::string& protocol_extra, const std::string& output_extra = "") {
   const std::string text = "model = \"harmonic\"\n[initial_state]\ny1 = 1.0\n[protocol]\nsection_period = 1.0\n"
                            "transient_periods = 10\nrecorded_periods = 4\n" + protocol_extra +
