@@ -202,6 +202,44 @@ TEST(CudaBackend, EarlyStopMatchesCpu) {
   expect_close(cpu.samples, gpu.samples, 1e-5, "early-stop section points", 0.02);
 }
 
+TEST(CudaBackend, VariationalEarlyStopMatchesCpu) {
+  // The same with the Lyapunov exponent: the Floquet test (kernels/floquet.hpp) ends the
+  // transients of orbits with complex multipliers on both backends, with the same exponents.
+  SKIP_WITHOUT_GPU();
+  const long long n = 10000;
+  BatchRequest rq = grid("duffing", "rkck45", n, 1e-10);
+  const double pi = 3.14159265358979323846;
+  rq.protocol.section_period = 2 * pi;
+  rq.protocol.transient_periods = 200;
+  rq.protocol.recorded_periods = 16;
+  rq.protocol.t_end = rq.protocol.section_time(216);
+  rq.protocol.early_stop.window = 24;
+  rq.protocol.early_stop.max_period = 6;
+  rq.protocol.early_stop.tolerance = 1e-8;
+  rq.protocol.early_stop.recorded = 16;
+  rq.protocol.early_stop.lyapunov_tolerance = 1e-3;
+  rq.record_period = rq.record_transient_length = rq.record_lyapunov = true;
+  rq.section_points = 8;
+  rq.period_tolerance = 1e-5;
+  for (const double v : {0.2, 1.0}) rq.params.insert(rq.params.end(), n, v);  // k, b
+  for (long long i = 0; i < n; ++i) rq.params.push_back(0.1 + 20.0 * double(i % 1000) / 1000);  // a
+  rq.params.insert(rq.params.end(), n, 1.0);  // omega
+  rq.y0.assign(2 * n, 0.0);
+  BatchResult cpu, gpu;
+  run_both(rq, cpu, gpu);
+  long long ended = 0, same = 0, close = 0;
+  for (long long i = 0; i < n; ++i) {
+    const bool both = cpu.transient_length[i] < 200 && gpu.transient_length[i] < 200;
+    ended += cpu.transient_length[i] < 200;
+    same += cpu.transient_length[i] == gpu.transient_length[i];
+    close += both && std::fabs(cpu.lyapunov[i] - gpu.lyapunov[i]) < 1e-6;
+  }
+  EXPECT_GT(ended, n / 2);  // nearly all (19,730 of 20,000 on the CPU at twice the density)
+  EXPECT_GE(same, n - n / 100);
+  EXPECT_GE(close, ended - n / 100);
+  EXPECT_EQ(cpu.status, gpu.status);
+}
+
 TEST(CudaBackend, TraceMatchesCpu) {
   SKIP_WITHOUT_GPU();
   TraceRequest rq;
