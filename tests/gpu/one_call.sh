@@ -1,9 +1,8 @@
 #!/bin/bash
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part):
-# the CUDA-vs-CPU suite, the benchmark table, early stop at the paper's 2048-period transient
-# and the fixed protocol on the campaign sample (2 members), FP64 pipe utilisation of workload
-# 2 (ncu), a PRV run with phase timings, and --workers 1 against 2 (atlases identical).
+# the CUDA-vs-CPU suite, early stop at the paper's 2048-period transient and the fixed protocol
+# on the campaign sample (2 members), the benchmark table, FP64 pipe utilisation of workload 2 (ncu), a PRV run with phase timings, and --workers 1 against 2 (atlases identical).
 # usage: tests/gpu/one_call.sh BUNDLE.tar.xz   (a bundle of build-cuda/odeatlas and test_gpu)
 set -u
 B=$1
@@ -29,9 +28,9 @@ part() {  # name, then the command: timed, logged in times.txt, results packed
 . "$here/bundle_env.sh" "$B"
 export OUT=$R
 part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
-part bench env CHECK=8 timeout 150 bash "$here/bench_run.sh" "$B" >"$R/bench_log.txt" 2>&1
 part early env RUNS=early timeout 120 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1
 part fixed env RUNS=fixed timeout 40 bash "$here/early_stop_runs.sh" "$B" 256 32 --set ensemble.count=2 >>"$R/early_log.txt" 2>&1
+part bench env CHECK=8 timeout 150 bash "$here/bench_run.sh" "$B" >"$R/bench_log.txt" 2>&1
 part ncu timeout 60 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
   --set protocol.transient_periods=8 --set protocol.recorded_periods=4 >/dev/null 2>&1
 part prv timed timeout 20 odeatlas run jobs/bench/prv_grazing_k1.toml --out /tmp/prv.h5 --backend cuda \
