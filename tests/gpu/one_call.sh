@@ -2,7 +2,8 @@
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part):
 # the CUDA-vs-CPU suite, early stop at the paper's 2048-period transient and the fixed protocol
-# on the campaign sample (2 members), the benchmark table, FP64 pipe utilisation of workload 2 (ncu), a PRV run with phase timings, and --workers 1 against 2 (atlases identical).
+# on the campaign sample (2 members), the benchmark table, FP64 pipe utilisation of workload 2
+# (ncu), a PRV run with phase timings, and --workers 1 against 2 (atlases identical).
 # usage: tests/gpu/one_call.sh BUNDLE.tar.xz   (a bundle of build-cuda/odeatlas and test_gpu)
 set -u
 B=$1
