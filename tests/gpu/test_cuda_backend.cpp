@@ -164,6 +164,29 @@ TEST(CudaBackend, FailureStatusesMatchCpu) {
   EXPECT_EQ(g.status[1], int(Status::non_finite));
 }
 
+/// n damped driven Duffing oscillators x'' + 0.2 x' + x + x^3 = a cos t from rest, a over
+/// [0.1, 20.1) in `levels` steps, sampled every forcing period, early stop on (window 24).
+BatchRequest duffing_early_stop(long long n, int levels, double tol, int transient, double early_tolerance) {
+  BatchRequest rq = grid("duffing", "rkck45", n, tol);
+  const double pi = 3.14159265358979323846;
+  rq.protocol.section_period = 2 * pi;
+  rq.protocol.transient_periods = transient;
+  rq.protocol.recorded_periods = 16;
+  rq.protocol.t_end = rq.protocol.section_time(transient + 16);
+  rq.protocol.early_stop.window = 24;
+  rq.protocol.early_stop.max_period = 6;
+  rq.protocol.early_stop.tolerance = early_tolerance;
+  rq.protocol.early_stop.recorded = 16;
+  rq.record_period = rq.record_transient_length = true;
+  rq.section_points = 8;
+  rq.period_tolerance = 1e-5;
+  for (const double v : {0.2, 1.0}) rq.params.insert(rq.params.end(), n, v);  // k, b
+  for (long long i = 0; i < n; ++i) rq.params.push_back(0.1 + 20.0 * double(i % levels) / levels);  // a
+  rq.params.insert(rq.params.end(), n, 1.0);  // omega
+  rq.y0.assign(2 * n, 0.0);
+  return rq;
+}
+
 TEST(CudaBackend, EarlyStopMatchesCpu) {
   // Damped driven Duffing oscillators settling on periodic orbits (and some not, at large
   // forcing): the same transient ends, periods and last section points on both backends; in a
@@ -171,23 +194,8 @@ TEST(CudaBackend, EarlyStopMatchesCpu) {
   // transients ended early.
   SKIP_WITHOUT_GPU();
   const long long n = 120000;
-  BatchRequest rq = grid("duffing", "rkck45", n, 1e-9);
-  const double pi = 3.14159265358979323846;
-  rq.protocol.section_period = 2 * pi;
-  rq.protocol.transient_periods = 120;
-  rq.protocol.recorded_periods = 16;
-  rq.protocol.t_end = rq.protocol.section_time(136);
-  rq.protocol.early_stop.window = 24;
-  rq.protocol.early_stop.max_period = 6;
-  rq.protocol.early_stop.tolerance = 1e-7;
-  rq.protocol.early_stop.recorded = 16;
-  rq.record_samples = rq.record_period = rq.record_transient_length = true;
-  rq.section_points = 8;
-  rq.period_tolerance = 1e-5;
-  for (const double v : {0.2, 1.0}) rq.params.insert(rq.params.end(), n, v);  // k, b
-  for (long long i = 0; i < n; ++i) rq.params.push_back(0.1 + 20.0 * double(i % 4000) / 4000);  // a
-  rq.params.insert(rq.params.end(), n, 1.0);  // omega
-  rq.y0.assign(2 * n, 0.0);
+  BatchRequest rq = duffing_early_stop(n, 4000, 1e-9, 120, 1e-7);
+  rq.record_samples = true;
   BatchResult cpu, gpu;
   run_both(rq, cpu, gpu);
   long long ended = 0, same = 0;
@@ -207,24 +215,8 @@ TEST(CudaBackend, VariationalEarlyStopMatchesCpu) {
   // transients of orbits with complex multipliers on both backends, with the same exponents.
   SKIP_WITHOUT_GPU();
   const long long n = 10000;
-  BatchRequest rq = grid("duffing", "rkck45", n, 1e-10);
-  const double pi = 3.14159265358979323846;
-  rq.protocol.section_period = 2 * pi;
-  rq.protocol.transient_periods = 200;
-  rq.protocol.recorded_periods = 16;
-  rq.protocol.t_end = rq.protocol.section_time(216);
-  rq.protocol.early_stop.window = 24;
-  rq.protocol.early_stop.max_period = 6;
-  rq.protocol.early_stop.tolerance = 1e-8;
-  rq.protocol.early_stop.recorded = 16;
-  rq.protocol.early_stop.lyapunov_tolerance = 1e-3;
-  rq.record_period = rq.record_transient_length = rq.record_lyapunov = true;
-  rq.section_points = 8;
-  rq.period_tolerance = 1e-5;
-  for (const double v : {0.2, 1.0}) rq.params.insert(rq.params.end(), n, v);  // k, b
-  for (long long i = 0; i < n; ++i) rq.params.push_back(0.1 + 20.0 * double(i % 1000) / 1000);  // a
-  rq.params.insert(rq.params.end(), n, 1.0);  // omega
-  rq.y0.assign(2 * n, 0.0);
+  BatchRequest rq = duffing_early_stop(n, 1000, 1e-10, 200, 1e-8);
+  rq.record_lyapunov = true;
   BatchResult cpu, gpu;
   run_both(rq, cpu, gpu);
   long long ended = 0, same = 0, close = 0;
