@@ -31,6 +31,10 @@ struct ConvergenceRing {
   double* points = nullptr;
   long long stride = 0;
   long long problem = 0;
+  /// Value `v` of transient sample k (0-based), `slots` values a sample.
+  ODEATLAS_HD double& at(long long k, int v, int window, int slots) const {
+    return points[((k % window) * slots + v) * stride + problem];
+  }
 };
 
 /// For a variational run: whether the Lyapunov exponent has settled too. Over the ring's window,
@@ -42,7 +46,7 @@ struct ConvergenceRing {
 template <int Slots>
 ODEATLAS_HD bool growth_settled(const ConvergenceRing& ring, int window, long long count, int p, double section_period,
                                 double tol) {
-  auto growth = [&](long long k) { return ring.points[((k % window) * Slots + Slots - 1) * ring.stride + ring.problem]; };
+  auto growth = [&](long long k) { return ring.at(k, Slots - 1, window, Slots); };
   const long long first = count - window;
   if (first + p >= count) return false;
   double low = INFINITY, high = -INFINITY;
@@ -62,18 +66,16 @@ ODEATLAS_HD bool growth_settled(const ConvergenceRing& ring, int window, long lo
 template <int M, int Slots>
 ODEATLAS_HD double settled_floquet_exponent(const ConvergenceRing& ring, int window, long long count, int p,
                                             double section_period, double tol) {
-  auto value = [&](long long k, int c) { return ring.points[((k % window) * Slots + c) * ring.stride + ring.problem]; };
-  auto direction = [&](long long k, int c) { return value(k, M + c); };
-  auto growth = [&](long long k) { return value(k, Slots - 1); };
+  auto direction = [&](long long k, int c) { return ring.at(k, M + c, window, Slots); };
+  auto growth = [&](long long k) { return ring.at(k, Slots - 1, window, Slots); };
+  auto exponent = [&](long long first, long long last) {
+    return floquet_exponent<M>(direction, growth, first, last, p, section_period);
+  };
   const long long first = count - window, middle = first + window / 2;
-  const double last_phase = floquet_exponent<M>(direction, growth, first, count - 1, p, section_period);
-  const double other = p == 1 ? floquet_exponent<M>(direction, growth, first, middle - 1, p, section_period)
-                              : floquet_exponent<M>(direction, growth, first, count - 2, p, section_period);
-  if (p == 1) {
-    const double late = floquet_exponent<M>(direction, growth, middle, count - 1, p, section_period);
-    return abs_value(other - late) <= tol ? last_phase : NAN;
-  }
-  return abs_value(other - last_phase) <= tol ? last_phase : NAN;
+  const double a = p == 1 ? exponent(first, middle - 1) : exponent(first, count - 2);
+  const double b = p == 1 ? exponent(middle, count - 1) : exponent(first, count - 1);
+  if (!(abs_value(a - b) <= tol)) return NAN;
+  return p == 1 ? exponent(first, count - 1) : b;  // the whole window's
 }
 
 /// What integrate_with_early_stop ran: the protocol (transient_periods: where the transient
@@ -110,22 +112,22 @@ ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<
     phase.t_end = p.section_time(s.samples + 1);
     integrate<Method>(m, s, phase, cfg, obs);
     if (s.status != Status::completed) return result;  // failed in the transient: as the fixed protocol
-    const long long slot = (s.samples - 1) % e.window;
+    const long long k = s.samples - 1;
     ODEATLAS_UNROLL
-    for (int c = 0; c < M; ++c) ring.points[(slot * slots + c) * ring.stride + ring.problem] = s.y[c];
+    for (int c = 0; c < M; ++c) ring.at(k, c, e.window, slots) = s.y[c];
     if constexpr (variational) {
       const double length = sqrt(Model::norm2(s.y));
       ODEATLAS_UNROLL
-      for (int c = 0; c < M; ++c) ring.points[(slot * slots + M + c) * ring.stride + ring.problem] = s.y[M + c] / length;
-      ring.points[(slot * slots + 2 * M) * ring.stride + ring.problem] = Model::log_growth(s.y);
+      for (int c = 0; c < M; ++c) ring.at(k, M + c, e.window, slots) = s.y[M + c] / length;
+      ring.at(k, 2 * M, e.window, slots) = Model::log_growth(s.y);
     }
     if (s.samples < e.window || s.samples >= p.transient_periods) continue;
     int period = detect_period<slots, M>(ring.points, ring.stride, ring.problem, e.window, static_cast<int>(s.samples),
                                          e.max_period, e.tolerance);
     if constexpr (variational)
       if (period > 0) {
-        result.exponent = settled_floquet_exponent<M, slots>(ring, e.window, s.samples, period, p.section_period,
-                                                                     e.lyapunov_tolerance);
+        result.exponent =
+            settled_floquet_exponent<M, slots>(ring, e.window, s.samples, period, p.section_period, e.lyapunov_tolerance);
         if (!is_finite(result.exponent) &&
             !growth_settled<slots>(ring, e.window, s.samples, period, p.section_period, e.lyapunov_tolerance))
           period = 0;

@@ -31,20 +31,20 @@ ODEATLAS_HD double floquet_exponent(const Direction& direction, const Growth& gr
   // Scaled vectors s_j = w_j / (|w_0| rho^j) with rho the mean growth per step: O(1) lengths
   // whatever the multipliers; their recurrence has the roots mu / rho.
   const double mean_growth = (growth(last) - growth(k0)) / static_cast<double>(J);
-  auto scaled = [&](long long j, int c) {
-    const long long k = k0 + j * p;
-    return exp(growth(k) - growth(k0) - static_cast<double>(j) * mean_growth) * direction(k, c);
-  };
+  auto growth_factor = [&](long long j) { return exp(growth(k0 + j * p) - growth(k0) - static_cast<double>(j) * mean_growth); };
   double a[N][N] = {}, b[N] = {};  // normal equations of min sum_j |s_(j+N) + sum_i d_i s_(j+i)|^2
-  for (long long j = 0; j + N <= J; ++j)
+  for (long long j = 0; j + N <= J; ++j) {
+    double scales[N + 1];
+    for (int i = 0; i <= N; ++i) scales[i] = growth_factor(j + i);
     for (int c = 0; c < N; ++c) {
       double s[N + 1];
-      for (int i = 0; i <= N; ++i) s[i] = scaled(j + i, c);
+      for (int i = 0; i <= N; ++i) s[i] = scales[i] * direction(k0 + (j + i) * p, c);
       for (int r = 0; r < N; ++r) {
         for (int q = 0; q < N; ++q) a[r][q] += s[r] * s[q];
         b[r] -= s[r] * s[N];
       }
     }
+  }
   double scale = 0;
   for (int r = 0; r < N; ++r) scale = a[r][r] > scale ? a[r][r] : scale;
   for (int col = 0; col < N; ++col) {  // Gaussian elimination, partial pivoting
