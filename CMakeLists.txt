@@ -105,6 +105,7 @@ add_library(odeatlas_core STATIC
   src/cli/trace_command.cpp
   src/job/job_parser.cpp
   src/model_catalog.cpp
+  src/run/mpi_start.cpp
   src/run/run_command.cpp
   src/run/signals.cpp
   src/run/tile_scheduler.cpp

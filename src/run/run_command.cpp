@@ -14,6 +14,7 @@
 #include "src/backends/backend.hpp"
 #include "src/job/job_parser.hpp"
 #include "src/model_catalog.hpp"
+#include "src/run/mpi_start.hpp"
 #include "src/run/signals.hpp"
 #include "src/run/tile_scheduler.hpp"
 #include "src/run/tile_writer.hpp"
@@ -275,8 +276,7 @@ int run_scan(const RunArguments& a, const std::string& log_level) {
   const auto process_start = std::chrono::steady_clock::now();
   std::thread cuda_start;
   if (a.backend != "cpu") cuda_start = std::thread([] { cuda_device_count(); });
-  int provided = 0;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);
+  const int provided = start_mpi();
   const double mpi_seconds = seconds_since(process_start);
   if (cuda_start.joinable()) cuda_start.join();
   const Ranks r = discover_ranks();

@@ -25,7 +25,8 @@ sets="--set protocol.transient_periods=3000"
 wait_partial() {
   for _ in $(seq 600); do
     if [ -e "$1" ]; then
-      local done; done=$("$work/odeatlas" status "$1" 2>/dev/null | awk '/^tiles:/{print $2}')
+      # status fails while the atlas is still being created: not a failure of the test (set -e)
+      local done; done=$("$work/odeatlas" status "$1" 2>/dev/null | awk '/^tiles:/{print $2}' || true)
       [ -n "$done" ] && [ "$done" -gt 2 ] && return 0
     fi
     sleep 0.1

@@ -11,7 +11,7 @@ nvidia-smi --query-gpu=name,clocks.max.sm --format=csv,noheader | tee "$out/gpu.
 jobs=("$@")
 [ ${#jobs[@]} -gt 0 ] || jobs=(jobs/bench/prv_grazing_k1.toml jobs/bench/km_single_frequency_filled.toml
   jobs/bench/km_single_frequency.toml jobs/bench/km_dual_4_3.toml)
-for exe in $(cd "$(dirname "$(command -v odeatlas_mb1)")" && ls odeatlas_mb*); do
+for exe in $(cd "$(dirname "$(command -v odeatlas)")" && ls odeatlas_mb*); do
   for schedule in ${SCHEDULES:-grid queue}; do
     echo "== $exe $schedule" | tee -a "$out/tuning.txt"
     ODEATLAS_CUDA_SCHEDULE=$schedule "$exe" bench "${jobs[@]}" --backend cuda --check 0 --no-end-to-end 2>&1 |
