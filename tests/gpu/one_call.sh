@@ -3,8 +3,13 @@
 # each part under its own time limit, results packed into $OUT/results.tgz after every part):
 # the CUDA-vs-CPU suite, early stop at the paper's 2048-period transient and the fixed protocol
 # on the campaign sample (2 members), the benchmark table, FP64 pipe utilisation of workload 2
-# (ncu), a PRV run with phase timings, and --workers 1 against 2 (atlases identical).
-# usage: tests/gpu/one_call.sh BUNDLE.tar.xz   (a bundle of build-cuda/odeatlas and test_gpu)
+# (ncu), PRV runs with phase timings (whole process), --workers 1 against 2 (atlases identical),
+# the kernel times of other register budgets (bin/odeatlas_mbK of VARIANTS, unpacked over the
+# bundle: tuning_runs.sh), PRV with fewer event probes, and Nsight Compute's sections of the PRV
+# kernel. The call's limit may cut the last parts: everything before them is packed.
+# usage: tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
+#   (BUNDLE: bundle-runtime of build-cuda/odeatlas and test_gpu; VARIANTS: its folder's
+#   bin/odeatlas_mbK, built with -DODEATLAS_CUDA_MIN_BLOCKS=K)
 set -u
 B=$1
 final=${OUT:-/tmp/out}
@@ -27,15 +32,22 @@ part() {  # name, then the command: timed, logged in times.txt, results packed
 }
 (nvidia-smi; lscpu | head -20) >"$R/machine.txt" 2>&1
 . "$here/bundle_env.sh" "$B"
+[ -z "${2:-}" ] || tar -xJf "$2" -C /tmp/odeatlas-bundle
 export OUT=$R
 part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
-part early env RUNS=early timeout 120 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1
+part early env RUNS=early timeout 110 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1
 part fixed env RUNS=fixed timeout 40 bash "$here/early_stop_runs.sh" "$B" 256 32 --set ensemble.count=2 >>"$R/early_log.txt" 2>&1
 part bench env CHECK=8 timeout 150 bash "$here/bench_run.sh" "$B" >"$R/bench_log.txt" 2>&1
-part ncu timeout 60 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
+part ncu timeout 50 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
   --set protocol.transient_periods=8 --set protocol.recorded_periods=4 >/dev/null 2>&1
-part prv timed timeout 20 odeatlas run jobs/bench/prv_grazing_k1.toml --out /tmp/prv.h5 --backend cuda \
-  --progress-interval 0 --log-level debug >>"$R/prv_debug.txt" 2>&1
+prv() {
+  for i in 1 2 3; do
+    timed odeatlas run jobs/bench/prv_grazing_k1.toml --out /tmp/prv$i.h5 --backend cuda --progress-interval 0 \
+      --log-level debug
+  done
+}
+export -f timed prv
+part prv timeout 25 bash -c prv >>"$R/prv_debug.txt" 2>&1
 workers() {
   for w in 1 2; do
     timed timeout 20 odeatlas run jobs/km_dual_4_3_demo.toml --out /tmp/w$w.h5 --backend cuda --workers $w --progress-interval 0
@@ -43,3 +55,15 @@ workers() {
   python3 tests/deploy/atlas_same.py /tmp/w1.h5 /tmp/w2.h5
 }
 part workers workers >>"$R/workers.txt" 2>&1
+[ -z "${2:-}" ] || part tuning env SCHEDULES=queue timeout 50 bash "$here/tuning_runs.sh" "$B" \
+  jobs/bench/prv_grazing_k1.toml jobs/bench/km_single_frequency_filled.toml jobs/bench/km_dual_4_3.toml >"$R/tuning_log.txt" 2>&1
+probes() {
+  for n in 1 0; do
+    echo "== event_probes $n (default 3: the bench table)"
+    odeatlas bench jobs/bench/prv_grazing_k1.toml --backend cuda --check 8 --no-end-to-end --set solver.event_probes=$n
+  done
+}
+export -f probes
+part probes timeout 25 bash -c probes >"$R/probes.txt" 2>&1
+part ncu_prv env KERNEL=PressureReliefValve DETAIL=1 timeout 40 bash "$here/ncu_fp64.sh" "$B" odeatlas \
+  jobs/bench/prv_grazing_k1.toml >/dev/null 2>&1
