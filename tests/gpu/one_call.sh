@@ -6,7 +6,8 @@
 # (ncu), PRV runs with phase timings (whole process), --workers 1 against 2 (atlases identical),
 # the kernel times of other register budgets (bin/odeatlas_mbK of VARIANTS, unpacked over the
 # bundle: tuning_runs.sh), PRV with fewer event probes, and Nsight Compute's sections of the PRV
-# kernel. The call's limit may cut the last parts: everything before them is packed.
+# kernel; two ranks sharing the GPU, one killed and resumed (ranks_one_gpu.sh: $OUT/ranks.txt,
+# $OUT/atlases.tgz). The call's limit may cut the last parts: everything before them is packed.
 # usage: tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
 #   (BUNDLE: bundle-runtime of build-cuda/odeatlas and test_gpu; VARIANTS: its folder's
 #   bin/odeatlas_mbK, built with -DODEATLAS_CUDA_MIN_BLOCKS=K)
@@ -52,11 +53,12 @@ workers() {
   for w in 1 2; do
     timed timeout 20 odeatlas run jobs/km_dual_4_3_demo.toml --out /tmp/w$w.h5 --backend cuda --workers $w --progress-interval 0
   done
-  python3 tests/deploy/atlas_same.py /tmp/w1.h5 /tmp/w2.h5
+  cp /tmp/w1.h5 /tmp/w2.h5 "$R/"  # compared here by tests/deploy/atlas_same.py (no h5py there)
 }
 part workers workers >>"$R/workers.txt" 2>&1
 [ -z "${2:-}" ] || part tuning env SCHEDULES=queue timeout 50 bash "$here/tuning_runs.sh" "$B" \
   jobs/bench/prv_grazing_k1.toml jobs/bench/km_single_frequency_filled.toml jobs/bench/km_dual_4_3.toml >"$R/tuning_log.txt" 2>&1
+part ranks env OUT="$final" timeout 60 bash "$here/ranks_one_gpu.sh" "$B" >/dev/null 2>&1
 probes() {
   for n in 1 0; do
     echo "== event_probes $n (default 3: the bench table)"
