@@ -35,12 +35,7 @@ part() {  # name, then the command: timed, logged in times.txt, results packed
 . "$here/bundle_env.sh" "$B"
 [ -z "${2:-}" ] || tar -xJf "$2" -C /tmp/odeatlas-bundle
 export OUT=$R
-part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
-part early env RUNS=early timeout 110 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1
-part fixed env RUNS=fixed timeout 40 bash "$here/early_stop_runs.sh" "$B" 256 32 --set ensemble.count=2 >>"$R/early_log.txt" 2>&1
 part bench env CHECK=8 timeout 150 bash "$here/bench_run.sh" "$B" >"$R/bench_log.txt" 2>&1
-part ncu timeout 50 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
-  --set protocol.transient_periods=8 --set protocol.recorded_periods=4 >/dev/null 2>&1
 prv() {
   for i in 1 2 3; do
     timed odeatlas run jobs/bench/prv_grazing_k1.toml --out /tmp/prv$i.h5 --backend cuda --progress-interval 0 \
@@ -49,6 +44,11 @@ prv() {
 }
 export -f timed prv
 part prv timeout 25 bash -c prv >>"$R/prv_debug.txt" 2>&1
+part ncu timeout 50 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
+  --set protocol.transient_periods=8 --set protocol.recorded_periods=4 >/dev/null 2>&1
+part early env RUNS=early timeout 110 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1
+part fixed env RUNS=fixed timeout 40 bash "$here/early_stop_runs.sh" "$B" 256 32 --set ensemble.count=2 >>"$R/early_log.txt" 2>&1
+part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
 workers() {
   for w in 1 2; do
     timed timeout 20 odeatlas run jobs/km_dual_4_3_demo.toml --out /tmp/w$w.h5 --backend cuda --workers $w --progress-interval 0
