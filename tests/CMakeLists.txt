@@ -22,6 +22,7 @@ add_executable(test_host
   src/test_early_stop.cpp
   src/test_grazing_analysis.cpp
   src/test_jobs.cpp
+  src/test_mpi_start.cpp
   src/test_options.cpp)
 target_link_libraries(test_host PRIVATE odeatlas_core GTest::gtest_main)
 target_compile_definitions(test_host PRIVATE ODEATLAS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
