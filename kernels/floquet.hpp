@@ -33,9 +33,11 @@ ODEATLAS_HD double floquet_exponent(const Direction& direction, const Growth& gr
   const double mean_growth = (growth(last) - growth(k0)) / static_cast<double>(J);
   auto growth_factor = [&](long long j) { return exp(growth(k0 + j * p) - growth(k0) - static_cast<double>(j) * mean_growth); };
   double a[N][N] = {}, b[N] = {};  // normal equations of min sum_j |s_(j+N) + sum_i d_i s_(j+i)|^2
+  double scales[N + 1];  // growth factors of vectors j .. j + N: slid by one per j, each computed once
+  for (int i = 0; i < N; ++i) scales[i + 1] = growth_factor(i);
   for (long long j = 0; j + N <= J; ++j) {
-    double scales[N + 1];
-    for (int i = 0; i <= N; ++i) scales[i] = growth_factor(j + i);
+    for (int i = 0; i < N; ++i) scales[i] = scales[i + 1];
+    scales[N] = growth_factor(j + N);
     for (int c = 0; c < N; ++c) {
       double s[N + 1];
       for (int i = 0; i <= N; ++i) s[i] = scales[i] * direction(k0 + (j + i) * p, c);
