@@ -71,10 +71,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
 
-  obs.head.samples = v.samples;
-  obs.head.stride = n;
-  obs.head.problem = i;
-  obs.head.capacity = v.sample_capacity;
+  obs.head.ring = SampleRing<N>{v.samples, n, i, v.sample_capacity};
   obs.tail.tail.head.event = p.stop_event;
 
   Protocol protocol = p;
@@ -93,7 +90,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   start_problem<Method>(model, s, protocol, cfg, y0);
   if (s.status == Status::running) {
     if (v.convergence) {  // laid out only for an early-stop section protocol with a transient
-      const ConvergenceRing ring{v.convergence, n, i};
+      const ConvergenceRing<Model> ring{v.convergence, n, i, protocol.early_stop.window};
       const EarlyStopRun run = integrate_with_early_stop<Method>(model, s, protocol, cfg, obs, ring, v.sample_capacity, v.periods != nullptr);
       protocol = run.protocol;
       if (is_finite(run.exponent) && s.status == Status::completed) lyapunov.exponent = run.exponent;
@@ -130,7 +127,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   const SectionWriter<N>& sections = obs.head;
   if (v.sample_counts) v.sample_counts[i] = sections.count;
   if (v.periods)  // reads back this thread's own section stores, after the time loop
-    v.periods[i] = detect_period<N, system_dimension<Model>()>(v.samples, n, i, v.sample_capacity, sections.count, v.max_period, v.period_tolerance);
+    v.periods[i] = detect_period<system_dimension<Model>()>(sections.ring, sections.count, v.max_period, v.period_tolerance);
   if (v.collapse) {
     v.collapse[i] = collapse.seen ? collapse.max : NAN;
     v.collapse[n + i] = collapse.seen ? collapse.min_after : NAN;

@@ -15,6 +15,7 @@
 #include "kernels/floquet.hpp"
 #include "kernels/integrator.hpp"
 #include "kernels/periodicity.hpp"
+#include "kernels/sample_ring.hpp"
 #include "kernels/tangent.hpp"
 
 namespace odeatlas {
@@ -26,16 +27,9 @@ constexpr int ring_slots() {
   return is_tangent<Model>::value ? 2 * system_dimension<Model>() + 1 : system_dimension<Model>();
 }
 
-/// Where a problem's transient section points go: [slot][value][problem], `window` slots.
-struct ConvergenceRing {
-  double* points = nullptr;
-  long long stride = 0;
-  long long problem = 0;
-  /// Value `v` of transient sample k (0-based), `slots` values a sample.
-  ODEATLAS_HD double& at(long long k, int v, int window, int slots) const {
-    return points[((k % window) * slots + v) * stride + problem];
-  }
-};
+/// Where a problem's transient section points go: its last `window` of them, ring_slots values each.
+template <class Model>
+using ConvergenceRing = SampleRing<ring_slots<Model>()>;
 
 /// For a variational run: whether the Lyapunov exponent has settled too. Over the ring's window,
 /// the exponents of each run of p section periods, (G_k - G_(k-p)) / (p T) from the tangent's log
@@ -44,13 +38,12 @@ struct ConvergenceRing {
 /// multipliers it never aligns, so the per-period exponents oscillate; within tol, the exponent
 /// over any later whole recording is within tol as well.
 template <int Slots>
-ODEATLAS_HD bool growth_settled(const ConvergenceRing& ring, int window, long long count, int p, double section_period,
-                                double tol) {
-  auto growth = [&](long long k) { return ring.at(k, Slots - 1, window, Slots); };
-  const long long first = count - window;
+ODEATLAS_HD bool growth_settled(const SampleRing<Slots>& ring, int count, int p, double section_period, double tol) {
+  auto growth = [&](int k) { return ring.at(k, Slots - 1); };
+  const int first = count - ring.capacity;
   if (first + p >= count) return false;
   double low = INFINITY, high = -INFINITY;
-  for (long long k = first + p; k < count; ++k) {
+  for (int k = first + p; k < count; ++k) {
     const double e = (growth(k) - growth(k - p)) / (p * section_period);
     low = e < low ? e : low;
     high = e > high ? e : high;
@@ -64,14 +57,15 @@ ODEATLAS_HD bool growth_settled(const ConvergenceRing& ring, int window, long lo
 /// the orbit seen from its last two section phases (their monodromy matrices are conjugate: the
 /// same multipliers). NaN otherwise, or when the vectors span too few directions.
 template <int M, int Slots>
-ODEATLAS_HD double settled_floquet_exponent(const ConvergenceRing& ring, int window, long long count, int p,
-                                            double section_period, double tol) {
-  auto direction = [&](long long k, int c) { return ring.at(k, M + c, window, Slots); };
-  auto growth = [&](long long k) { return ring.at(k, Slots - 1, window, Slots); };
+ODEATLAS_HD double settled_floquet_exponent(const SampleRing<Slots>& ring, int count, int p, double section_period,
+                                            double tol) {
+  auto direction = [&](long long k, int c) { return ring.at(static_cast<int>(k), M + c); };
+  auto growth = [&](long long k) { return ring.at(static_cast<int>(k), Slots - 1); };
   auto exponent = [&](long long first, long long last) {
     return floquet_exponent<M>(direction, growth, first, last, p, section_period);
   };
-  const long long first = count - window, middle = first + window / 2;
+  const int window = ring.capacity;
+  const int first = count - window, middle = first + window / 2;
   const double a = p == 1 ? exponent(first, middle - 1) : exponent(first, count - 2);
   const double b = p == 1 ? exponent(middle, count - 1) : exponent(first, count - 1);
   if (!(abs_value(a - b) <= tol)) return NAN;
@@ -99,10 +93,9 @@ ODEATLAS_HD int shortened_recording(const Protocol& fixed, long long ended, int 
 template <class Method, class Model, class Observer>
 ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<Model>& s, const Protocol& p,
                                                const SolverSettings<Model::dimension>& cfg, Observer& obs,
-                                               const ConvergenceRing& ring, int kept, bool period_needed) {
+                                               const ConvergenceRing<Model>& ring, int kept, bool period_needed) {
   constexpr int M = system_dimension<Model>();
   constexpr bool variational = is_tangent<Model>::value;
-  constexpr int slots = ring_slots<Model>();
   const EarlyStop& e = p.early_stop;
   EarlyStopRun result{p};
   Protocol& run = result.protocol;
@@ -112,32 +105,30 @@ ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<
     phase.t_end = p.section_time(s.samples + 1);
     integrate<Method>(m, s, phase, cfg, obs);
     if (s.status != Status::completed) return result;  // failed in the transient: as the fixed protocol
-    const long long k = s.samples - 1;
+    const int count = static_cast<int>(s.samples), k = count - 1;
     ODEATLAS_UNROLL
-    for (int c = 0; c < M; ++c) ring.at(k, c, e.window, slots) = s.y[c];
+    for (int c = 0; c < M; ++c) ring.at(k, c) = s.y[c];
     if constexpr (variational) {
       const double length = sqrt(Model::norm2(s.y));
       ODEATLAS_UNROLL
-      for (int c = 0; c < M; ++c) ring.at(k, M + c, e.window, slots) = s.y[M + c] / length;
-      ring.at(k, 2 * M, e.window, slots) = Model::log_growth(s.y);
+      for (int c = 0; c < M; ++c) ring.at(k, M + c) = s.y[M + c] / length;
+      ring.at(k, 2 * M) = Model::log_growth(s.y);
     }
-    if (s.samples < e.window || s.samples >= p.transient_periods) continue;
-    int period = detect_period<slots, M>(ring.points, ring.stride, ring.problem, e.window, static_cast<int>(s.samples),
-                                         e.max_period, e.tolerance);
+    if (count < e.window || count >= p.transient_periods) continue;
+    int period = detect_period<M>(ring, count, e.max_period, e.tolerance);
     if constexpr (variational)
       if (period > 0) {
         result.exponent =
-            settled_floquet_exponent<M, slots>(ring, e.window, s.samples, period, p.section_period, e.lyapunov_tolerance);
-        if (!is_finite(result.exponent) &&
-            !growth_settled<slots>(ring, e.window, s.samples, period, p.section_period, e.lyapunov_tolerance))
+            settled_floquet_exponent<M>(ring, count, period, p.section_period, e.lyapunov_tolerance);
+        if (!is_finite(result.exponent) && !growth_settled(ring, count, period, p.section_period, e.lyapunov_tolerance))
           period = 0;
       }
     if (period > 0) {
       int needed = e.recorded > kept ? e.recorded : kept;
       if (period_needed && needed < 2 * period) needed = 2 * period;
       if (needed > p.recorded_periods) needed = p.recorded_periods;  // never longer than the fixed recording
-      run.transient_periods = static_cast<int>(s.samples);
-      run.recorded_periods = shortened_recording(p, s.samples, period, needed);
+      run.transient_periods = count;
+      run.recorded_periods = shortened_recording(p, count, period, needed);
       run.t_end = run.section_time(static_cast<long long>(run.transient_periods) + run.recorded_periods);
       break;
     }

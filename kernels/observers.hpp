@@ -2,6 +2,7 @@
 #pragma once
 
 #include "kernels/hd.hpp"
+#include "kernels/sample_ring.hpp"
 #include "kernels/status.hpp"
 #include "kernels/vec.hpp"
 
@@ -90,22 +91,17 @@ struct LastEvent : ObserverBase {
   }
 };
 
-/// Keeps the last `capacity` recorded section samples in a ring of structure-of-arrays storage:
-/// sample j goes to slot j % capacity, samples[(slot * N + component) * stride + problem].
-/// Stores only, no loads; `count` says how many samples were recorded.
+/// Keeps the last `ring.capacity` recorded section samples (a SampleRing of the N components);
+/// stores only, no loads; `count` says how many samples were recorded.
 template <int N>
 struct SectionWriter : ObserverBase {
-  double* samples = nullptr;
-  long long stride = 0;
-  long long problem = 0;
-  int capacity = 0;
+  SampleRing<N> ring;
   int count = 0;
   ODEATLAS_HD void on_sample(int index, double, const Vec<N>& y) {
     count = index + 1;
-    if (samples == nullptr || capacity <= 0) return;
-    const long long slot = index % capacity;
+    if (ring.values == nullptr || ring.capacity <= 0) return;
     ODEATLAS_UNROLL
-    for (int i = 0; i < N; ++i) samples[(slot * N + i) * stride + problem] = y[i];
+    for (int i = 0; i < N; ++i) ring.at(index, i) = y[i];
   }
 };
 
