@@ -21,18 +21,9 @@ sets="--set protocol.transient_periods=3000"
 
 "$work/odeatlas" run "$job" --out "$work/reference.h5" $sets --backend cpu --log-level warn
 
-# Waits until ATLAS has some but not all tiles done.
-wait_partial() {
-  for _ in $(seq 600); do
-    if [ -e "$1" ]; then
-      # status fails while the atlas is still being created: not a failure of the test (set -e)
-      local done; done=$("$work/odeatlas" status "$1" 2>/dev/null | awk '/^tiles:/{print $2}' || true)
-      [ -n "$done" ] && [ "$done" -gt 2 ] && return 0
-    fi
-    sleep 0.1
-  done
-  echo "FAIL: $1 never got partly done"; exit 1
-}
+. "$root/tests/lib/wait_for_tiles.sh"
+# Waits until ATLAS has some (3) but not all tiles done.
+wait_partial() { wait_for_tiles "$work/odeatlas" "$1" 3 || { echo "FAIL: $1 never got partly done"; exit 1; }; }
 
 echo "== requeue: the warning signal mid-scan, then the script requeues and the job resumes"
 atlas=$work/requeue.h5

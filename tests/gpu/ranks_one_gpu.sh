@@ -8,6 +8,7 @@
 # usage: [BACKEND=cpu] tests/gpu/ranks_one_gpu.sh BUNDLE.tar.xz [JOB.toml [--set K=V ...]]
 set -u
 . "$(dirname "$0")/bundle_env.sh"
+. "$(dirname "$0")/../lib/wait_for_tiles.sh"
 shift
 job=${1:-jobs/bench/km_dual_4_3.toml}
 shift $(($# > 0 ? 1 : 0))
@@ -22,14 +23,9 @@ rm -f /tmp/ranks1.h5 /tmp/ranks2.h5
 echo "== two ranks on one GPU, one killed once 3 tiles are done" >>"$log"
 mpirun -np 2 "${share[@]}" odeatlas run "$job" --out /tmp/ranks2.h5 --backend "$backend" --progress-interval 0 "$@" >>"$log" 2>&1 &
 launcher=$!
-for _ in $(seq 300); do
-  kill -0 "$launcher" 2>/dev/null || break  # ended (or failed) before 3 tiles
-  done_tiles=$(odeatlas status /tmp/ranks2.h5 2>/dev/null | awk '/^tiles:/{print $2}' || true)
-  [ -n "$done_tiles" ] && [ "$done_tiles" -ge 3 ] && break
-  sleep 0.1
-done
+wait_for_tiles odeatlas /tmp/ranks2.h5 3 "$launcher" || echo "the run ended (or stalled) before 3 tiles" >>"$log"
 victim=$(pgrep -f "^(\S*/)?odeatlas run $job --out /tmp/ranks2.h5" | tail -1)
-echo "killing rank process $victim with $done_tiles tiles done" >>"$log"
+echo "killing rank process $victim" >>"$log"
 kill -9 "$victim"
 wait "$launcher"
 echo "launcher exit $?" >>"$log"
