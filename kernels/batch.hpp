@@ -71,7 +71,10 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
 
-  obs.head.ring = SampleRing<N>{v.samples, n, i, v.sample_capacity};
+  obs.head.samples = v.samples;
+  obs.head.stride = n;
+  obs.head.problem = i;
+  obs.head.capacity = v.sample_capacity;
   obs.tail.tail.head.event = p.stop_event;
 
   Protocol protocol = p;
@@ -127,7 +130,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   const SectionWriter<N>& sections = obs.head;
   if (v.sample_counts) v.sample_counts[i] = sections.count;
   if (v.periods)  // reads back this thread's own section stores, after the time loop
-    v.periods[i] = detect_period<system_dimension<Model>()>(sections.ring, sections.count, v.max_period, v.period_tolerance);
+    v.periods[i] = detect_period<system_dimension<Model>()>(sections.ring(), sections.count, v.max_period, v.period_tolerance);
   if (v.collapse) {
     v.collapse[i] = collapse.seen ? collapse.max : NAN;
     v.collapse[n + i] = collapse.seen ? collapse.min_after : NAN;

@@ -91,17 +91,24 @@ struct LastEvent : ObserverBase {
   }
 };
 
-/// Keeps the last `ring.capacity` recorded section samples (a SampleRing of the N components);
-/// stores only, no loads; `count` says how many samples were recorded.
+/// Keeps the last `capacity` recorded section samples in a SampleRing of the N components;
+/// stores only, no loads; `count` says how many samples were recorded. (The ring's fields are
+/// members themselves, not a SampleRing: observers live in shared memory, and the nested
+/// struct's padding would cost 8 bytes a thread.)
 template <int N>
 struct SectionWriter : ObserverBase {
-  SampleRing<N> ring;
+  double* samples = nullptr;
+  long long stride = 0;
+  long long problem = 0;
+  int capacity = 0;
   int count = 0;
+  ODEATLAS_HD SampleRing<N> ring() const { return {samples, stride, problem, capacity}; }
   ODEATLAS_HD void on_sample(int index, double, const Vec<N>& y) {
     count = index + 1;
-    if (ring.values == nullptr || ring.capacity <= 0) return;
+    if (samples == nullptr || capacity <= 0) return;
+    const SampleRing<N> r = ring();
     ODEATLAS_UNROLL
-    for (int i = 0; i < N; ++i) ring.at(index, i) = y[i];
+    for (int i = 0; i < N; ++i) r.at(index, i) = y[i];
   }
 };
 
