@@ -4,6 +4,8 @@
 
 #include <math.h>
 
+#include <type_traits>
+
 #include "kernels/early_stop.hpp"
 #include "kernels/integrator.hpp"
 
@@ -47,16 +49,33 @@ struct BatchView {
   int* transient_length = nullptr;    ///< section periods of transient run (early stop may end it sooner)
 };
 
+/// How a batch's section transient ends: after the protocol's periods, or as soon as it has
+/// converged (early_stop.hpp; BatchView::convergence is laid out). A compile-time choice, so
+/// the kernel of a fixed protocol carries none of the early-stop code: on the GPU that code's
+/// live state and its own inlined time loops cost the fixed kernels registers and spills
+/// (docs/performance.md).
+enum class Transient { fixed, early_stop };
+
+/// The batch's Transient, as the type std::integral_constant<Transient, T> for f.
+template <class F>
+void with_transient(const BatchView& v, F&& f) {
+  if (v.convergence)
+    f(std::integral_constant<Transient, Transient::early_stop>{});
+  else
+    f(std::integral_constant<Transient, Transient::fixed>{});
+}
+
 /// Everything a batch problem's integration records along the way.
 template <class Model>
 using BatchObservers = Observers<SectionWriter<Model::dimension>, RunningExtrema<Model::dimension>,
                                  LastEvent<Model::dimension>, MaximumThenMinimum<Model::dimension>,
                                  LyapunovObserver<Model>, SlowestPassage<Model>, TurnCounter<Model::dimension>>;
 
-/// Problem i of the batch; `obs` is fresh (value-initialised) storage for its observers, which
-/// the caller places: on the GPU in shared memory, where the state of observers a job does not
-/// use costs no registers (the time loop's registers are the kernel's scarcest resource).
-template <class Method, class Model>
+/// Problem i of the batch, whose transient ends as T says (with_transient); `obs` is fresh
+/// (value-initialised) storage for its observers, which the caller places: on the GPU in shared
+/// memory, where the state of observers a job does not use costs no registers (the time loop's
+/// registers are the kernel's scarcest resource).
+template <class Method, class Model, Transient T>
 ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& p,
                                const SolverSettings<Model::dimension>& cfg, BatchObservers<Model>& obs) {
   constexpr int N = Model::dimension;
@@ -92,7 +111,7 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ProblemState<Model> s;
   start_problem<Method>(model, s, protocol, cfg, y0);
   if (s.status == Status::running) {
-    if (v.convergence) {  // laid out only for an early-stop section protocol with a transient
+    if constexpr (T == Transient::early_stop) {
       const ConvergenceRing<Model> ring{v.convergence, n, i, protocol.early_stop.window};
       const EarlyStopRun run = integrate_with_early_stop<Method>(model, s, protocol, cfg, obs, ring, v.sample_capacity, v.periods != nullptr);
       protocol = run.protocol;
@@ -146,11 +165,11 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
 }
 
 /// Problem i of the batch with its observers on the stack (the CPU backend).
-template <class Method, class Model>
+template <class Method, class Model, Transient T>
 ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& p,
                                const SolverSettings<Model::dimension>& cfg) {
   BatchObservers<Model> obs{};
-  solve_problem<Method, Model>(i, v, p, cfg, obs);
+  solve_problem<Method, Model, T>(i, v, p, cfg, obs);
 }
 
 /// One trajectory recorded row by row (odeatlas trace), on any backend; `param_values` are the

@@ -42,9 +42,12 @@ class CpuBackend final : public Backend {
       const std::atomic<bool>* cancel = rq.cancel;
       // Dynamic scheduling: chaotic problems cost many times more than periodic ones.
       const auto start = std::chrono::steady_clock::now();
+      with_transient(v, [&](auto transient) {
+        constexpr Transient T = decltype(transient)::value;
 #pragma omp parallel for schedule(dynamic, 8) num_threads(threads_)
-      for (long long i = 0; i < v.count; ++i)
-        if (!cancel || !cancel->load(std::memory_order_relaxed)) solve_problem<Method, Model>(i, v, protocol, settings);
+        for (long long i = 0; i < v.count; ++i)
+          if (!cancel || !cancel->load(std::memory_order_relaxed)) solve_problem<Method, Model, T>(i, v, protocol, settings);
+      });
       r.kernel_seconds = seconds_since(start);
     });
   }

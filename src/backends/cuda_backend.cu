@@ -113,7 +113,7 @@ constexpr int occupancy_min_blocks = ODEATLAS_CUDA_MIN_BLOCKS;
 /// failures) refill instead of idling until the block's slowest problem ends. Each thread's
 /// observers live in shared memory (27-37 KB a block): their state, most of it unused by any
 /// one job, would otherwise hold registers through the whole time loop (docs/performance.md).
-template <class Method, class Model, int MinBlocks>
+template <class Method, class Model, int MinBlocks, Transient T>
 __global__ void __launch_bounds__(threads_per_block, MinBlocks)
     batch_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, unsigned long long* next) {
   using Recorders = BatchObservers<Model>;
@@ -123,7 +123,7 @@ __global__ void __launch_bounds__(threads_per_block, MinBlocks)
   const long long resident = static_cast<long long>(gridDim.x) * blockDim.x;
   while (i < v.count) {
     obs = Recorders{};
-    solve_problem<Method, Model>(i, v, p, cfg, obs);
+    solve_problem<Method, Model, T>(i, v, p, cfg, obs);
     if (!next) break;
     i = resident + static_cast<long long>(atomicAdd(next, 1ULL));
   }
@@ -181,10 +181,17 @@ class CudaBackend final : public Backend {
       v.section_periods = rq.section_periods.empty() ? nullptr : periods.get();
       if (v.count > 0) {
         // The latency variant while the whole batch is resident at once, else the occupancy one.
-        auto kernel = batch_kernel<Method, Model, 1>;
+        using Kernel = void (*)(BatchView, Protocol, SolverSettings<Model::dimension>, unsigned long long*);
+        Kernel latency = nullptr, occupancy = nullptr;
+        with_transient(v, [&](auto transient) {
+          constexpr Transient T = decltype(transient)::value;
+          latency = batch_kernel<Method, Model, 1, T>;
+          occupancy = batch_kernel<Method, Model, occupancy_min_blocks, T>;
+        });
+        Kernel kernel = latency;
         long long resident = resident_blocks(kernel);
         if (variant_ == Variant::occupancy || (variant_ == Variant::automatic && v.count > resident * threads_per_block)) {
-          kernel = batch_kernel<Method, Model, occupancy_min_blocks>;
+          kernel = occupancy;
           resident = resident_blocks(kernel);
         }
         long long blocks = (v.count + threads_per_block - 1) / threads_per_block;
