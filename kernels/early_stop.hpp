@@ -99,11 +99,18 @@ ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<
   const EarlyStop& e = p.early_stop;
   EarlyStopRun result{p};
   Protocol& run = result.protocol;
-  Protocol phase = p;
-  while (s.status == Status::running || s.status == Status::completed) {
-    if (s.samples >= p.transient_periods) break;
-    phase.t_end = p.section_time(s.samples + 1);
-    integrate<Method>(m, s, phase, cfg, obs);
+  // One call of the time loop (on the GPU each inlined copy costs registers and spills): it runs
+  // one section period at a time while deciding, then the rest of `run`.
+  Protocol leg = p;
+  bool deciding = true;
+  for (;;) {
+    deciding = deciding && s.samples < p.transient_periods;
+    if (deciding)
+      leg.t_end = p.section_time(s.samples + 1);
+    else
+      leg = run;
+    integrate<Method>(m, s, leg, cfg, obs);
+    if (!deciding) break;
     if (s.status != Status::completed) return result;  // failed in the transient: as the fixed protocol
     const int count = static_cast<int>(s.samples), k = count - 1;
     ODEATLAS_UNROLL
@@ -130,10 +137,9 @@ ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<
       run.transient_periods = count;
       run.recorded_periods = shortened_recording(p, count, period, needed);
       run.t_end = run.section_time(static_cast<long long>(run.transient_periods) + run.recorded_periods);
-      break;
+      deciding = false;
     }
   }
-  integrate<Method>(m, s, run, cfg, obs);
   return result;
 }
 
