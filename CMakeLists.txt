@@ -68,16 +68,14 @@ find_package(PNG REQUIRED)
 find_package(Freetype REQUIRED)
 
 # --- Version -----------------------------------------------------------------------------------
-set(ODEATLAS_GIT_SUFFIX "")
+# The commit goes into every binary and atlas, so it is taken at every build, not at configure.
 find_package(Git QUIET)
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} describe --always --dirty --exclude "*"
-                  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE _git OUTPUT_STRIP_TRAILING_WHITESPACE
-                  ERROR_QUIET RESULT_VARIABLE _git_rc)
-  if(_git_rc EQUAL 0 AND _git)
-    set(ODEATLAS_GIT_SUFFIX "+${_git}")
-  endif()
-endif()
+set(ODEATLAS_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/version.cpp
+                          -DPROJECT_VERSION=${PROJECT_VERSION} -DGIT_EXECUTABLE=${GIT_EXECUTABLE})
+execute_process(COMMAND ${CMAKE_COMMAND} ${ODEATLAS_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
+add_custom_target(odeatlas_version
+  COMMAND ${CMAKE_COMMAND} ${ODEATLAS_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.cpp VERBATIM)
 configure_file(src/util/build_info.cpp.in ${CMAKE_BINARY_DIR}/generated/build_info.cpp @ONLY)
 
 # --- The numerical core (header-only, single source) -------------------------------------------
@@ -121,7 +119,9 @@ add_library(odeatlas_core STATIC
   src/util/logging.cpp
   src/util/parse.cpp
   src/util/rational.cpp
-  ${CMAKE_BINARY_DIR}/generated/build_info.cpp)
+  ${CMAKE_BINARY_DIR}/generated/build_info.cpp
+  ${CMAKE_BINARY_DIR}/generated/version.cpp)
+add_dependencies(odeatlas_core odeatlas_version)
 target_link_libraries(odeatlas_core PUBLIC odeatlas_kernels MPI::MPI_CXX HDF5::HDF5 ${HDF5_HL_LIBRARIES}
                                            spdlog::spdlog fmt::fmt CLI11::CLI11 OpenMP::OpenMP_CXX
                                            tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG Freetype::Freetype)
