@@ -72,7 +72,6 @@ find_package(Freetype REQUIRED)
 find_package(Git QUIET)
 set(ODEATLAS_VERSION_ARGS -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/version.cpp
                           -DPROJECT_VERSION=${PROJECT_VERSION} -DGIT_EXECUTABLE=${GIT_EXECUTABLE})
-execute_process(COMMAND ${CMAKE_COMMAND} ${ODEATLAS_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake)
 add_custom_target(odeatlas_version
   COMMAND ${CMAKE_COMMAND} ${ODEATLAS_VERSION_ARGS} -P ${CMAKE_SOURCE_DIR}/cmake/version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.cpp VERBATIM)

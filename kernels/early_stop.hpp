@@ -88,8 +88,9 @@ ODEATLAS_HD int shortened_recording(const Protocol& fixed, long long ended, int 
 }
 
 /// Runs the section protocol `p` on a started problem with the early end of its transient;
-/// returns what it ran. `kept`:
-/// section points the recording keeps; `period_needed`: the period field is recorded.
+/// returns what it ran. `ring`: the problem's last p.early_stop.window transient points (its
+/// capacity is that window); `kept`: section points the recording keeps; `period_needed`: the
+/// period field is recorded.
 template <class Method, class Model, class Observer>
 ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<Model>& s, const Protocol& p,
                                                const SolverSettings<Model::dimension>& cfg, Observer& obs,
@@ -121,7 +122,7 @@ ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<
       for (int c = 0; c < M; ++c) ring.at(k, M + c) = s.y[M + c] / length;
       ring.at(k, 2 * M) = Model::log_growth(s.y);
     }
-    if (count < e.window || count >= p.transient_periods) continue;
+    if (count < ring.capacity || count >= p.transient_periods) continue;
     int period = detect_period<M>(ring, count, e.max_period, e.tolerance);
     if constexpr (variational)
       if (period > 0) {
