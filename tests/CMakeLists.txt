@@ -6,6 +6,7 @@ find_package(Python3 COMPONENTS Interpreter)
 add_executable(test_kernels
   kernels/test_convergence.cpp
   kernels/test_continuous_extension.cpp
+  kernels/test_fast_math.cpp
   kernels/test_events.cpp
   kernels/test_floquet.cpp
   kernels/test_keller_miksis.cpp
