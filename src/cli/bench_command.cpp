@@ -32,6 +32,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchArguments& a) {
   c->add_option("--check", a.check, "problems re-run on the CPU backend and compared (default 64; 0: none)");
   c->add_flag("!--no-end-to-end", a.end_to_end, "skip timing `odeatlas run` with the atlas written");
   c->add_flag("!--no-counters", a.counters, "do not read the GPU's FP64 counters (needed under Nsight Compute)");
+  c->add_option("--gpus", a.gpus, "devices a projection ([bench] projects) also divides the time over (default 8)")
+      ->check(CLI::Range(1, 1000000));
   return c;
 }
 
@@ -135,6 +137,48 @@ Comparison check_against_cpu(const BatchRequest& full, const BatchResult& result
   return c;
 }
 
+/// Forcing periods a job integrates over all its problems; 0 without a section protocol.
+double forcing_periods(const Job& job, const ScanSpace& space) {
+  if (!(job.protocol.section_period > 0)) return 0;
+  return static_cast<double>(job.protocol.transient_periods + job.protocol.recorded_periods) * space.section_period_sum();
+}
+
+/// The work of a job: forcing periods with a section protocol, else problems (what a rate of
+/// the workload that samples it is measured in).
+struct Work {
+  double amount;
+  bool periods;
+  const char* unit() const { return periods ? "forcing periods" : "problems"; }
+};
+
+Work work_of(const Job& job, const ScanSpace& space) {
+  const double periods = forcing_periods(job, space);
+  return periods > 0 ? Work{periods, true} : Work{static_cast<double>(space.problem_count()), false};
+}
+
+/// `[bench] projects`: the full job's time at the rates its sample ran at, on one device and on
+/// `gpus` (linear scaling: tiles are independent).
+std::string projection(const std::string& sample_name, const Job& full, const Work& sample, double kernel_s, double run_s,
+                       int gpus) {
+  const ScanSpace space(full);
+  const Work w = work_of(full, space);
+  std::string out = fmt::format("projection of {} from {}: {} problems, {:.3e} {}\n", full.source, sample_name,
+                                space.problem_count(), w.amount, w.unit());
+  if (w.periods != sample.periods)
+    return out + fmt::format("  not projected: the sample's work is counted in {}, the full job's in {}\n", sample.unit(), w.unit());
+  auto line = [&](const char* what, double seconds) {
+    const double rate = sample.amount / seconds, hours = w.amount / rate / 3600;
+    out += fmt::format("  at the {} rate ({:.3e} {}/s): {:.1f} h on this device, {:.1f} h on {} (linear scaling)\n", what,
+                       rate, w.unit(), hours, hours / gpus, gpus);
+  };
+  line("kernel", kernel_s);
+  if (!std::isnan(run_s)) line("end-to-end (run s)", run_s);
+  if (full.protocol.early_stop.window > 0)
+    out += "  the full job ends transients early (protocol.early_stop) and its sample does not measure that: the fixed "
+           "protocol's time, an upper bound\n";
+  return out;
+}
+
 }  // namespace
 
 int run_bench(const BenchArguments& a) {
@@ -155,9 +199,11 @@ int run_bench(const BenchArguments& a) {
              "problems", "accepted", "rhs evals", "kernel s", "batch s", "run s", "steps/s", "prob-per/s", "FP64 GF/s",
              "% peak", "pipe %", "vs CPU");
   std::set<std::string> reported;  // why the counters were unavailable, each reason told once
+  std::string projections;
   int rc = 0;
   for (const std::string& path : a.jobs) {
     const Job job = load_job(path, a.sets);
+    const Job full = job.projects.empty() ? Job{} : load_job(job.projects, {});  // bad input before the run
     const ScanSpace space(job);
     std::vector<long long> problems(static_cast<std::size_t>(space.problem_count()));
     for (std::size_t i = 0; i < problems.size(); ++i) problems[i] = static_cast<long long>(i);
@@ -177,12 +223,8 @@ int run_bench(const BenchArguments& a) {
       accepted += r.accepted[i];
       rhs += r.rhs_evaluations[i];
     }
-    // Forcing periods integrated: each problem's section period times its periods.
-    double periods = 0;
-    const double per_problem = static_cast<double>(job.protocol.transient_periods + job.protocol.recorded_periods);
-    if (job.protocol.section_period > 0 || !rq.section_periods.empty())
-      for (long long i = 0; i < rq.count; ++i)
-        periods += per_problem * (rq.section_periods.empty() ? 1.0 : rq.section_periods[static_cast<std::size_t>(i)]);
+    const Work work = work_of(job, space);
+    const double periods = work.periods ? work.amount : 0;
     std::string check = "-";
     if (a.check > 0 && backend->name() != "cpu") {
       const Comparison c = check_against_cpu(rq, r, a.check);
@@ -199,6 +241,8 @@ int run_bench(const BenchArguments& a) {
                one_decimal(fp64_flops / 1e9), one_decimal(100 * fp64_flops / r.fp64_peak_flops),
                one_decimal(r.fp64_pipe_utilisation), check);
     std::fflush(stdout);
+    if (!job.projects.empty())
+      projections += projection(std::filesystem::path(path).stem().string(), full, work, r.kernel_seconds, run, a.gpus);
   }
   fmt::print("\nkernel s: the integration (GPU: the kernel, transfers excluded); batch s: with transfers;\n"
              "run s: `odeatlas run` with the atlas written (whole process); prob-per/s: forcing periods per\n"
@@ -208,6 +252,7 @@ int run_bench(const BenchArguments& a) {
              "counters' one pass); \"-\": not counted (CPU, --no-counters, counters unavailable); vs CPU: worst\n"
              "relative difference on a sample re-run on the CPU, over the problems whose CPU result moves by less\n"
              "than 1e-5 at tolerances / 10 (the others, chaotic, compare statuses only).\n");
+  if (!projections.empty()) fmt::print("\n{}", projections);
   return rc;
 }
 

@@ -1,7 +1,7 @@
 // `odeatlas bench JOB.toml ...`: fixed workloads (jobs/bench/) integrated as one batch each on a
 // backend, checked against the CPU backend on a sample, optionally timed end to end as
 // `odeatlas run` (atlas written), their FP64 rate counted on a GPU, and summarised in one table
-// (docs/performance.md).
+// (docs/performance.md); a sample job's `[bench] projects` gets its full job's time projected.
 #pragma once
 
 #include <string>
@@ -22,6 +22,7 @@ struct BenchArguments {
   /// Count the FP64 operations of GPU kernels with the hardware counters (off under an outside
   /// profiler such as Nsight Compute, which holds them).
   bool counters = true;
+  int gpus = 8;  ///< a projection (a job's `[bench] projects`) also gives the time on this many devices
 };
 
 CLI::App* add_bench_command(CLI::App& app, BenchArguments& args);

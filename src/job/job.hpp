@@ -64,6 +64,9 @@ struct Job {
   int max_period = 6;       ///< periods searched for, 1..max_period
   double period_tolerance = 1e-6;
   double winding_hysteresis = 1e-6;  ///< how far y1 must fall from a maximum for it to count a turn
+  /// `[bench] projects`: the full job this one is a sample of (path resolved against this job
+  /// file's folder); `odeatlas bench` projects that job's time from this one's rate.
+  std::string projects;
   std::string text;  ///< the effective job (file + overrides) in canonical TOML
   std::string hash;  ///< of `text`: an atlas belongs to exactly one job
 };

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
@@ -432,7 +433,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
     }
   }
   const Reader r(source, origins);
-  r.only(root, "", {"model", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output"});
+  r.only(root, "", {"model", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output", "bench"});
   Job job;
   job.source = source;
   for (const char* k : {"title", "description"})
@@ -512,6 +513,16 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
             values[static_cast<std::size_t>(axis.targets[k].index)] = axis.values[k][static_cast<std::size_t>(i)];
         r.located((*axes_nodes)[a], "axes[" + std::to_string(a) + "]", [&] { check(values); return 0; });
       }
+    }
+  }
+
+  if (auto* n = root.get("bench")) {
+    const toml::table& t = r.table(*n, "bench");
+    r.only(t, "bench.", {"projects"});
+    if (auto* k = t.get("projects")) {
+      const std::string full = r.string(*k, "bench.projects");
+      if (full.empty()) r.fail(*k, "bench.projects", "must name a job file");
+      job.projects = (std::filesystem::path(source).parent_path() / full).lexically_normal().string();
     }
   }
 

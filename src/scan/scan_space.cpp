@@ -1,6 +1,9 @@
 // The problem index space of a job, its tiles, and each problem's parameters and state.
 #include "src/scan/scan_space.hpp"
 
+#include <algorithm>
+#include <exception>
+
 #include "src/model_catalog.hpp"
 #include "src/scan/counter_rng.hpp"
 #include "src/util/rational.hpp"
@@ -70,6 +73,33 @@ std::vector<long long> ScanSpace::tile_problems(long long tile) const {
     }
   }
   return out;
+}
+
+double ScanSpace::section_period_sum() const {
+  if (!job_.global_section) return static_cast<double>(problems_);
+  constexpr long long chunk = 1 << 16;
+  const long long chunks = (problems_ + chunk - 1) / chunk;
+  double sum = 0;
+  std::exception_ptr error;  // fill's InputError, carried out of the parallel loop
+#pragma omp parallel reduction(+ : sum)
+  {
+    std::vector<long long> problems;
+    BatchRequest batch;
+#pragma omp for schedule(dynamic)
+    for (long long c = 0; c < chunks; ++c) {
+      try {
+        problems.resize(static_cast<std::size_t>(std::min(chunk, problems_ - c * chunk)));
+        for (std::size_t i = 0; i < problems.size(); ++i) problems[i] = c * chunk + static_cast<long long>(i);
+        fill(problems, batch);
+        for (double period : batch.section_periods) sum += period;
+      } catch (...) {
+#pragma omp critical(section_period_sum_error)
+        if (!error) error = std::current_exception();
+      }
+    }
+  }
+  if (error) std::rethrow_exception(error);
+  return sum;
 }
 
 void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch) const {

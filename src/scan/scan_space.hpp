@@ -34,6 +34,11 @@ class ScanSpace {
   /// Flat (row-major) problem indices of a tile's box, in the box's own row-major order.
   std::vector<long long> tile_problems(long long tile) const;
 
+  /// The sum over every problem of its section period in units of the first forcing period (its
+  /// global period on a global section, else 1): (transient + recorded periods) times this is
+  /// the forcing periods the whole job integrates.
+  double section_period_sum() const;
+
   /// Fills a batch with the given problems' parameters and initial states (structure of arrays).
   void fill(const std::vector<long long>& problems, BatchRequest& batch) const;
 
