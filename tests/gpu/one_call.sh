@@ -1,16 +1,18 @@
 #!/bin/bash
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
-# each part under its own time limit, results packed into $OUT/results.tgz after every part):
-# the CUDA-vs-CPU suite, early stop at the paper's 2048-period transient and the fixed protocol
-# on the campaign sample (2 members), the benchmark table, FP64 pipe utilisation of workload 2
-# (ncu), PRV runs with phase timings (whole process), --workers 1 against 2 (atlases identical),
-# the kernel times of other register budgets (bin/odeatlas_mbK of VARIANTS, unpacked over the
-# bundle: tuning_runs.sh), PRV with fewer event probes, and Nsight Compute's sections of the PRV
-# kernel; two ranks sharing the GPU, one killed and resumed (ranks_one_gpu.sh: $OUT/ranks.txt,
-# $OUT/atlases.tgz). The call's limit may cut the last parts: everything before them is packed.
+# each part under its own time limit, results packed into $OUT/results.tgz after every part),
+# most wanted first: the benchmark table (bench_run.sh), PRV runs with phase timings (whole
+# process), FP64 pipe utilisation of workload 2 (ncu), the kernel times of the other builds in
+# VARIANTS (bin/odeatlas_mb*, unpacked over the bundle: tuning_runs.sh; other register budgets,
+# or a change to measure against the bundle's own build), early stop at the paper's 2048-period
+# transient and the fixed protocol on the campaign sample (2 members), the CUDA-vs-CPU suite,
+# --workers 1 against 2 (atlases identical), two ranks sharing the GPU with one killed and
+# resumed (ranks_one_gpu.sh: $OUT/ranks.txt, $OUT/atlases.tgz), PRV with fewer event probes,
+# and Nsight Compute's sections of the PRV kernel. The call's limit may cut the last parts:
+# everything before them is packed.
 # usage: tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
 #   (BUNDLE: bundle-runtime of build-cuda/odeatlas and test_gpu; VARIANTS: its folder's
-#   bin/odeatlas_mbK, built with -DODEATLAS_CUDA_MIN_BLOCKS=K)
+#   bin/odeatlas_mb*, e.g. odeatlas_mbK built with -DODEATLAS_CUDA_MIN_BLOCKS=K)
 set -u
 B=$1
 final=${OUT:-/tmp/out}
@@ -46,6 +48,8 @@ export -f timed prv
 part prv timeout 25 bash -c prv >>"$R/prv_debug.txt" 2>&1
 part ncu timeout 50 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
   --set protocol.transient_periods=8 --set protocol.recorded_periods=4 >/dev/null 2>&1
+[ -z "${2:-}" ] || part tuning env SCHEDULES=queue timeout 90 bash "$here/tuning_runs.sh" "$B" \
+  jobs/bench/prv_grazing_k1.toml jobs/bench/km_single_frequency_filled.toml jobs/bench/km_single_frequency.toml jobs/bench/km_dual_4_3.toml >"$R/tuning_log.txt" 2>&1
 part early env RUNS=early timeout 110 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1
 part fixed env RUNS=fixed timeout 40 bash "$here/early_stop_runs.sh" "$B" 256 32 --set ensemble.count=2 >>"$R/early_log.txt" 2>&1
 part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
@@ -56,8 +60,6 @@ workers() {
   cp /tmp/w1.h5 /tmp/w2.h5 "$R/"  # compared here by tests/deploy/atlas_same.py (no h5py there)
 }
 part workers workers >>"$R/workers.txt" 2>&1
-[ -z "${2:-}" ] || part tuning env SCHEDULES=queue timeout 50 bash "$here/tuning_runs.sh" "$B" \
-  jobs/bench/prv_grazing_k1.toml jobs/bench/km_single_frequency_filled.toml jobs/bench/km_dual_4_3.toml >"$R/tuning_log.txt" 2>&1
 part ranks env OUT="$final" timeout 60 bash "$here/ranks_one_gpu.sh" "$B" >/dev/null 2>&1
 probes() {
   for n in 1 0; do
