@@ -84,11 +84,13 @@ struct KellerMiksis {
   /// Eqs. (8)-(11).
   template <class S>  // double, or Dual for the variational equation
   ODEATLAS_HD void rhs(double tau, const Vec<2, S>& y, Vec<2, S>& dy) const {
+    // (1/y1)^C10 as y1^-C10 = exp(-C10 log y1): the power's long chain does not wait for the
+    // division (the problem's critical path, each stage; y1 > 0 on a physical orbit).
     const S rx = 1.0 / y[0];
-    double s1, c1, s2 = 0, c2 = 0;  // sin and cos of 2 pi tau and of 2 pi C11 tau + C12; rx^C10 with rx > 0
+    double s1, c1, s2 = 0, c2 = 0;  // sin and cos of 2 pi tau and of 2 pi C11 tau + C12
     sincos_pi(2 * tau, s1, c1);
     if (c[6] != 0 || c[8] != 0) sincos_pi(2 * c[11] * tau + c[12] * M_1_PI, s2, c2);  // pa2 = 0: single frequency
-    const S n = (c[0] + c[1] * y[1]) * positive_power(rx, c[10]) - c[2] * (1 + c[9] * y[1]) - c[3] * rx - c[4] * y[1] * rx -
+    const S n = (c[0] + c[1] * y[1]) * positive_power(y[0], -c[10]) - c[2] * (1 + c[9] * y[1]) - c[3] * rx - c[4] * y[1] * rx -
                      (1 - c[9] * y[1] / 3) * 1.5 * y[1] * y[1] - (c[5] * s1 + c[6] * s2) * (1 + c[9] * y[1]) -
                      y[0] * (c[7] * c1 + c[8] * c2);
     const S d = y[0] - c[9] * y[0] * y[1] + c[4] * c[9];
