@@ -137,14 +137,8 @@ Comparison check_against_cpu(const BatchRequest& full, const BatchResult& result
   return c;
 }
 
-/// Forcing periods a job integrates over all its problems; 0 without a section protocol.
-double forcing_periods(const Job& job, const ScanSpace& space) {
-  if (!(job.protocol.section_period > 0)) return 0;
-  return static_cast<double>(job.protocol.transient_periods + job.protocol.recorded_periods) * space.section_period_sum();
-}
-
-/// The work of a job: forcing periods with a section protocol, else problems (what a rate of
-/// the workload that samples it is measured in).
+/// The work of a job: the forcing periods all its problems integrate with a section protocol,
+/// else its problems (what a rate of the workload that samples it is measured in).
 struct Work {
   double amount;
   bool periods;
@@ -152,8 +146,9 @@ struct Work {
 };
 
 Work work_of(const Job& job, const ScanSpace& space) {
-  const double periods = forcing_periods(job, space);
-  return periods > 0 ? Work{periods, true} : Work{static_cast<double>(space.problem_count()), false};
+  if (!(job.protocol.section_period > 0)) return {static_cast<double>(space.problem_count()), false};
+  const double per_problem = static_cast<double>(job.protocol.transient_periods + job.protocol.recorded_periods);
+  return {per_problem * space.section_period_sum(), true};
 }
 
 /// `[bench] projects`: the full job's time at the rates its sample ran at, on one device and on
