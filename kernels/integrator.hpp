@@ -246,6 +246,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
         for (int e = 0; e < NE; ++e) fires[e] = hits.theta[e] <= theta + width;
         s.t = t_event;
         s.y = y_event;
+        normalize_step_end(m, s.y, f_event);
         s.h = h_next;
         ++s.accepted;
         obs.on_step(s.t, s.y, f_event, recording);
@@ -263,6 +264,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     s.t = t_new;
     s.y = y_new;
     s.f = f_new;
+    normalize_step_end(m, s.y, s.f);
     s.h = h_next;
     ++s.accepted;
     obs.on_step(s.t, s.y, s.f, recording);

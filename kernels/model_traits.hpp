@@ -4,6 +4,7 @@
 #include <math.h>
 
 #include <type_traits>
+#include <utility>
 
 #include "kernels/hd.hpp"
 #include "kernels/vec.hpp"
@@ -92,6 +93,30 @@ M make_model(const double* parameters) {
   double c[coefficient_count_v<M>];
   host_coefficients<M>(parameters, c);
   return M(c);
+}
+
+/// A model may declare `void normalize(Vec<dimension>& y, Vec<dimension>& f) const`: called after
+/// every accepted step with the new state and its derivative, it may move both along an exact
+/// symmetry of the equations (no right-hand side is evaluated again). The variational run
+/// rescales its tangent vector so: no event surface, no located landing, for what any step end
+/// does exactly.
+namespace detail {
+template <class M, class = void>
+struct has_normalize : std::false_type {};
+template <class M>
+struct has_normalize<M, std::void_t<decltype(std::declval<const M&>().normalize(std::declval<Vec<M::dimension>&>(),
+                                                                               std::declval<Vec<M::dimension>&>()))>>
+    : std::true_type {};
+}  // namespace detail
+
+template <class M>
+constexpr bool has_step_normalization_v = detail::has_normalize<M>::value;
+
+/// Applies the model's normalize (has_step_normalization_v) to an accepted step's end; nothing
+/// for other models.
+template <class M, int N>
+ODEATLAS_HD void normalize_step_end(const M& m, Vec<N>& y, Vec<N>& f) {
+  if constexpr (has_step_normalization_v<M>) m.normalize(y, f);
 }
 
 /// The models' event directions as a plain table, built at compile time so that device code

@@ -1,12 +1,14 @@
 // The variational equation of a model, as a model: y' = f(y), w' = J(y) w (J w by dual numbers),
-// plus the accumulated logarithm of the growth of w, renormalised by events whenever |w|^2
-// leaves [1e-8, 1e8]. Its largest Lyapunov exponent is the slope of log|w| + L over time.
+// plus the accumulated logarithm of the growth of w, renormalised at the end of any accepted step
+// where |w|^2 has left [1e-8, 1e8]. Its largest Lyapunov exponent is the slope of log|w| + L over
+// time.
 #pragma once
 
 #include <math.h>
 
 #include "kernels/dual.hpp"
 #include "kernels/model_traits.hpp"
+#include "kernels/status.hpp"
 #include "kernels/vec.hpp"
 
 namespace odeatlas {
@@ -18,10 +20,6 @@ struct Tangent {
   static constexpr int dimension = 2 * inner_dimension + 1;  ///< y, w, L
   static constexpr const char* name = Model::name;
   static constexpr const auto& parameters = Model::parameters;
-  static constexpr EventSpec events[] = {
-      {"renormalize_up", Direction::rising, "|w|^2 rises through 1e8: w -> w / |w|, L += log |w|"},
-      {"renormalize_down", Direction::falling, "|w|^2 falls through 1e-8: w -> w / |w|, L += log |w|"},
-  };
   static constexpr bool is_tangent = true;
 
   Model inner;
@@ -53,11 +51,19 @@ struct Tangent {
   /// log |w| + L: grows like the largest Lyapunov exponent times t.
   ODEATLAS_HD static double log_growth(const Vec<dimension>& y) { return 0.5 * log(norm2(y)) + y[2 * inner_dimension]; }
 
-  ODEATLAS_HD double event(int e, double, const Vec<dimension>& y) const { return norm2(y) - (e == 0 ? 1e8 : 1e-8); }
-  ODEATLAS_HD void affect(int, double, Vec<dimension>& y) const {
-    const double n = sqrt(norm2(y));
+  /// After an accepted step (kernels/model_traits.hpp): w' = J w is linear in w, so w and its
+  /// derivative scale together and L takes the logarithm of the factor: log|w| + L and the
+  /// direction of w are those of the unscaled run. Only where |w|^2 has left [1e-8, 1e8] (a
+  /// norm and two comparisons a step; the rescaling itself is rare).
+  ODEATLAS_HD void normalize(Vec<dimension>& y, Vec<dimension>& f) const {
+    const double n2 = norm2(y);
+    if (n2 <= 1e8 && n2 >= 1e-8) return;
+    const double n = sqrt(n2);
     ODEATLAS_UNROLL
-    for (int i = 0; i < inner_dimension; ++i) y[inner_dimension + i] /= n;
+    for (int i = 0; i < inner_dimension; ++i) {
+      y[inner_dimension + i] /= n;
+      f[inner_dimension + i] /= n;
+    }
     y[2 * inner_dimension] += log(n);
   }
 };

@@ -12,7 +12,8 @@ add_executable(test_kernels
   kernels/test_keller_miksis.cpp
   kernels/test_pressure_relief_valve.cpp
   kernels/test_sections.cpp
-  kernels/test_status.cpp)
+  kernels/test_status.cpp
+  kernels/test_tangent.cpp)
 target_link_libraries(test_kernels PRIVATE odeatlas_kernels GTest::gtest_main)
 target_compile_options(test_kernels PRIVATE -Wall -Wextra)
 gtest_discover_tests(test_kernels TEST_PREFIX "kernels.")

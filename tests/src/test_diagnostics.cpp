@@ -104,7 +104,7 @@ double largest_lyapunov(const std::string& model, std::vector<double> params, st
 TEST(Lyapunov, LorenzMatchesThePublishedValue) {
   // Sprott: 0.9056 for sigma = 10, rho = 28, beta = 8/3 (RK4, 1e9 steps).
   const double le = largest_lyapunov("lorenz", {10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0}, 2000.0, 1.0, 20);
-  EXPECT_NEAR(le, 0.9056, 0.006);  // 0.9072 at T = 2000, 0.9064 at T = 5000 (dopri5 1e-10)
+  EXPECT_NEAR(le, 0.9056, 0.006);  // 0.9076 at T = 2000, 0.9051 at T = 5000 (dopri5 1e-10)
 }
 
 TEST(Lyapunov, DampedLinearOscillatorDecaysAtHalfTheDamping) {
