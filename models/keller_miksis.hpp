@@ -81,21 +81,23 @@ struct KellerMiksis {
     for (int k = 0; k < coefficient_count; ++k) c[k] = coefficients[k];
   }
 
-  /// Eqs. (8)-(11).
+  /// Eqs. (8)-(11), as y2' = (N y1) / (D y1): N's terms in 1/y1 over the common denominator
+  /// y1, so one division in all (on the GPU a division costs some 16 FMAs; dual numbers pay
+  /// twice). The gas pressure's (1/y1)^C10 times y1 is y1^(1 - C10) = exp((1 - C10) log y1)
+  /// (y1 > 0 on a physical orbit).
   template <class S>  // double, or Dual for the variational equation
   ODEATLAS_HD void rhs(double tau, const Vec<2, S>& y, Vec<2, S>& dy) const {
-    // (1/y1)^C10 as y1^-C10 = exp(-C10 log y1): the power's long chain does not wait for the
-    // division (the problem's critical path, each stage; y1 > 0 on a physical orbit).
-    const S rx = 1.0 / y[0];
+    constexpr double third = 1.0 / 3.0;  // a product, not a division by 3
     double s1, c1, s2 = 0, c2 = 0;  // sin and cos of 2 pi tau and of 2 pi C11 tau + C12
     sincos_pi(2 * tau, s1, c1);
     if (c[6] != 0 || c[8] != 0) sincos_pi(2 * c[11] * tau + c[12] * M_1_PI, s2, c2);  // pa2 = 0: single frequency
-    const S n = (c[0] + c[1] * y[1]) * positive_power(y[0], -c[10]) - c[2] * (1 + c[9] * y[1]) - c[3] * rx - c[4] * y[1] * rx -
-                     (1 - c[9] * y[1] / 3) * 1.5 * y[1] * y[1] - (c[5] * s1 + c[6] * s2) * (1 + c[9] * y[1]) -
-                     y[0] * (c[7] * c1 + c[8] * c2);
-    const S d = y[0] - c[9] * y[0] * y[1] + c[4] * c[9];
+    const S compressible = 1 + c[9] * y[1];
+    const S polynomial = -c[2] * compressible - (1 - c[9] * third * y[1]) * 1.5 * y[1] * y[1] -
+                         (c[5] * s1 + c[6] * s2) * compressible - y[0] * (c[7] * c1 + c[8] * c2);
+    const S n_y1 = (c[0] + c[1] * y[1]) * positive_power(y[0], 1 - c[10]) + polynomial * y[0] - (c[3] + c[4] * y[1]);
+    const S d_y1 = (y[0] - c[9] * y[0] * y[1] + c[4] * c[9]) * y[0];
     dy[0] = y[1];
-    dy[1] = n / d;
+    dy[1] = n_y1 / d_y1;
   }
 };
 
