@@ -69,6 +69,56 @@ TEST(KellerMiksis, DimensionlessRhsAgreesWithTheDimensionalEquation) {
   }
 }
 
+/// y2' of eqs. (8)-(11) as printed (N / D, with its 1/y1 terms), in long double from the
+/// model's coefficients; `scale` gets the sum of the terms' magnitudes over |D|, the size
+/// against which rounding is measured where N cancels.
+long double printed_form(const double* cd, long double tau, long double y1, long double y2, long double& scale) {
+  long double c[KellerMiksis::coefficient_count];
+  for (int k = 0; k < KellerMiksis::coefficient_count; ++k) c[k] = cd[k];
+  const long double pi = 3.141592653589793238462643383279502884L;
+  const long double s1 = std::sin(2 * pi * tau), c1 = std::cos(2 * pi * tau);
+  const long double s2 = std::sin(2 * pi * c[11] * tau + c[12]), c2 = std::cos(2 * pi * c[11] * tau + c[12]);
+  const long double terms[] = {(c[0] + c[1] * y2) * std::pow(1 / y1, c[10]), -c[2] * (1 + c[9] * y2), -c[3] / y1,
+                               -c[4] * y2 / y1, -(1 - c[9] * y2 / 3) * 1.5L * y2 * y2,
+                               -(c[5] * s1 + c[6] * s2) * (1 + c[9] * y2), -y1 * (c[7] * c1 + c[8] * c2)};
+  long double n = 0, magnitude = 0;
+  for (const long double t : terms) {
+    n += t;
+    magnitude += std::fabs(t);
+  }
+  const long double d = y1 - c[9] * y1 * y2 + c[4] * c[9];
+  scale = magnitude / std::fabs(d);
+  return n / d;
+}
+
+TEST(KellerMiksis, RhsIsThePrintedEquationsToRounding) {
+  // The kernel's form ((N y1) / (D y1), one division) against the printed one in long double,
+  // over bubble radii 0.05-20 R_E, both pressure amplitudes, frequencies and phases; tau in
+  // [0, 1), where the host's sin(pi x) has no phase error to speak of.
+  std::mt19937_64 rng(20261216);
+  std::uniform_real_distribution<double> u(0, 1);
+  double worst = 0;
+  for (int trial = 0; trial < 20000; ++trial) {
+    std::vector<double> p = defaults();
+    p[0] = 3 * u(rng);
+    p[1] = 3 * u(rng);
+    p[2] = 0.05 + 3 * u(rng);
+    p[3] = 0.05 + 3 * u(rng);
+    p[4] = 6 * u(rng);
+    p[5] = 1 + 9 * u(rng);
+    double c[KellerMiksis::coefficient_count];
+    KellerMiksis::coefficients(p.data(), c);
+    const KellerMiksis m(c);
+    const double tau = u(rng), y1 = std::exp(std::log(0.05) + u(rng) * std::log(400.0)), y2 = 40 * (u(rng) - 0.5);
+    Vec<2> dy;
+    m.rhs(tau, Vec<2>{{y1, y2}}, dy);
+    long double scale = 0;
+    const long double reference = printed_form(c, tau, y1, y2, scale);
+    worst = std::max(worst, static_cast<double>(std::fabs(dy[1] - reference) / scale));
+  }
+  EXPECT_LT(worst, 2e-13);  // 4e-14 measured (the printed form in double: 7e-14)
+}
+
 TEST(KellerMiksis, EigenfrequencyIs340kHzAtTenMicrometres) {
   const std::vector<double> p = defaults();
   const double f0 = KellerMiksis::omega0(p.data()) / (2 * M_PI);
