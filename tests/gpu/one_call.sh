@@ -48,8 +48,7 @@ export -f timed prv
 part prv timeout 25 bash -c prv >>"$R/prv_debug.txt" 2>&1
 part ncu timeout 50 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
   --set protocol.transient_periods=8 --set protocol.recorded_periods=4 >/dev/null 2>&1
-[ -z "${2:-}" ] || part tuning env SCHEDULES=queue timeout 90 bash "$here/tuning_runs.sh" "$B" \
-  jobs/bench/prv_grazing_k1.toml jobs/bench/km_single_frequency_filled.toml jobs/bench/km_single_frequency.toml jobs/bench/km_dual_4_3.toml >"$R/tuning_log.txt" 2>&1
+[ -z "${2:-}" ] || part tuning env SCHEDULES=queue timeout 90 bash "$here/tuning_runs.sh" "$B" >"$R/tuning_log.txt" 2>&1
 part early env RUNS=early timeout 110 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1
 part fixed env RUNS=fixed timeout 40 bash "$here/early_stop_runs.sh" "$B" 256 32 --set ensemble.count=2 >>"$R/early_log.txt" 2>&1
 part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
