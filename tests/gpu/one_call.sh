@@ -16,8 +16,8 @@
 set -u
 B=$1
 final=${OUT:-/tmp/out}
-R=$final/r
-mkdir -p "$R"
+R=/tmp/one_call/r  # packed into $final/results.tgz: a call brings back at most 8 files
+mkdir -p "$R" "$final"
 here=$(dirname "$0")
 timed() {
   local s=$(date +%s.%N)
@@ -31,7 +31,7 @@ part() {  # name, then the command: timed, logged in times.txt, results packed
   "$@"
   echo "$name: exit $?, $(($(date +%s) - s)) s" >>"$R/times.txt"
   rm -f "$R"/*.tmp
-  tar czf "$final/results.tgz" -C "$final" r
+  tar czf "$final/results.tgz" -C /tmp/one_call r
 }
 (nvidia-smi; lscpu | head -20) >"$R/machine.txt" 2>&1
 . "$here/bundle_env.sh" "$B"
