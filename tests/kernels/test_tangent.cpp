@@ -84,5 +84,16 @@ TEST(Tangent, ARescaledStepKeepsItsDerivative) {
   for (int i = 0; i < 5; ++i) EXPECT_NEAR(f[i], f_exact[i], 1e-15 * (1 + std::fabs(f_exact[i]))) << i;
 }
 
+TEST(Tangent, DecayTowardsZeroKeepsTheExponentAccurate) {
+  // A state that decays far below atol (x' = -x, y' = -3 y from (1, 1) over t = 40: e^-40) gives
+  // the state's components nothing to control: w's own share of the error norm keeps the
+  // exponent -1 (a norm over the state alone gave log|w| = -28.3 here: docs/performance.md).
+  const auto r = grow(-1.0, -3.0, 40.0);
+  ASSERT_EQ(r.state.status, Status::completed);
+  const double t = r.state.t;
+  const double exact = -t + 0.5 * std::log1p(std::exp(-4 * t)) - 0.5 * std::log(2.0);
+  EXPECT_NEAR(T::log_growth(r.state.y), exact, 1e-8 * std::fabs(exact));  // 2e-9 measured
+}
+
 }  // namespace
 }  // namespace odeatlas::testing
