@@ -2,9 +2,9 @@
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
 # most wanted first: the benchmark table (bench_run.sh), PRV runs with phase timings (whole
-# process), FP64 pipe utilisation of workload 2 (ncu), early stop at the paper's 2048-period
-# transient and the fixed protocol on the campaign sample (2 members), the CUDA-vs-CPU suite,
-# the kernel times of the other builds in VARIANTS (bin/odeatlas_mb*, unpacked over the bundle:
+# process), the CUDA-vs-CPU suite, FP64 pipe utilisation of workload 2 (ncu), early stop at the
+# paper's 2048-period transient and the fixed protocol on the campaign sample (2 members), the
+# kernel times of the other builds in VARIANTS (bin/odeatlas_mb*, unpacked over the bundle:
 # tuning_runs.sh; other register budgets, or a change to measure against the bundle's own
 # build), --workers 1 against 2 (atlases identical), two ranks sharing the GPU with one killed and
 # resumed (ranks_one_gpu.sh: $OUT/ranks.txt, $OUT/atlases.tgz), PRV with fewer event probes,
@@ -46,11 +46,11 @@ prv() {
 }
 export -f timed prv
 part prv timeout 25 bash -c prv >>"$R/prv_debug.txt" 2>&1
+part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
 part ncu timeout 50 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
   --set protocol.transient_periods=8 --set protocol.recorded_periods=4 >/dev/null 2>&1
 part early env RUNS=early timeout 110 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1
 part fixed env RUNS=fixed timeout 40 bash "$here/early_stop_runs.sh" "$B" 256 32 --set ensemble.count=2 >>"$R/early_log.txt" 2>&1
-part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
 [ -z "${2:-}" ] || part tuning env SCHEDULES=queue timeout 90 bash "$here/tuning_runs.sh" "$B" >"$R/tuning_log.txt" 2>&1
 workers() {
   for w in 1 2; do
