@@ -103,37 +103,43 @@ double ScanSpace::section_period_sum() const {
 }
 
 void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch) const {
-  const long long n = static_cast<long long>(problems.size());
-  const std::size_t np = job_.parameters.size(), nc = job_.initial_state.size();
-  batch.count = n;
-  batch.params.assign(np * static_cast<std::size_t>(n), 0.0);
-  batch.y0.assign(nc * static_cast<std::size_t>(n), 0.0);
-  const ModelInfo* model = job_.global_section ? &find_model(job_.model) : nullptr;
-  batch.section_periods.assign(model ? static_cast<std::size_t>(n) : 0, 0.0);
-  const long long members = job_.ensemble.present ? job_.ensemble.count : 1;
-  std::vector<double> p, y;  // one problem's values; reassigned, never reallocated, per problem
-  for (long long i = 0; i < n; ++i) {
-    const long long problem = problems[static_cast<std::size_t>(i)];
-    p = job_.parameters;
-    y = job_.initial_state;
-    long long point = problem / members;  // grid point, row-major over the axes
-    for (std::size_t a = job_.axes.size(); a-- > 0;) {
-      const Axis& axis = job_.axes[a];
-      const long long j = point % axis.size();
-      point /= axis.size();
-      for (std::size_t t = 0; t < axis.targets.size(); ++t) {
-        const AxisTarget& target = axis.targets[t];
-        (target.kind == AxisTarget::parameter ? p : y)[static_cast<std::size_t>(target.index)] =
-            axis.values[t][static_cast<std::size_t>(j)];
-      }
+  const std::size_t n = problems.size(), np = job_.parameters.size(), nc = job_.initial_state.size();
+  batch.count = static_cast<long long>(n);
+  // Column by column: each starts as the job's value, then the axes and the ensemble overwrite
+  // theirs (sequential writes, nothing copied per problem: a third of the instructions of a
+  // problem-by-problem fill, docs/performance.md).
+  batch.params.resize(np * n);
+  batch.y0.resize(nc * n);
+  for (std::size_t k = 0; k < np; ++k) std::fill_n(batch.params.begin() + static_cast<std::ptrdiff_t>(k * n), n, job_.parameters[k]);
+  for (std::size_t k = 0; k < nc; ++k) std::fill_n(batch.y0.begin() + static_cast<std::ptrdiff_t>(k * n), n, job_.initial_state[k]);
+  // Problem p is grid point p / members (row-major over the axes, the last fastest), member p % members.
+  long long stride = job_.ensemble.present ? job_.ensemble.count : 1;
+  for (std::size_t a = job_.axes.size(); a-- > 0;) {
+    const Axis& axis = job_.axes[a];
+    const long long size = axis.size();
+    for (std::size_t t = 0; t < axis.targets.size(); ++t) {
+      const AxisTarget& target = axis.targets[t];
+      double* column = (target.kind == AxisTarget::parameter ? batch.params : batch.y0).data() +
+                       static_cast<std::size_t>(target.index) * n;
+      const double* values = axis.values[t].data();
+      for (std::size_t i = 0; i < n; ++i) column[i] = values[(problems[i] / stride) % size];
     }
-    for (const Ensemble::Range& r : job_.ensemble.ranges)
-      y[static_cast<std::size_t>(r.component)] =
-          r.low + (r.high - r.low) * counter_uniform(job_.ensemble.seed, static_cast<std::uint64_t>(problem),
-                                                     static_cast<std::uint64_t>(r.component));
-    for (std::size_t k = 0; k < np; ++k) batch.params[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)] = p[k];
-    if (model) batch.section_periods[static_cast<std::size_t>(i)] = global_period(model->second_period(p.data()), "the forcing period ratio");
-    for (std::size_t k = 0; k < nc; ++k) batch.y0[k * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)] = y[k];
+    stride *= size;
+  }
+  for (const Ensemble::Range& r : job_.ensemble.ranges) {
+    double* column = batch.y0.data() + static_cast<std::size_t>(r.component) * n;
+    for (std::size_t i = 0; i < n; ++i)
+      column[i] = r.low + (r.high - r.low) * counter_uniform(job_.ensemble.seed, static_cast<std::uint64_t>(problems[i]),
+                                                             static_cast<std::uint64_t>(r.component));
+  }
+  const ModelInfo* model = job_.global_section ? &find_model(job_.model) : nullptr;
+  batch.section_periods.assign(model ? n : 0, 0.0);
+  if (model) {
+    std::vector<double> p(np);  // one problem's parameters, as the model reads them
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t k = 0; k < np; ++k) p[k] = batch.params[k * n + i];
+      batch.section_periods[i] = global_period(model->second_period(p.data()), "the forcing period ratio");
+    }
   }
 }
 
