@@ -115,6 +115,7 @@ add_library(odeatlas_core STATIC
   src/scan/batch_request.cpp
   src/scan/scan_space.cpp
   src/solver_keys.cpp
+  src/util/huge_pages.cpp
   src/util/logging.cpp
   src/util/parse.cpp
   src/util/rational.cpp

@@ -23,6 +23,7 @@ add_executable(test_host
   src/test_diagnostics.cpp
   src/test_early_stop.cpp
   src/test_grazing_analysis.cpp
+  src/test_huge_pages.cpp
   src/test_jobs.cpp
   src/test_mpi_start.cpp
   src/test_options.cpp)

@@ -27,11 +27,11 @@ class CpuBackend final : public Backend {
       BatchView v = layout_batch<Model>(
           rq, r,
           [](auto& vec, long long size) {
-            vec.assign(static_cast<std::size_t>(size), {});
+            assign_in_huge_pages(vec, static_cast<std::size_t>(size));
             return vec.data();
           },
           [&](long long size) {
-            work.assign(static_cast<std::size_t>(size), 0.0);
+            assign_in_huge_pages(work, static_cast<std::size_t>(size));
             return work.data();
           });
       const std::vector<double>& coefficients = coefficient_rows<Model>(rq.params, rq.count, coefficient_storage);

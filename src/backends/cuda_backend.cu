@@ -53,7 +53,7 @@ class DeviceArray {
     if (n_) check(cudaMemcpyAsync(p_, h.data(), n_ * sizeof(T), cudaMemcpyHostToDevice, stream_), "upload");
   }
   void download(std::vector<T>& h) const {
-    h.resize(n_);
+    assign_in_huge_pages(h, n_);
     if (n_) check(cudaMemcpyAsync(h.data(), p_, n_ * sizeof(T), cudaMemcpyDeviceToHost, stream_), "download");
   }
 

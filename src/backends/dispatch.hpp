@@ -10,6 +10,7 @@
 #include "kernels/tangent.hpp"
 #include "models/registry.hpp"
 #include "src/backends/backend.hpp"
+#include "src/util/huge_pages.hpp"
 
 namespace odeatlas {
 
@@ -50,7 +51,7 @@ const std::vector<double>& initial_states(const BatchRequest& rq, std::vector<do
   } else {
     constexpr int N = Model::inner_dimension;
     const std::size_t n = static_cast<std::size_t>(rq.count);
-    storage.assign(static_cast<std::size_t>(Model::dimension) * n, 0.0);
+    assign_in_huge_pages(storage, static_cast<std::size_t>(Model::dimension) * n);
     for (std::size_t k = 0; k < N * n; ++k) storage[k] = rq.y0[k];
     for (std::size_t k = N * n; k < 2 * N * n; ++k) storage[k] = 1.0 / std::sqrt(double(N));
     return storage;
@@ -68,7 +69,7 @@ const std::vector<double>& coefficient_rows(const std::vector<double>& params, l
     return params;
   } else {
     const std::size_t n = static_cast<std::size_t>(count);
-    storage.resize(static_cast<std::size_t>(NC) * n);
+    assign_in_huge_pages(storage, static_cast<std::size_t>(NC) * n);
     double p[NP], c[NC];
     for (std::size_t i = 0; i < n; ++i) {
       for (int k = 0; k < NP; ++k) p[k] = params[static_cast<std::size_t>(k) * n + i];

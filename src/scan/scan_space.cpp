@@ -6,6 +6,7 @@
 
 #include "src/model_catalog.hpp"
 #include "src/scan/counter_rng.hpp"
+#include "src/util/huge_pages.hpp"
 #include "src/util/rational.hpp"
 
 namespace odeatlas {
@@ -61,12 +62,12 @@ std::vector<long long> ScanSpace::tile_problems(long long tile) const {
   const Box b = tile_box(tile);
   const std::size_t nd = dims_.size();
   std::vector<long long> out;
-  out.reserve(static_cast<std::size_t>(b.size()));
+  assign_in_huge_pages(out, static_cast<std::size_t>(b.size()));
   std::vector<long long> idx(nd, 0);
   for (long long n = 0; n < b.size(); ++n) {
     long long flat = 0;
     for (std::size_t k = 0; k < nd; ++k) flat = flat * dims_[k] + b.start[k] + idx[k];
-    out.push_back(flat);
+    out[static_cast<std::size_t>(n)] = flat;
     for (std::size_t k = nd; k-- > 0;) {
       if (++idx[k] < b.count[k]) break;
       idx[k] = 0;
@@ -108,8 +109,8 @@ void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch
   // Column by column: each starts as the job's value, then the axes and the ensemble overwrite
   // theirs (sequential writes, nothing copied per problem: a third of the instructions of a
   // problem-by-problem fill, docs/performance.md).
-  batch.params.resize(np * n);
-  batch.y0.resize(nc * n);
+  assign_in_huge_pages(batch.params, np * n);
+  assign_in_huge_pages(batch.y0, nc * n);
   for (std::size_t k = 0; k < np; ++k) std::fill_n(batch.params.begin() + static_cast<std::ptrdiff_t>(k * n), n, job_.parameters[k]);
   for (std::size_t k = 0; k < nc; ++k) std::fill_n(batch.y0.begin() + static_cast<std::ptrdiff_t>(k * n), n, job_.initial_state[k]);
   // Problem p is grid point p / members (row-major over the axes, the last fastest), member p % members.
