@@ -13,6 +13,7 @@
 #include "src/scan/attractors.hpp"
 #include "src/model_catalog.hpp"
 #include "src/util/build_info.hpp"
+#include "src/util/huge_pages.hpp"
 
 namespace odeatlas {
 namespace {
@@ -333,7 +334,8 @@ void write_entry(hid_t dset, long long tile, hsize_t width, hid_t mem_type, cons
 /// From the batch's [row][problem] layout to [problem][selected rows].
 template <class T>
 std::vector<T> interleave(const std::vector<T>& soa, long long n, const std::vector<int>& rows) {
-  std::vector<T> out(static_cast<std::size_t>(n) * rows.size());
+  std::vector<T> out;
+  assign_in_huge_pages(out, static_cast<std::size_t>(n) * rows.size());
   for (long long i = 0; i < n; ++i)
     for (std::size_t r = 0; r < rows.size(); ++r)
       out[static_cast<std::size_t>(i) * rows.size() + r] = soa[static_cast<std::size_t>(rows[r] * n + i)];
@@ -374,7 +376,8 @@ void ParallelAtlas::write_tile(const TileResult& result, int rank) {
       case Field::sections: {
         // batch: a ring [slot][component][problem] -> [problem][the last K, oldest first][component]
         const std::size_t K = static_cast<std::size_t>(kept_section_points(job_)), nc = job_.components.size();
-        std::vector<double> out(static_cast<std::size_t>(n) * K * nc, NAN);
+        std::vector<double> out;
+        assign_in_huge_pages(out, static_cast<std::size_t>(n) * K * nc, double(NAN));
         for (long long i = 0; i < n; ++i) {
           const std::size_t count = static_cast<std::size_t>(b.sample_counts[static_cast<std::size_t>(i)]);
           const std::size_t kept = std::min(count, K);
