@@ -109,10 +109,10 @@ void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch
   // Column by column: each starts as the job's value, then the axes and the ensemble overwrite
   // theirs (sequential writes, nothing copied per problem: a third of the instructions of a
   // problem-by-problem fill, docs/performance.md).
-  assign_in_huge_pages(batch.params, np * n);
-  assign_in_huge_pages(batch.y0, nc * n);
-  for (std::size_t k = 0; k < np; ++k) std::fill_n(batch.params.begin() + static_cast<std::ptrdiff_t>(k * n), n, job_.parameters[k]);
-  for (std::size_t k = 0; k < nc; ++k) std::fill_n(batch.y0.begin() + static_cast<std::ptrdiff_t>(k * n), n, job_.initial_state[k]);
+  clear_with_room_in_huge_pages(batch.params, np * n);
+  clear_with_room_in_huge_pages(batch.y0, nc * n);
+  for (double value : job_.parameters) batch.params.insert(batch.params.end(), n, value);
+  for (double value : job_.initial_state) batch.y0.insert(batch.y0.end(), n, value);
   // Problem p is grid point p / members (row-major over the axes, the last fastest), member p % members.
   long long stride = job_.ensemble.present ? job_.ensemble.count : 1;
   for (std::size_t a = job_.axes.size(); a-- > 0;) {

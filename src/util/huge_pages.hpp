@@ -13,15 +13,22 @@ namespace odeatlas {
 /// has them off). Must come before the range is first touched.
 void advise_huge_pages(void* p, std::size_t bytes);
 
-/// v becomes n copies of value; storage it newly allocates is advised into huge pages before
-/// the values are written.
+/// v is left empty with room for n elements; storage it newly allocates is advised into huge
+/// pages before anything is written to it.
 template <class T>
-void assign_in_huge_pages(std::vector<T>& v, std::size_t n, const T& value = T{}) {
+void clear_with_room_in_huge_pages(std::vector<T>& v, std::size_t n) {
+  v.clear();
   if (n > v.capacity()) {
     std::vector<T>().swap(v);
     v.reserve(n);
     advise_huge_pages(v.data(), n * sizeof(T));
   }
+}
+
+/// v becomes n copies of value, in huge pages where it needs new storage.
+template <class T>
+void assign_in_huge_pages(std::vector<T>& v, std::size_t n, const T& value = T{}) {
+  clear_with_room_in_huge_pages(v, n);
   v.assign(n, value);
 }
 
