@@ -91,6 +91,7 @@ add_library(odeatlas_core STATIC
   src/atlas/atlas.cpp
   src/atlas/field_grid.cpp
   src/atlas/h5.cpp
+  src/atlas/rank_load.cpp
   src/atlas/run_log.cpp
   src/backends/backend_factory.cpp
   src/backends/cpu_backend.cpp

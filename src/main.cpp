@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
   std::string status_path;
   CLI::App* status = app.add_subcommand("status", "progress and status counts of an atlas");
   status->add_option("atlas", status_path, "atlas file")->required();
+  bool status_per_rank = false;
+  status->add_flag("--ranks", status_per_rank, "a line per rank: tiles, problems and tile compute time (load balance)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -62,7 +64,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (status->parsed()) {
-      print_status(status_path, std::cout);
+      print_status(status_path, std::cout, status_per_rank);
       return 0;
     }
   } catch (const InputError& e) {

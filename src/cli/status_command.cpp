@@ -6,15 +6,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 
 #include "kernels/status.hpp"
 #include "src/atlas/atlas.hpp"
+#include "src/atlas/rank_load.hpp"
 #include "src/atlas/run_log.hpp"
 #include "src/util/errors.hpp"
 
 namespace odeatlas {
 
-void print_status(const std::string& path, std::ostream& out) {
+void print_status(const std::string& path, std::ostream& out, bool per_rank) {
   setenv("HDF5_USE_FILE_LOCKING", "FALSE", 0);  // read while a scan writes
   const AtlasIdentity id = inspect_atlas(path);
   if (!id.exists) throw InputError(path + ": no such file");
@@ -36,6 +38,7 @@ void print_status(const std::string& path, std::ostream& out) {
     long long tiles_done = 0, problems_done = 0, per_status[atlas_status_columns] = {};
     double compute = 0, first = HUGE_VAL, last = -HUGE_VAL;
     long long timed = 0;
+    std::map<long long, TileTiming> done_timings;
     for (std::size_t t = 0; t < done.size(); ++t) {
       if (!done[t]) continue;
       ++tiles_done;
@@ -46,6 +49,7 @@ void print_status(const std::string& path, std::ostream& out) {
       const auto it = timings.find(static_cast<long long>(t));
       if (it == timings.end()) continue;
       ++timed;
+      done_timings.insert(*it);
       compute += it->second.seconds;
       first = std::min(first, it->second.finished_at - it->second.seconds);
       last = std::max(last, it->second.finished_at);
@@ -67,6 +71,13 @@ void print_status(const std::string& path, std::ostream& out) {
       out << fmt::format("elapsed:    {:.3g} s from the first tile to the last ({:.3g} s of tile compute; {})\n", elapsed,
                          compute, run_log_path(path));
       out << fmt::format("throughput: {:.4g} problems/s\n", rate);
+      const auto loads = rank_loads(done_timings, [&](long long tile) {
+        long long n = 0;
+        for (int s = 0; s < atlas_status_columns; ++s) n += counts[static_cast<std::size_t>(tile) * atlas_status_columns + static_cast<std::size_t>(s)];
+        return n;
+      });
+      out << fmt::format("ranks:      {}\n", load_summary(loads));
+      if (per_rank) out << load_table(loads);
       if (tiles_done < tiles)
         out << fmt::format("ETA:        {:.3g} s at that rate ({} problems left)\n", (problems - problems_done) / rate,
                            problems - problems_done);

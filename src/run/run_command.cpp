@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "src/atlas/atlas.hpp"
+#include "src/atlas/rank_load.hpp"
 #include "src/backends/backend.hpp"
 #include "src/job/job_parser.hpp"
 #include "src/model_catalog.hpp"
@@ -105,7 +106,8 @@ std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted,
 
 /// What one worker did.
 struct WorkerTally {
-  long long problems = 0, abandoned = 0;
+  long long tiles = 0, problems = 0, abandoned = 0;
+  double compute_seconds = 0;
   std::string failure;
 };
 
@@ -136,7 +138,9 @@ void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& write
         break;
       }
       finished = rq.count;
+      ++tally.tiles;
       tally.problems += rq.count;
+      tally.compute_seconds += result.seconds;
       result.y0 = std::move(rq.y0);
       writer.push(std::move(result));
     }
@@ -145,6 +149,19 @@ void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& write
     stop_requested() = true;
     scheduler.next(0, true);
   }
+}
+
+/// Every rank's load, on rank 0 (empty elsewhere).
+std::vector<RankLoad> gather_loads(const RankLoad& mine, const Ranks& r) {
+  const long long counts[2] = {mine.tiles, mine.problems};
+  std::vector<long long> all_counts(r.rank == 0 ? 2 * static_cast<std::size_t>(r.size) : 0);
+  std::vector<double> all_seconds(r.rank == 0 ? static_cast<std::size_t>(r.size) : 0);
+  MPI_Gather(counts, 2, MPI_LONG_LONG, all_counts.data(), 2, MPI_LONG_LONG, 0, r.world);
+  MPI_Gather(&mine.compute_seconds, 1, MPI_DOUBLE, all_seconds.data(), 1, MPI_DOUBLE, 0, r.world);
+  std::vector<RankLoad> out(all_seconds.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = RankLoad{static_cast<int>(i), all_counts[2 * i], all_counts[2 * i + 1], all_seconds[i]};
+  return out;
 }
 
 int scan(const RunArguments& a, const Ranks& r) {
@@ -215,6 +232,8 @@ int scan(const RunArguments& a, const Ranks& r) {
   const auto start = std::chrono::steady_clock::now();
   ParallelAtlas atlas(a.out, r.world, job, space);
   long long my_problems = 0, abandoned = 0, written = 0;
+  RankLoad my_load;
+  my_load.rank = r.rank;
   long long counts[atlas_status_columns] = {};
   std::string failure;
   {
@@ -230,6 +249,9 @@ int scan(const RunArguments& a, const Ranks& r) {
     for (const WorkerTally& t : tallies) {
       my_problems += t.problems;
       abandoned += t.abandoned;
+      my_load.tiles += t.tiles;
+      my_load.problems += t.problems;
+      my_load.compute_seconds += t.compute_seconds;
       if (failure.empty()) failure = t.failure;
     }
     try {
@@ -252,6 +274,7 @@ int scan(const RunArguments& a, const Ranks& r) {
   int local_flags[2] = {stop_requested().load() ? 1 : 0, failure.empty() ? 0 : 1}, flags[2];
   MPI_Allreduce(local_flags, flags, 2, MPI_INT, MPI_MAX, r.world);
   if (!failure.empty()) spdlog::error("{}", failure);
+  const std::vector<RankLoad> loads = gather_loads(my_load, r);
   const double seconds = seconds_since(start);
   const bool complete = sums[0] == static_cast<long long>(pending.size());
   if (r.rank == 0) {
@@ -262,6 +285,10 @@ int scan(const RunArguments& a, const Ranks& r) {
                  complete ? "scan complete" : flags[1] ? "scan FAILED" : "scan interrupted", sums[0], sums[1], seconds,
                  r.size, seconds > 0 ? sums[1] / seconds : 0.0, status_text.empty() ? "no problems" : status_text,
                  complete ? "" : fmt::format("; {} tiles left, run again to resume", static_cast<long long>(pending.size()) - sums[0]));
+    if (r.size > 1) spdlog::info("load: {}", load_summary(loads));
+    std::string table = load_table(loads);
+    table.pop_back();  // its last newline: spdlog ends the line
+    spdlog::debug("load per rank:\n{}", table);
   }
   if (complete) return 0;
   if (flags[1]) return 1;

@@ -25,7 +25,7 @@ mkdir -p .bundle
 configure . build-cuda 4
 cmake --build build-cuda -j"$jobs" --target odeatlas test_gpu
 rm -rf .bundle/rt .bundle/rt.tar.xz
-"$bundler" --with-mpi build-cuda/odeatlas build-cuda/tests/test_gpu .bundle/rt
+"$bundler" --with-mpi build-cuda/odeatlas build-cuda/tests/test_gpu /usr/bin/h5diff .bundle/rt  # h5diff: tests/lib/atlas_same.sh
 cp "$cuda_lib"/libnvperf_host.so "$cuda_lib"/libnvperf_target.so .bundle/rt/lib/
 tar -cJf .bundle/rt.tar.xz -C .bundle rt
 rm -rf .bundle/rt

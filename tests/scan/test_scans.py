@@ -91,6 +91,38 @@ class Scans(unittest.TestCase):
         run(2, LONG, out, "--set", "output.tile_size=50")
         assert_same(self, self.clean, out, skip=("progress",))
 
+    def test_load_per_rank_is_logged_and_reported(self):
+        out = self.path("load.h5")
+        p = run(3, LONG, out)
+        self.assertRegex(p.stdout + p.stderr, r"load: 3 rank\(s\), tile compute per rank min [0-9.e+-]+ s, mean .* \(balance [01]\.\d+ = mean/max\)")
+        s = subprocess.run([BIN, "status", "--ranks", out], capture_output=True, text=True, check=True).stdout
+        self.assertIn("ranks:      3 rank(s)", s)
+        lines = s.splitlines()
+        head = next(i for i, l in enumerate(lines) if l.split()[:2] == ["rank", "tiles"])
+        rows = [l.split() for l in lines[head + 1:head + 4]]
+        self.assertEqual([r[0] for r in rows], ["0", "1", "2"])
+        self.assertEqual(sum(int(r[1]) for r in rows), 64)      # every tile, once
+        self.assertEqual(sum(int(r[2]) for r in rows), 1024)    # every problem, once
+        self.assertAlmostEqual(sum(float(r[4].rstrip("%")) for r in rows), 100.0, delta=0.2)
+        compute = float(next(l for l in lines if l.startswith("elapsed:")).split("(")[1].split()[0])
+        self.assertAlmostEqual(sum(float(r[3]) for r in rows), compute, delta=0.01 * compute + 1e-3)
+
+    def test_atlas_comparison_without_h5py_agrees(self):
+        # tests/lib/atlas_same.sh (h5diff, for GPU machines) against the h5py comparison here
+        same = os.path.join(ROOT, "tests", "lib", "atlas_same.sh")
+        out = self.path("np2_compare.h5")
+        run(2, LONG, out)
+        p = subprocess.run(["bash", same, self.clean, out], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 0, p.stdout + p.stderr)
+        self.assertIn("same:", p.stdout)
+        changed = self.path("changed_compare.h5")
+        run(0, LONG, changed, "--set", "solver.rtol=1e-7")
+        p = subprocess.run(["bash", same, self.clean, changed], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 1, p.stdout + p.stderr)
+        self.assertIn("job_hash", p.stdout)
+        p = subprocess.run(["bash", same, self.clean, self.path("absent.h5")], capture_output=True, text=True)
+        self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+
     def test_worker_threads_do_not_change_the_atlas_and_stop_cleanly(self):
         # --workers N: N tiles in flight per rank (the CUDA default is 2), each on its own backend
         for np_, workers in ((0, 3), (2, 2)):
