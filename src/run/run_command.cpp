@@ -231,7 +231,7 @@ int scan(const RunArguments& a, const Ranks& r) {
 
   const auto start = std::chrono::steady_clock::now();
   ParallelAtlas atlas(a.out, r.world, job, space);
-  long long my_problems = 0, abandoned = 0, written = 0;
+  long long abandoned = 0, written = 0;
   RankLoad my_load;
   my_load.rank = r.rank;
   long long counts[atlas_status_columns] = {};
@@ -247,7 +247,6 @@ int scan(const RunArguments& a, const Ranks& r) {
     compute_tiles(*backends[0], scheduler, writer, job, space, tallies[0]);
     for (std::thread& t : workers) t.join();
     for (const WorkerTally& t : tallies) {
-      my_problems += t.problems;
       abandoned += t.abandoned;
       my_load.tiles += t.tiles;
       my_load.problems += t.problems;
@@ -267,7 +266,7 @@ int scan(const RunArguments& a, const Ranks& r) {
   atlas.close();
   spdlog::debug("atlas closed in {:.3f} s", seconds_since(phase));
 
-  long long totals[3 + atlas_status_columns] = {written, my_problems, abandoned};
+  long long totals[3 + atlas_status_columns] = {written, my_load.problems, abandoned};
   for (int s = 0; s < atlas_status_columns; ++s) totals[3 + s] = counts[s];
   long long sums[3 + atlas_status_columns];
   MPI_Allreduce(totals, sums, 3 + atlas_status_columns, MPI_LONG_LONG, MPI_SUM, r.world);
