@@ -8,10 +8,15 @@
 # rank, balance = mean/max); $OUT/multi_gpu_log.txt: every run's summary and `status --ranks`.
 # Tiles: TILE/N problems on N GPUs (TILE 65536 by default: 4 tiles a GPU, two a worker, on
 # both jobs), so each GPU sees the same tile structure and strong scaling shrinks its fill.
-# usage: [BACKEND=cpu] [TILE=N] [SMALL_DUAL=... SMALL_SAMPLE=... WEAK=512] \
+# usage: [BACKEND=cpu] [TILE=N] [RUN_LIMIT=150] [SMALL_DUAL=... SMALL_SAMPLE=... WEAK=512] \
 #          tests/gpu/multi_gpu_runs.sh BUNDLE.tar.xz|- [MAX_GPUS]
 #   (BUNDLE -: the odeatlas on PATH; BACKEND=cpu, SMALL_* ("--set K=V ..." for each job: fewer
-#   problems and periods) and WEAK (amplitudes per GPU): the same sequence on CPU ranks)
+#   problems and periods) and WEAK (amplitudes per GPU): the same sequence on CPU ranks, e.g.
+#   BACKEND=cpu TILE=256 WEAK=32 SMALL_DUAL="--set protocol.transient_periods=2
+#   --set protocol.recorded_periods=2 --set axes.0.linspace=[0.0,5.0,32]
+#   --set axes.1.linspace=[0.0,5.0,64]" SMALL_SAMPLE="--set protocol.transient_periods=1
+#   --set protocol.recorded_periods=1 --set ensemble.count=1 --set axes.1.linspace=[0.0,5.0,8]
+#   --set axes.2.linspace=[0.0,5.0,8]" tests/gpu/multi_gpu_runs.sh - 2   (20 s on two cores)
 set -u
 here=$(dirname "$0")
 if [ "$1" = - ]; then out=${OUT:-/tmp/out}; mkdir -p "$out"; else . "$here/bundle_env.sh"; fi
@@ -24,6 +29,7 @@ table=$out/scaling.txt
 counts=()
 for n in 1 2 4 8; do [ "$n" -le "$max" ] && counts+=("$n"); done
 tile=${TILE:-65536}
+limit=${RUN_LIMIT:-150}  # seconds a run may take before it is stopped (a FAILED row)
 weak=${WEAK:-512}
 read -r -a small_dual <<<"${SMALL_DUAL:-}"
 read -r -a small_sample <<<"${SMALL_SAMPLE:-}"
@@ -36,7 +42,7 @@ run() {  # kind, name, ranks, atlas, job and --set arguments: one timed mpirun, 
   shift 4
   rm -f "$atlas" "$atlas.runlog"
   s=$(date +%s.%N)
-  mpirun -np "$n" odeatlas run "$@" --out "$atlas" --backend "$backend" --progress-interval 0 >"/tmp/mg_run.txt" 2>&1
+  timeout "$limit" mpirun -np "$n" odeatlas run "$@" --out "$atlas" --backend "$backend" --progress-interval 0 >"/tmp/mg_run.txt" 2>&1
   e=$(date +%s.%N)
   { echo "== $kind $name on $n: $*"; grep -E "scan (complete|FAILED|interrupted)|load:|error" /tmp/mg_run.txt
     odeatlas status --ranks "$atlas"; } >>"$log" 2>&1
@@ -79,7 +85,7 @@ n=${counts[-1]}
 atlas=/tmp/mg_killed.h5
 rm -f "$atlas" "$atlas.runlog"
 echo "== $n ranks, one killed once $n tiles are done" >>"$log"
-mpirun -np "$n" odeatlas run "${dual[@]}" $(tiles "$n") --out "$atlas" --backend "$backend" --progress-interval 0 >>"$log" 2>&1 &
+timeout "$limit" mpirun -np "$n" odeatlas run "${dual[@]}" $(tiles "$n") --out "$atlas" --backend "$backend" --progress-interval 0 >>"$log" 2>&1 &
 launcher=$!
 wait_for_tiles odeatlas "$atlas" "$n" "$launcher" || echo "the run ended (or stalled) before $n tiles" >>"$log"
 victim=$(pgrep -f "^(\S*/)?odeatlas run ${dual[0]} .*--out $atlas" | tail -1)
@@ -88,8 +94,10 @@ kill -9 "$victim"
 wait "$launcher"
 echo "launcher exit $?" >>"$log"
 odeatlas status "$atlas" >>"$log" 2>&1
+echo "killed one of $n ranks with $(odeatlas status "$atlas" 2>&1 | awk '/^tiles:/{print $2 " of " $4}') tiles done" |
+  tee -a "$log" >>"$table"
 s=$(date +%s)
-mpirun -np "$n" odeatlas run "${dual[@]}" $(tiles "$n") --out "$atlas" --backend "$backend" --progress-interval 0 >>"$log" 2>&1
+timeout "$limit" mpirun -np "$n" odeatlas run "${dual[@]}" $(tiles "$n") --out "$atlas" --backend "$backend" --progress-interval 0 >>"$log" 2>&1
 echo "resume on $n: exit $?, $(($(date +%s) - s)) s" >>"$log"
 odeatlas status --ranks "$atlas" >>"$log" 2>&1
 echo "killed and resumed on $n against uninterrupted: $(bash "$here/../lib/atlas_same.sh" "$atlas" /tmp/mg_dual_$n.h5 2>&1)" |
