@@ -47,6 +47,12 @@ add_test(NAME scan.mpi
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scan/test_scans.py $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(scan.mpi PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE LABELS mpi)
 
+# The multi-GPU call's script (tests/gpu/multi_gpu_runs.sh) on two CPU ranks: scaling rows,
+# load lines, SIGKILL mid-scan and resume to the same atlas. Kills mid-run: run alone.
+add_test(NAME scan.multi_gpu_script
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gpu/test_multi_gpu_runs_on_cpu.sh $<TARGET_FILE:odeatlas>)
+set_tests_properties(scan.multi_gpu_script PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS mpi)
+
 # protocol.early_stop against the fixed protocol on the demo campaign.
 add_test(NAME scan.early_stop
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scan/test_early_stop.py $<TARGET_FILE:odeatlas>)
