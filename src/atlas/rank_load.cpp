@@ -29,9 +29,9 @@ std::string load_summary(const std::vector<RankLoad>& loads) {
 
 std::string load_table(const std::vector<RankLoad>& loads) {
   const double total = total_seconds(loads);
-  std::string out = fmt::format("{:>6} {:>7} {:>11} {:>11} {:>7}\n", "rank", "tiles", "problems", "compute_s", "share");
+  std::string out = fmt::format("{:>6} {:>7} {:>11} {:>11} {:>7}", "rank", "tiles", "problems", "compute_s", "share");
   for (const RankLoad& l : loads)
-    out += fmt::format("{:>6} {:>7} {:>11} {:>11.4g} {:>6.1f}%\n", l.rank, l.tiles, l.problems, l.compute_seconds,
+    out += fmt::format("\n{:>6} {:>7} {:>11} {:>11.4g} {:>6.1f}%", l.rank, l.tiles, l.problems, l.compute_seconds,
                        total > 0 ? 100.0 * l.compute_seconds / total : 0.0);
   return out;
 }

@@ -38,18 +38,24 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank) {
     long long tiles_done = 0, problems_done = 0, per_status[atlas_status_columns] = {};
     double compute = 0, first = HUGE_VAL, last = -HUGE_VAL;
     long long timed = 0;
-    std::map<long long, TileTiming> done_timings;
+    std::map<int, RankLoad> by_rank;  // the done tiles of the run log, summed per rank
     for (std::size_t t = 0; t < done.size(); ++t) {
       if (!done[t]) continue;
       ++tiles_done;
+      long long tile_problems = 0;
       for (int s = 0; s < atlas_status_columns; ++s) {
         per_status[s] += counts[t * atlas_status_columns + static_cast<std::size_t>(s)];
-        problems_done += counts[t * atlas_status_columns + static_cast<std::size_t>(s)];
+        tile_problems += counts[t * atlas_status_columns + static_cast<std::size_t>(s)];
       }
+      problems_done += tile_problems;
       const auto it = timings.find(static_cast<long long>(t));
       if (it == timings.end()) continue;
       ++timed;
-      done_timings.insert(*it);
+      RankLoad& load = by_rank[it->second.rank];
+      load.rank = it->second.rank;
+      ++load.tiles;
+      load.problems += tile_problems;
+      load.compute_seconds += it->second.seconds;
       compute += it->second.seconds;
       first = std::min(first, it->second.finished_at - it->second.seconds);
       last = std::max(last, it->second.finished_at);
@@ -71,13 +77,10 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank) {
       out << fmt::format("elapsed:    {:.3g} s from the first tile to the last ({:.3g} s of tile compute; {})\n", elapsed,
                          compute, run_log_path(path));
       out << fmt::format("throughput: {:.4g} problems/s\n", rate);
-      const auto loads = rank_loads(done_timings, [&](long long tile) {
-        long long n = 0;
-        for (int s = 0; s < atlas_status_columns; ++s) n += counts[static_cast<std::size_t>(tile) * atlas_status_columns + static_cast<std::size_t>(s)];
-        return n;
-      });
+      std::vector<RankLoad> loads;
+      for (const auto& [rank, load] : by_rank) loads.push_back(load);
       out << fmt::format("ranks:      {}\n", load_summary(loads));
-      if (per_rank) out << load_table(loads);
+      if (per_rank) out << load_table(loads) << "\n";
       if (tiles_done < tiles)
         out << fmt::format("ETA:        {:.3g} s at that rate ({} problems left)\n", (problems - problems_done) / rate,
                            problems - problems_done);

@@ -285,9 +285,7 @@ int scan(const RunArguments& a, const Ranks& r) {
                  r.size, seconds > 0 ? sums[1] / seconds : 0.0, status_text.empty() ? "no problems" : status_text,
                  complete ? "" : fmt::format("; {} tiles left, run again to resume", static_cast<long long>(pending.size()) - sums[0]));
     if (r.size > 1) spdlog::info("load: {}", load_summary(loads));
-    std::string table = load_table(loads);
-    table.pop_back();  // its last newline: spdlog ends the line
-    spdlog::debug("load per rank:\n{}", table);
+    spdlog::debug("load per rank:\n{}", load_table(loads));
   }
   if (complete) return 0;
   if (flags[1]) return 1;

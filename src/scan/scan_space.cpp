@@ -62,12 +62,12 @@ std::vector<long long> ScanSpace::tile_problems(long long tile) const {
   const Box b = tile_box(tile);
   const std::size_t nd = dims_.size();
   std::vector<long long> out;
-  assign_in_huge_pages(out, static_cast<std::size_t>(b.size()));
+  clear_with_room_in_huge_pages(out, static_cast<std::size_t>(b.size()));
   std::vector<long long> idx(nd, 0);
   for (long long n = 0; n < b.size(); ++n) {
     long long flat = 0;
     for (std::size_t k = 0; k < nd; ++k) flat = flat * dims_[k] + b.start[k] + idx[k];
-    out[static_cast<std::size_t>(n)] = flat;
+    out.push_back(flat);
     for (std::size_t k = nd; k-- > 0;) {
       if (++idx[k] < b.count[k]) break;
       idx[k] = 0;
