@@ -51,9 +51,11 @@ const std::vector<double>& initial_states(const BatchRequest& rq, std::vector<do
   } else {
     constexpr int N = Model::inner_dimension;
     const std::size_t n = static_cast<std::size_t>(rq.count);
-    assign_in_huge_pages(storage, static_cast<std::size_t>(Model::dimension) * n);
-    for (std::size_t k = 0; k < N * n; ++k) storage[k] = rq.y0[k];
-    for (std::size_t k = N * n; k < 2 * N * n; ++k) storage[k] = 1.0 / std::sqrt(double(N));
+    static_assert(Model::dimension == 2 * N + 1, "y, w, L");
+    clear_with_room_in_huge_pages(storage, static_cast<std::size_t>(Model::dimension) * n);
+    storage.insert(storage.end(), rq.y0.begin(), rq.y0.begin() + static_cast<std::ptrdiff_t>(N * n));
+    storage.insert(storage.end(), N * n, 1.0 / std::sqrt(double(N)));
+    storage.insert(storage.end(), n, 0.0);
     return storage;
   }
 }
