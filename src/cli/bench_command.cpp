@@ -29,7 +29,8 @@ CLI::App* add_bench_command(CLI::App& app, BenchArguments& a) {
   c->add_option("jobs", a.jobs, "job files")->required();
   c->add_option("--set", a.sets, "KEY=VALUE override applied to every job (repeatable)");
   c->add_option("--backend", a.backend, "auto, cpu, cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
-  c->add_option("--check", a.check, "problems re-run on the CPU backend and compared (default 64; 0: none)");
+  c->add_option("--check", a.check, "problems re-run on the CPU backend and compared (default 64; 0: none)")
+      ->check(CLI::Range(0LL, 1000000000LL));
   c->add_flag("!--no-end-to-end", a.end_to_end, "skip timing `odeatlas run` with the atlas written");
   c->add_flag("!--no-counters", a.counters, "do not read the GPU's FP64 counters (needed under Nsight Compute)");
   c->add_option("--gpus", a.gpus, "devices a projection ([bench] projects) also divides the time over (default 8)")
@@ -177,6 +178,18 @@ std::string projection(const std::string& sample_name, const Job& full, const Wo
 }  // namespace
 
 int run_bench(const BenchArguments& a) {
+  // Every job file, and the full job each sample projects, is read before anything runs: a bad
+  // third file is reported at once, not after the first two workloads' minutes.
+  struct Workload {
+    std::string path;
+    Job job, full;
+  };
+  std::vector<Workload> workloads;
+  for (const std::string& path : a.jobs) {
+    Workload w{path, load_job(path, a.sets), Job{}};
+    if (!w.job.projects.empty()) w.full = load_job(w.job.projects, {});
+    workloads.push_back(std::move(w));
+  }
   auto backend = make_backend(a.backend);
   const bool count_fp64 = a.counters && backend->name() != "cpu";
   {  // a first tiny batch: GPU context creation (and the profiler's) is not part of any workload's time
@@ -196,9 +209,9 @@ int run_bench(const BenchArguments& a) {
   std::set<std::string> reported;  // why the counters were unavailable, each reason told once
   std::string projections;
   int rc = 0;
-  for (const std::string& path : a.jobs) {
-    const Job job = load_job(path, a.sets);
-    const Job full = job.projects.empty() ? Job{} : load_job(job.projects, {});  // bad input before the run
+  for (const Workload& w : workloads) {
+    const std::string& path = w.path;
+    const Job& job = w.job;
     const ScanSpace space(job);
     std::vector<long long> problems(static_cast<std::size_t>(space.problem_count()));
     for (std::size_t i = 0; i < problems.size(); ++i) problems[i] = static_cast<long long>(i);
@@ -237,7 +250,7 @@ int run_bench(const BenchArguments& a) {
                one_decimal(r.fp64_pipe_utilisation), check);
     std::fflush(stdout);
     if (!job.projects.empty())
-      projections += projection(std::filesystem::path(path).stem().string(), full, work, r.kernel_seconds, run, a.gpus);
+      projections += projection(std::filesystem::path(path).stem().string(), w.full, work, r.kernel_seconds, run, a.gpus);
   }
   fmt::print("\nkernel s: the integration (GPU: the kernel, transfers excluded); batch s: with transfers;\n"
              "run s: `odeatlas run` with the atlas written (whole process); prob-per/s: forcing periods per\n"

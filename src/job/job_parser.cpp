@@ -60,7 +60,7 @@ constexpr Field all_fields[] = {Field::status,         Field::t_end,          Fi
 /// Nodes put in by `--set`, with the override that did it (copies lose their source).
 using OverrideOrigins = std::map<const toml::node*, std::string>;
 
-/// Where a node came from: "job.toml:12" or "--set solver.rtol=1e-8".
+/// Where a node came from: "job.toml:12" or "--set solver.rtol=1e-8 (on job.toml)".
 std::string origin(const toml::node& n, const std::string& source, const OverrideOrigins& overrides) {
   const auto it = overrides.find(&n);
   if (it != overrides.end()) return it->second;
@@ -181,13 +181,12 @@ class Reader {
 };
 
 /// Applies one `--set path.to.key=value` to the tree; the value is read as TOML (so
-/// `--set axes.0.linspace=[0,1,5]` works) and, failing that, taken as a string.
-const toml::node* apply_override(toml::table& root, const std::string& assignment) {
+/// `--set axes.0.linspace=[0,1,5]` works) and, failing that, taken as a string. Errors name
+/// `origin_name`.
+const toml::node* apply_override(toml::table& root, const std::string& assignment, const std::string& origin_name) {
   const std::size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw InputError("--set " + assignment + ": expected key=value (e.g. solver.rtol=1e-9)");
+  if (eq == std::string::npos || eq == 0) throw InputError(origin_name + ": expected key=value (e.g. solver.rtol=1e-9)");
   const std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
-  const std::string origin_name = "--set " + assignment;
   toml::table parsed;
   try {
     parsed = toml::parse("value = " + value, origin_name);
@@ -426,10 +425,12 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
   }
   OverrideOrigins origins;
   for (const std::string& o : overrides) {
+    // The job is named too: `bench` applies the same overrides to several jobs.
+    const std::string origin_name = "--set " + o + " (on " + source + ")";
     try {
-      origins[apply_override(root, o)] = "--set " + o;
+      origins[apply_override(root, o, origin_name)] = origin_name;
     } catch (const toml::parse_error& e) {
-      throw InputError("--set " + o + ": " + std::string(e.description()));
+      throw InputError(origin_name + ": " + std::string(e.description()));
     }
   }
   const Reader r(source, origins);

@@ -114,6 +114,25 @@ recorded_periods = {recorded}
         self.assertEqual(p.returncode, 2)
         self.assertIn("missing.toml", p.stderr)
 
+    def test_a_bad_later_job_stops_the_bench_before_any_run(self):
+        with tempfile.TemporaryDirectory() as d:
+            bad = os.path.join(d, "bad.toml")
+            with open(PRV) as f, open(bad, "w") as g:
+                g.write(f.read().replace('method = "rkck45"', 'method = "rk99"'))
+            p = subprocess.run([BIN, "bench", PRV, bad, *SMALL, "--backend", "cpu"], capture_output=True, text=True,
+                               timeout=300)
+            self.assertEqual(p.returncode, 2, p.stdout + p.stderr)
+            self.assertIn("bad.toml", p.stderr)
+            self.assertIn("rk99", p.stderr)
+            self.assertNotIn("prv_grazing_k1", p.stdout)  # the good first job did not run either
+
+    def test_negative_check_count_is_an_error(self):
+        p = subprocess.run([BIN, "bench", PRV, *SMALL, "--check", "-3", "--backend", "cpu"], capture_output=True,
+                           text=True, timeout=60)
+        self.assertNotEqual(p.returncode, 0)
+        self.assertIn("--check", p.stderr)
+        self.assertNotIn("prv_grazing_k1", p.stdout)
+
 
 if __name__ == "__main__":
     unittest.main(verbosity=2)
