@@ -6,8 +6,11 @@
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 #include "src/atlas/atlas.hpp"
@@ -151,6 +154,18 @@ void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& write
   }
 }
 
+/// Why a new atlas cannot be created at `out` ("" when it can): its folder is missing, is not
+/// a folder, or cannot be written. Said before anything runs, as bad input.
+std::string output_folder_problem(const std::string& out) {
+  const std::filesystem::path folder = std::filesystem::absolute(out).parent_path();
+  std::error_code ec;
+  if (!std::filesystem::exists(folder, ec)) return "--out " + out + ": the folder " + folder.string() + " does not exist";
+  if (!std::filesystem::is_directory(folder, ec)) return "--out " + out + ": " + folder.string() + " is not a folder";
+  if (access(folder.c_str(), W_OK | X_OK) != 0)
+    return "--out " + out + ": the folder " + folder.string() + " is not writable";
+  return "";
+}
+
 /// Every rank's load, on rank 0 (empty elsewhere).
 std::vector<RankLoad> gather_loads(const RankLoad& mine, const Ranks& r) {
   const long long counts[2] = {mine.tiles, mine.problems};
@@ -177,7 +192,9 @@ int scan(const RunArguments& a, const Ranks& r) {
     const AtlasIdentity id = inspect_atlas(a.out);
     if (id.exists && !id.is_atlas) {
       action = static_cast<int>(AtlasAction::refuse);
-      refusal = "refusing to touch " + id.problem;
+      refusal = id.problem + ": left as it is (choose another --out)";
+    } else if (!id.exists && !(refusal = output_folder_problem(a.out)).empty()) {
+      action = static_cast<int>(AtlasAction::refuse);
     } else if (id.is_atlas && id.job_hash != job.hash && !a.restart) {
       action = static_cast<int>(AtlasAction::refuse);
       refusal = a.out + " belongs to a different job (job hash " + id.job_hash + ", this job " + job.hash +

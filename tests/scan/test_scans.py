@@ -239,6 +239,19 @@ class Scans(unittest.TestCase):
         self.assertIn("not an HDF5 file", p.stderr)
         with open(foreign) as f:
             self.assertEqual(f.read(), "not an atlas\n")
+        # an --out whose folder is missing, not a folder, or read-only: said as bad input, nothing made
+        locked = self.path("locked")
+        os.mkdir(locked)
+        os.chmod(locked, 0o555)
+        cases = [(os.path.join(self.path("nowhere"), "a.h5"), "does not exist"), (os.path.join(foreign, "a.h5"), "is not a folder")]
+        if os.geteuid() != 0:  # root writes anywhere
+            cases.append((os.path.join(locked, "a.h5"), "is not writable"))
+        for target, needle in cases:
+            p = run(0, LONG, target, expect=2)
+            self.assertIn("--out " + target, p.stderr)
+            self.assertIn(needle, p.stderr)
+        self.assertEqual(os.listdir(locked), [])
+        self.assertFalse(os.path.exists(self.path("nowhere")))
 
     def test_status_reports_and_rejects_foreign_or_damaged_files(self):
         s = subprocess.run([BIN, "status", self.clean], capture_output=True, text=True, check=True).stdout
