@@ -118,6 +118,7 @@ add_library(odeatlas_core STATIC
   src/solver_keys.cpp
   src/util/huge_pages.cpp
   src/util/logging.cpp
+  src/util/output_path.cpp
   src/util/parse.cpp
   src/util/rational.cpp
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp

@@ -15,6 +15,7 @@
 #include "src/cli/render_command.hpp"
 #include "src/job/job_parser.hpp"
 #include "src/util/errors.hpp"
+#include "src/util/output_path.hpp"
 
 namespace odeatlas {
 
@@ -69,6 +70,8 @@ void extract_grazing_lines(GrazingArguments a) {
   check(a.refinement.levels == 0 || a.refinement.levels >= 3,
         "--refine must be 0 (no refinement) or at least 3 levels (convergence is judged over the finer half)");
   check(a.refinement.cells >= 8, "--refine-cells must be >= 8");
+  require_output_folder(a.out, "--out");
+  if (!a.png.empty()) require_output_folder(a.png, "--png");  // before the refinement's integrations
   if (a.query.selects.empty() && a.query.field == "event_state") a.query.selects = {"component=y2"};
   const FieldGrid grid = read_field_grid(a.query);
   const Job job = atlas_job(a.query.atlas);

@@ -12,6 +12,7 @@
 #include "src/render/palette.hpp"
 #include "src/render/trace_plot.hpp"
 #include "src/util/errors.hpp"
+#include "src/util/output_path.hpp"
 
 namespace odeatlas {
 
@@ -43,6 +44,7 @@ bool is_csv(const std::string& path) { return path.size() > 4 && path.substr(pat
 }  // namespace
 
 void render(const RenderArguments& a) {
+  require_output_folder(a.out, "--out");
   if (std::all_of(a.inputs.begin(), a.inputs.end(), is_csv)) {
     TracePlotStyle style{a.component, a.grazing_component, a.grazing_velocity, 0.01};
     render_traces(a.inputs, a.labels, style, a.out);

@@ -180,10 +180,20 @@ class Reader {
   const OverrideOrigins& overrides_;
 };
 
+/// Records `origin_name` as where `n` and everything inside it came from.
+void mark_origin(const toml::node& n, const std::string& origin_name, OverrideOrigins& origins) {
+  origins[&n] = origin_name;
+  if (const auto* t = n.as_table())
+    for (const auto& [key, child] : *t) mark_origin(child, origin_name, origins);
+  if (const auto* a = n.as_array())
+    for (const toml::node& child : *a) mark_origin(child, origin_name, origins);
+}
+
 /// Applies one `--set path.to.key=value` to the tree; the value is read as TOML (so
 /// `--set axes.0.linspace=[0,1,5]` works) and, failing that, taken as a string. Errors name
-/// `origin_name`.
-const toml::node* apply_override(toml::table& root, const std::string& assignment, const std::string& origin_name) {
+/// `origin_name`, and so do later errors about any node it made (recorded in `origins`).
+void apply_override(toml::table& root, const std::string& assignment, const std::string& origin_name,
+                    OverrideOrigins& origins) {
   const std::size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) throw InputError(origin_name + ": expected key=value (e.g. solver.rtol=1e-9)");
   const std::string path = assignment.substr(0, eq), value = assignment.substr(eq + 1);
@@ -205,7 +215,10 @@ const toml::node* apply_override(toml::table& root, const std::string& assignmen
   toml::node* at = &root;
   for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
     if (auto* t = at->as_table()) {
-      if (!t->contains(parts[i])) t->insert(parts[i], toml::table{});
+      if (!t->contains(parts[i])) {
+        t->insert(parts[i], toml::table{});
+        origins[t->get(parts[i])] = origin_name;
+      }
       at = t->get(parts[i]);
     } else if (auto* a = at->as_array()) {
       char* end = nullptr;
@@ -234,7 +247,7 @@ const toml::node* apply_override(toml::table& root, const std::string& assignmen
       throw InputError(origin_name + ": the key's parent is not a table or array");
     }
   });
-  return placed;
+  mark_origin(*placed, origin_name, origins);
 }
 
 AxisTarget resolve_target(const ModelInfo& model, const std::string& name) {
@@ -428,7 +441,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
     // The job is named too: `bench` applies the same overrides to several jobs.
     const std::string origin_name = "--set " + o + " (on " + source + ")";
     try {
-      origins[apply_override(root, o, origin_name)] = origin_name;
+      apply_override(root, o, origin_name, origins);
     } catch (const toml::parse_error& e) {
       throw InputError(origin_name + ": " + std::string(e.description()));
     }

@@ -6,10 +6,14 @@
 #include <png.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <stdexcept>
+
+#include "src/util/errors.hpp"
 
 namespace odeatlas {
 
@@ -122,7 +126,7 @@ bool Image::text(int x, int y, const std::string& s, int pixels, int anchor, boo
 
 void Image::write_png(const std::string& path) const {
   std::FILE* f = std::fopen(path.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot write " + path);
+  if (!f) throw InputError("cannot write " + path + ": " + std::strerror(errno));
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {

@@ -6,11 +6,8 @@
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
-#include <unistd.h>
-
 #include <chrono>
 #include <cstdlib>
-#include <filesystem>
 #include <thread>
 
 #include "src/atlas/atlas.hpp"
@@ -27,6 +24,8 @@
 #include "src/util/clock.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/logging.hpp"
+#include "src/util/output_path.hpp"
+#include "src/util/parse.hpp"
 
 namespace odeatlas {
 
@@ -38,7 +37,14 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
   c->add_option("--backend", a.backend, "auto | cpu | cuda (auto: a GPU per rank when the machine has GPUs, else the CPU)")
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   c->add_flag("--restart", a.restart, "start over: replace an atlas of a different (or the same) job");
-  c->add_option("--progress-interval", a.progress_seconds, "seconds between progress lines (0: none)");
+  c->add_option("--progress-interval", a.progress_seconds, "seconds between progress lines (0: none)")
+      ->check([](const std::string& text) -> std::string {
+        try {
+          if (parse_finite(text, "--progress-interval") >= 0) return "";
+        } catch (const InputError&) {
+        }
+        return "expected seconds >= 0, got '" + text + "'";
+      });
   c->add_option("--workers", a.workers,
                 "tiles computed at once per rank, each by its own thread and backend (default 0: two on a GPU, one on the CPU)")
       ->check(CLI::Range(0, 16));
@@ -154,18 +160,6 @@ void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& write
   }
 }
 
-/// Why a new atlas cannot be created at `out` ("" when it can): its folder is missing, is not
-/// a folder, or cannot be written. Said before anything runs, as bad input.
-std::string output_folder_problem(const std::string& out) {
-  const std::filesystem::path folder = std::filesystem::absolute(out).parent_path();
-  std::error_code ec;
-  if (!std::filesystem::exists(folder, ec)) return "--out " + out + ": the folder " + folder.string() + " does not exist";
-  if (!std::filesystem::is_directory(folder, ec)) return "--out " + out + ": " + folder.string() + " is not a folder";
-  if (access(folder.c_str(), W_OK | X_OK) != 0)
-    return "--out " + out + ": the folder " + folder.string() + " is not writable";
-  return "";
-}
-
 /// Every rank's load, on rank 0 (empty elsewhere).
 std::vector<RankLoad> gather_loads(const RankLoad& mine, const Ranks& r) {
   const long long counts[2] = {mine.tiles, mine.problems};
@@ -193,7 +187,7 @@ int scan(const RunArguments& a, const Ranks& r) {
     if (id.exists && !id.is_atlas) {
       action = static_cast<int>(AtlasAction::refuse);
       refusal = id.problem + ": left as it is (choose another --out)";
-    } else if (!id.exists && !(refusal = output_folder_problem(a.out)).empty()) {
+    } else if (!id.exists && !(refusal = output_folder_problem(a.out, "--out")).empty()) {
       action = static_cast<int>(AtlasAction::refuse);
     } else if (id.is_atlas && id.job_hash != job.hash && !a.restart) {
       action = static_cast<int>(AtlasAction::refuse);

@@ -129,6 +129,13 @@ class Grazing(unittest.TestCase):
             self.assertEqual(p.returncode, 2, p.stderr)
             self.assertIn(needle, p.stderr)
             self.assertEqual(len(p.stderr.strip().splitlines()), 1, p.stderr)
+        for args, needle in ((["--out", os.path.join(self.dir, "none", "x.json")], "--out"),
+                             (["--out", out, "--png", os.path.join(self.dir, "none", "x.png")], "--png")):
+            p = odeatlas("grazing", self.atlas, *args, check=False)
+            self.assertEqual(p.returncode, 2, p.stderr)
+            self.assertIn(needle + " " + os.path.join(self.dir, "none"), p.stderr)
+            self.assertIn("does not exist", p.stderr)
+        self.assertFalse(os.path.exists(out))  # refused before anything was written
         p = odeatlas("grazing", os.path.join(self.dir, "missing.h5"), "--out", out, check=False)
         self.assertEqual(p.returncode, 2)
         self.assertIn("no such file", p.stderr)

@@ -335,8 +335,10 @@ class AtlasContent(unittest.TestCase):
         self.assertLess(px[1], 0.05 + max(0.0, 1 - y2e.max() / 1.5))
         for args, needle in ((["--field", "nope"], "no field"), (["--field", "status", "--select", "zz=1"], "no dimension"),
                              (["--field", "status", "--palette", "rainbow"], "palette"),
-                             (["--field", "status", "--select", "y3=8"], "two dimensions")):
-            p = subprocess.run([BIN, "render", out, *args, "--out", png], capture_output=True, text=True)
+                             (["--field", "status", "--select", "y3=8"], "two dimensions"),
+                             (["--field", "status"], "does not exist")):
+            target = png if needle != "does not exist" else os.path.join(d, "none", "m.png")
+            p = subprocess.run([BIN, "render", out, *args, "--out", target], capture_output=True, text=True)
             self.assertEqual(p.returncode, 2, p.stderr)
             self.assertIn(needle, p.stderr)
         shutil.rmtree(d)

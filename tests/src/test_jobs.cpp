@@ -121,6 +121,12 @@ TEST(Jobs, OverridesReplaceCreateAndReportThemselves) {
   EXPECT_NE(error_of(base, {"solver.rtol=-1"}).find("--set solver.rtol=-1"), std::string::npos);
   EXPECT_NE(error_of(base, {"axes.5.name=\"a\""}).find("not an index"), std::string::npos);
   EXPECT_NE(error_of(base, {"noequals"}).find("key=value"), std::string::npos);
+  // Every error about what an override made names the override and the job it was applied to
+  // (bench applies the same overrides to several jobs), new tables and array elements included.
+  EXPECT_NE(error_of(base, {"solver.rtol=-1"}).find("--set solver.rtol=-1 (on job.toml): solver.rtol"), std::string::npos);
+  EXPECT_NE(error_of(base, {"nosuch.key=1"}).find("--set nosuch.key=1 (on job.toml): nosuch: unknown key"), std::string::npos);
+  EXPECT_NE(error_of(base, {"axes.0.linspace=[0, \"x\", 3]"}).find("--set axes.0.linspace=[0, \"x\", 3] (on job.toml)"),
+            std::string::npos);
 }
 
 TEST(Jobs, SameJobSameHashWhateverTheFormatting) {
