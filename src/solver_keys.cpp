@@ -1,6 +1,8 @@
 // The named solver constants and their valid ranges.
 #include "src/solver_keys.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 
 #include "src/util/errors.hpp"
@@ -51,7 +53,7 @@ void set_solver_key(SolverOptions& o, const std::string& key, double value) {
     if (key != b.key.name) continue;
     const bool above = b.inclusive ? value >= b.lower : value > b.lower;
     if (!std::isfinite(value) || !above || value > b.upper || (b.integer && value != std::floor(value)))
-      throw InputError("solver setting " + key + " = " + std::to_string(value) + " is out of range: " + b.key.description);
+      throw InputError(fmt::format("solver setting {} = {:g} is out of range: {}", key, value, b.key.description));
     b.set(o, value);
     return;
   }
