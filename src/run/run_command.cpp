@@ -187,14 +187,16 @@ int scan(const RunArguments& a, const Ranks& r) {
     if (id.exists && !id.is_atlas) {
       action = static_cast<int>(AtlasAction::refuse);
       refusal = id.problem + ": left as it is (choose another --out)";
-    } else if (!id.exists && !(refusal = output_folder_problem(a.out, "--out")).empty()) {
-      action = static_cast<int>(AtlasAction::refuse);
     } else if (id.is_atlas && id.job_hash != job.hash && !a.restart) {
       action = static_cast<int>(AtlasAction::refuse);
       refusal = a.out + " belongs to a different job (job hash " + id.job_hash + ", this job " + job.hash +
                 "); use --restart to replace it, or another --out";
     } else if (id.is_atlas && !a.restart) {
       action = static_cast<int>(AtlasAction::resume);
+    }
+    if (action == static_cast<int>(AtlasAction::create)) {  // a new atlas is written beside it, then renamed
+      refusal = output_folder_problem(a.out, "--out");
+      if (!refusal.empty()) action = static_cast<int>(AtlasAction::refuse);
     }
   }
   MPI_Bcast(&action, 1, MPI_INT, 0, r.world);
