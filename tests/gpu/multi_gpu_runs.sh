@@ -11,12 +11,8 @@
 # usage: [BACKEND=cpu] [TILE=N] [RUN_LIMIT=150] [SMALL_DUAL=... SMALL_SAMPLE=... WEAK=512] \
 #          tests/gpu/multi_gpu_runs.sh BUNDLE.tar.xz|- [MAX_GPUS]
 #   (BUNDLE -: the odeatlas on PATH; BACKEND=cpu, SMALL_* ("--set K=V ..." for each job: fewer
-#   problems and periods) and WEAK (amplitudes per GPU): the same sequence on CPU ranks, e.g.
-#   BACKEND=cpu TILE=256 WEAK=32 SMALL_DUAL="--set protocol.transient_periods=2
-#   --set protocol.recorded_periods=2 --set axes.0.linspace=[0.0,5.0,32]
-#   --set axes.1.linspace=[0.0,5.0,64]" SMALL_SAMPLE="--set protocol.transient_periods=1
-#   --set protocol.recorded_periods=1 --set ensemble.count=1 --set axes.1.linspace=[0.0,5.0,8]
-#   --set axes.2.linspace=[0.0,5.0,8]" tests/gpu/multi_gpu_runs.sh - 2   (20 s on two cores)
+#   problems and periods) and WEAK (amplitudes per GPU): the same sequence on CPU ranks, as
+#   tests/gpu/test_multi_gpu_runs_on_cpu.sh runs it in CI (its settings: 20 s on two cores)
 set -u
 here=$(dirname "$0")
 if [ "$1" = - ]; then out=${OUT:-/tmp/out}; mkdir -p "$out"; else . "$here/bundle_env.sh"; fi
