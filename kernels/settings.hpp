@@ -12,9 +12,10 @@ struct EventControl {
   double time_tolerance = 1e-12;
   /// |g| at or below this counts as "on the surface" (at the start, and after an affect).
   double surface_tolerance = 1e-12;
-  /// The continuous extension is checked at this many interior points per step, so that a
-  /// surface crossed twice within one step (a grazing approach) is still seen.
-  int probes = 3;
+  /// The continuous extension is checked at this many interior points per step, besides the
+  /// dip test's points (events.hpp), so that a surface crossed twice within one step (a
+  /// grazing approach) is still seen; one guards events that are not affine in the state.
+  int probes = 1;
   /// Occurrences of one event closer together than this (relative to max(1, |t|)) ...
   double chatter_interval = 1e-9;
   /// ... this many times in a row end the problem with status chatter.

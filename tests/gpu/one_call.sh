@@ -7,7 +7,7 @@
 # kernel times of the other builds in VARIANTS (bin/odeatlas_mb*, unpacked over the bundle:
 # tuning_runs.sh; other register budgets, or a change to measure against the bundle's own
 # build), --workers 1 against 2 (atlases identical), two ranks sharing the GPU with one killed and
-# resumed (ranks_one_gpu.sh: $OUT/ranks.txt, $OUT/atlases.tgz), PRV with fewer event probes,
+# resumed (ranks_one_gpu.sh: $OUT/ranks.txt, $OUT/atlases.tgz), PRV with other event probe counts,
 # and Nsight Compute's sections of the PRV kernel. The call's limit may cut the last parts:
 # everything before them is packed.
 # usage: tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
@@ -61,8 +61,8 @@ workers() {
 part workers workers >>"$R/workers.txt" 2>&1
 part ranks env OUT="$final" timeout 60 bash "$here/ranks_one_gpu.sh" "$B" >/dev/null 2>&1
 probes() {
-  for n in 1 0; do
-    echo "== event_probes $n (default 3: the bench table)"
+  for n in 0 3; do
+    echo "== event_probes $n (default 1: the bench table)"
     odeatlas bench jobs/bench/prv_grazing_k1.toml --backend cuda --check 8 --no-end-to-end --set solver.event_probes=$n
   done
 }

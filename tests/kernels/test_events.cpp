@@ -2,6 +2,7 @@
 // filtering, stop-after-N, starting on a surface, crossings inside one step, chatter.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "models/bouncing_ball.hpp"
@@ -142,25 +143,45 @@ TEST(Events, TangentStartDoesNotFire) {
   EXPECT_EQ(r.state.event_count[0] + r.state.event_count[1] + r.state.event_count[2], 0);
 }
 
-TEST(Events, TwoCrossingsInsideOneStepAreSeenByTheProbes) {
+TEST(Events, TwoCrossingsInsideOneStepAreSeenWithoutProbes) {
   // x = cos(t - 1) exceeds 0.995 only for |t - 1| < acos(0.995) ~ 0.1; fixed steps of 0.75
-  // straddle that window, so only the interior probes can see it.
+  // straddle that window, so g = x - level has the same sign at every step end. The dip test
+  // (the cubic of g from its Bernstein control points) finds the extremum between the ends,
+  // with no interior probe; the same step with the level above the peak fires nothing.
   const double level = 0.995;
   Protocol p;
   p.t_end = 1.5;
   auto cfg = tolerances<2>(1e-10, 1e-10);
   cfg.fixed_step = 0.75;
+  for (const int probes : {0, 3}) {
+    cfg.events.probes = probes;
+    const auto seen = run<DormandPrince54, LevelCrossings>({level}, {std::cos(1.0), std::sin(1.0)}, p, cfg);
+    ASSERT_EQ(seen.state.event_count[1], 1) << probes << " probes";
+    ASSERT_EQ(seen.state.event_count[0], 1) << probes << " probes";
+    const auto any = seen.log.of_kind(2);
+    ASSERT_EQ(any.size(), 2u) << probes << " probes";
+    EXPECT_NEAR(any[0].t, 1 - std::acos(level), 2e-3);
+    EXPECT_NEAR(any[1].t, 1 + std::acos(level), 2e-3);
+  }
   cfg.events.probes = 0;
-  const auto blind = run<DormandPrince54, LevelCrossings>({level}, {std::cos(1.0), std::sin(1.0)}, p, cfg);
-  EXPECT_EQ(blind.state.event_count[2], 0);
-  cfg.events.probes = 3;
-  const auto seen = run<DormandPrince54, LevelCrossings>({level}, {std::cos(1.0), std::sin(1.0)}, p, cfg);
-  ASSERT_EQ(seen.state.event_count[1], 1);
-  ASSERT_EQ(seen.state.event_count[0], 1);
-  const auto any = seen.log.of_kind(2);
-  ASSERT_EQ(any.size(), 2u);
-  EXPECT_NEAR(any[0].t, 1 - std::acos(level), 2e-3);
-  EXPECT_NEAR(any[1].t, 1 + std::acos(level), 2e-3);
+  const auto above = run<DormandPrince54, LevelCrossings>({1.01}, {std::cos(1.0), std::sin(1.0)}, p, cfg);
+  EXPECT_EQ(above.state.event_count[2], 0);
+}
+
+TEST(Events, CubicExtremaAreTheRootsOfItsDerivative) {
+  // Bernstein values of p(t) = (t - 0.3)(t - 0.6)(t - 2) + 0.01, whose extrema are the roots
+  // of 3t^2 - 5.8t + 1.98; only the one inside (0, 1) is reported.
+  auto p = [](double t) { return (t - 0.3) * (t - 0.6) * (t - 2) + 0.01; };
+  auto dp = [](double t) { return 3 * t * t - 5.8 * t + 1.98; };
+  const double b0 = p(0), b3 = p(1), b1 = b0 + dp(0) / 3, b2 = b3 - dp(1) / 3;
+  double e0, e1;
+  cubic_extrema(b0, b1, b2, b3, e0, e1);
+  const double inside = (5.8 - std::sqrt(5.8 * 5.8 - 12 * 1.98)) / 6;
+  EXPECT_NEAR(std::min(e0, e1), inside, 1e-14);
+  EXPECT_EQ(std::max(e0, e1), 2.0);
+  cubic_extrema(1, 2, 3, 4, e0, e1);  // a straight line: none
+  EXPECT_EQ(e0, 2.0);
+  EXPECT_EQ(e1, 2.0);
 }
 
 TEST(Events, ZenoImpactsEndWithChatter) {
