@@ -12,11 +12,14 @@
 #          tests/gpu/multi_gpu_runs.sh BUNDLE.tar.xz|- [MAX_GPUS]
 #   (BUNDLE -: the odeatlas on PATH; BACKEND=cpu, SMALL_* ("--set K=V ..." for each job: fewer
 #   problems and periods) and WEAK (amplitudes per GPU): the same sequence on CPU ranks, as
-#   tests/gpu/test_multi_gpu_runs_on_cpu.sh runs it in CI (its settings: 20 s on two cores)
+#   tests/gpu/test_multi_gpu_runs_on_cpu.sh runs it in CI (its settings: 20 s on two cores);
+#   WORK: the folder for the atlases and run output (default: a new one under /tmp, so that two
+#   runs on one machine, e.g. two builds' test suites, never share files)
 set -u
 here=$(dirname "$0")
 if [ "$1" = - ]; then out=${OUT:-/tmp/out}; mkdir -p "$out"; else . "$here/bundle_env.sh"; fi
 . "$here/../lib/wait_for_tiles.sh"
+work=${WORK:-$(mktemp -d /tmp/multi_gpu_runs.XXXXXX)}
 gpus=$(nvidia-smi -L 2>/dev/null | grep -c '^GPU')
 max=${2:-$gpus}
 backend=${BACKEND:-cuda}
@@ -38,11 +41,11 @@ run() {  # kind, name, ranks, atlas, job and --set arguments: one timed mpirun, 
   shift 4
   rm -f "$atlas" "$atlas.runlog"
   s=$(date +%s.%N)
-  timeout "$limit" mpirun -np "$n" odeatlas run "$@" --out "$atlas" --backend "$backend" --progress-interval 0 >"/tmp/mg_run.txt" 2>&1
+  timeout "$limit" mpirun -np "$n" odeatlas run "$@" --out "$atlas" --backend "$backend" --progress-interval 0 >"$work/mg_run.txt" 2>&1
   e=$(date +%s.%N)
-  { echo "== $kind $name on $n: $*"; grep -E "scan (complete|FAILED|interrupted)|load:|error" /tmp/mg_run.txt
+  { echo "== $kind $name on $n: $*"; grep -E "scan (complete|FAILED|interrupted)|load:|error" "$work"/mg_run.txt
     odeatlas status --ranks "$atlas"; } >>"$log" 2>&1
-  python3 - "$kind" "$name" "$n" "$s" "$e" /tmp/mg_run.txt "$table" <<'PY'
+  python3 - "$kind" "$name" "$n" "$s" "$e" "$work"/mg_run.txt "$table" <<'PY'
 import re, sys
 kind, name, n, s, e, run, table = sys.argv[1:]
 n, wall = int(n), float(e) - float(s)
@@ -69,16 +72,16 @@ PY
 }
 
 tiles() { echo --set output.tile_size=$((tile / $1)); }
-for n in "${counts[@]}"; do run strong dual "$n" /tmp/mg_dual_$n.h5 "${dual[@]}" $(tiles "$n"); done
-for n in "${counts[@]}"; do run strong sample "$n" /tmp/mg_sample_$n.h5 "${sample[@]}" $(tiles "$n"); done
+for n in "${counts[@]}"; do run strong dual "$n" "$work"/mg_dual_$n.h5 "${dual[@]}" $(tiles "$n"); done
+for n in "${counts[@]}"; do run strong sample "$n" "$work"/mg_sample_$n.h5 "${sample[@]}" $(tiles "$n"); done
 for n in "${counts[@]}"; do
-  run weak dual "$n" /tmp/mg_weak_$n.h5 "${dual[@]}" --set "axes.1.linspace=[0.0, 5.0, $((weak * n))]" \
+  run weak dual "$n" "$work"/mg_weak_$n.h5 "${dual[@]}" --set "axes.1.linspace=[0.0, 5.0, $((weak * n))]" \
     --set "axes.0.linspace=[0.0, 5.0, $weak]" --set output.tile_size=$((weak * weak / 4))
 done
 
 # SIGKILL of one rank once N of the 4 N tiles are written, then the resume on all N GPUs.
 n=${counts[-1]}
-atlas=/tmp/mg_killed.h5
+atlas="$work"/mg_killed.h5
 rm -f "$atlas" "$atlas.runlog"
 echo "== $n ranks, one killed once $n tiles are done" >>"$log"
 timeout "$limit" mpirun -np "$n" odeatlas run "${dual[@]}" $(tiles "$n") --out "$atlas" --backend "$backend" --progress-interval 0 >>"$log" 2>&1 &
@@ -96,5 +99,5 @@ s=$(date +%s)
 timeout "$limit" mpirun -np "$n" odeatlas run "${dual[@]}" $(tiles "$n") --out "$atlas" --backend "$backend" --progress-interval 0 >>"$log" 2>&1
 echo "resume on $n: exit $?, $(($(date +%s) - s)) s" >>"$log"
 odeatlas status --ranks "$atlas" >>"$log" 2>&1
-echo "killed and resumed on $n against uninterrupted: $(bash "$here/../lib/atlas_same.sh" "$atlas" /tmp/mg_dual_$n.h5 2>&1)" |
+echo "killed and resumed on $n against uninterrupted: $(bash "$here/../lib/atlas_same.sh" "$atlas" "$work"/mg_dual_$n.h5 2>&1)" |
   tee -a "$log" >>"$table"

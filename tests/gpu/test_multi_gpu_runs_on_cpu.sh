@@ -7,8 +7,8 @@ set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 export PATH=$(cd "$(dirname "$1")" && pwd):$PATH
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1 OMP_NUM_THREADS=1
-export OUT=$(mktemp -d) BACKEND=cpu TILE=256 WEAK=32 RUN_LIMIT=120
-trap 'rm -rf "$OUT" /tmp/mg_*.h5 /tmp/mg_*.h5.runlog /tmp/mg_run.txt' EXIT
+export OUT=$(mktemp -d) WORK=$(mktemp -d) BACKEND=cpu TILE=256 WEAK=32 RUN_LIMIT=120
+trap 'rm -rf "$OUT" "$WORK"' EXIT
 export SMALL_DUAL="--set protocol.transient_periods=2 --set protocol.recorded_periods=2 --set axes.0.linspace=[0.0,5.0,32] --set axes.1.linspace=[0.0,5.0,64]"
 export SMALL_SAMPLE="--set protocol.transient_periods=1 --set protocol.recorded_periods=1 --set ensemble.count=1 --set axes.1.linspace=[0.0,5.0,8] --set axes.2.linspace=[0.0,5.0,8]"
 cd "$here/../.."
