@@ -102,6 +102,7 @@ add_library(odeatlas_core STATIC
   src/cli/status_command.cpp
   src/cli/trace_command.cpp
   src/job/job_parser.cpp
+  src/job/resolved_settings.cpp
   src/model_catalog.cpp
   src/run/mpi_start.cpp
   src/run/run_command.cpp

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include "src/atlas/run_log.hpp"
+#include "src/job/resolved_settings.hpp"
 #include "src/scan/attractors.hpp"
 #include "src/model_catalog.hpp"
 #include "src/util/build_info.hpp"
@@ -81,24 +82,6 @@ h5::Handle make_string_coordinate(hid_t group, const std::string& name, const st
   return d;
 }
 
-std::string solver_description(const SolverOptions& o) {
-  auto list = [](const std::vector<double>& v) {
-    std::string s;
-    for (double x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
-    return s;
-  };
-  char buf[512];
-  std::snprintf(buf, sizeof buf,
-                "method=%s rtol=%s atol=%s fixed_step=%g safety=%g min_growth=%g max_growth=%g min_step=%g "
-                "max_step=%g initial_step=%g max_steps=%lld event_time_tolerance=%g event_surface_tolerance=%g "
-                "event_probes=%d chatter_interval=%g chatter_count=%d",
-                o.method.c_str(), list(o.rtol).c_str(), list(o.atol).c_str(), o.fixed_step, o.control.safety,
-                o.control.min_growth, o.control.max_growth, o.control.min_step, o.control.max_step,
-                o.control.initial_step, o.max_steps, o.events.time_tolerance, o.events.surface_tolerance,
-                o.events.probes, o.events.chatter_interval, o.events.chatter_count);
-  return buf;
-}
-
 h5::Handle make_progress(hid_t group, const char* name, hid_t type, const std::vector<hsize_t>& dims, const void* fill) {
   h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
   h5::check(H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY), "early allocation");
@@ -132,6 +115,9 @@ AtlasIdentity inspect_atlas(const std::string& path) {
   }
   id.is_atlas = true;
   id.job_hash = h5::read_string_attribute(file, "job_hash");
+  if (h5::has_attribute(file, "resolved_settings")) id.resolved_settings = h5::read_string_attribute(file, "resolved_settings");
+  if (h5::has_attribute(file, "solver")) id.solver = h5::read_string_attribute(file, "solver");
+  if (h5::has_attribute(file, "code_version")) id.code_version = h5::read_string_attribute(file, "code_version");
   return id;
 }
 
@@ -157,6 +143,7 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
     h5::write_attribute(file, "parameter_values", job.parameters);
     h5::write_attribute(file, "initial_state", job.initial_state);
     h5::write_attribute(file, "solver", solver_description(job.solver));
+    h5::write_attribute(file, "resolved_settings", resolved_settings(job));
     h5::write_attribute(file, "tile_size", job.tile_size);
     h5::write_attribute(file, "problem_count", space.problem_count());
     h5::write_attribute(file, "tile_count", space.tile_count());

@@ -24,6 +24,9 @@ struct AtlasIdentity {
   bool exists = false;
   bool is_atlas = false;
   std::string job_hash;
+  std::string resolved_settings;  ///< empty in atlases made before it was stored
+  std::string solver;             ///< the `solver` attribute
+  std::string code_version;
   std::string problem;  ///< why it is not a usable atlas
 };
 

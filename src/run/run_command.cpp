@@ -14,6 +14,7 @@
 #include "src/atlas/rank_load.hpp"
 #include "src/backends/backend.hpp"
 #include "src/job/job_parser.hpp"
+#include "src/job/resolved_settings.hpp"
 #include "src/model_catalog.hpp"
 #include "src/run/mpi_start.hpp"
 #include "src/run/signals.hpp"
@@ -21,6 +22,7 @@
 #include "src/run/tile_writer.hpp"
 #include "src/scan/batch_request.hpp"
 #include "src/scan/scan_space.hpp"
+#include "src/util/build_info.hpp"
 #include "src/util/clock.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/logging.hpp"
@@ -173,6 +175,16 @@ std::vector<RankLoad> gather_loads(const RankLoad& mine, const Ranks& r) {
   return out;
 }
 
+/// How the settings an atlas was begun with differ from what this build resolves the same job
+/// to (empty: they agree). Atlases from before `resolved_settings` was stored have `solver`.
+std::string settings_changed_since(const AtlasIdentity& id, const Job& job) {
+  if (!id.resolved_settings.empty()) return settings_difference(id.resolved_settings, resolved_settings(job));
+  if (!id.solver.empty()) return settings_difference(id.solver, solver_description(job.solver));
+  return "";
+}
+
+std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
+
 int scan(const RunArguments& a, const Ranks& r) {
   auto phase = std::chrono::steady_clock::now();
   const Job job = load_job(a.job, a.sets);
@@ -192,7 +204,18 @@ int scan(const RunArguments& a, const Ranks& r) {
       refusal = a.out + " belongs to a different job (job hash " + id.job_hash + ", this job " + job.hash +
                 "); use --restart to replace it, or another --out";
     } else if (id.is_atlas && !a.restart) {
-      action = static_cast<int>(AtlasAction::resume);
+      const std::string changed = settings_changed_since(id, job);
+      if (!changed.empty()) {
+        action = static_cast<int>(AtlasAction::refuse);
+        refusal = a.out + " was begun by a build that resolves this job to other settings (" + changed +
+                  "; begun by " + first_line(id.code_version) + "): resuming would mix tiles computed two ways. Use --restart "
+                  "to replace it, another --out, or the build that began it";
+      } else {
+        action = static_cast<int>(AtlasAction::resume);
+        if (id.code_version != build_description())
+          spdlog::warn("resuming {}, begun by another build ({}; this is {}): the resolved settings agree", a.out,
+                       first_line(id.code_version), first_line(build_description()));
+      }
     }
     if (action == static_cast<int>(AtlasAction::create)) {  // a new atlas is written beside it, then renamed
       refusal = output_folder_problem(a.out, "--out");

@@ -40,6 +40,11 @@ def run(np_, job, out, *extra, expect=0):
     return p
 
 
+def file_bytes(path):
+    with open(path, "rb") as f:
+        return f.read()
+
+
 def datasets(path):
     out = {}
     with h5py.File(path, "r") as f:
@@ -209,6 +214,36 @@ class Scans(unittest.TestCase):
         with h5py.File(out, "r") as f:
             self.assertIn("transient_periods = 2", f.attrs["job_text"])
             self.assertTrue((f["status"][()] == 0).all())
+
+    def test_an_atlas_begun_with_other_defaults_is_refused_unless_restarted(self):
+        # A build whose defaults differ resolves the same job text to other settings: the job
+        # hash agrees, the stored resolved settings do not. Stand in for such a build by editing
+        # what the atlas says it was begun with.
+        out = self.path("older_build.h5")
+        shutil.copy(self.clean, out)
+        with h5py.File(out, "r+") as f:
+            settings = f.attrs["resolved_settings"]
+            self.assertIn("event_probes=1 ", settings)
+            f.attrs["resolved_settings"] = settings.replace("event_probes=1 ", "event_probes=3 ")
+        before = file_bytes(out)
+        p = run(2, LONG, out, expect=2)
+        self.assertIn("event_probes: atlas 3, this build 1", p.stderr)
+        self.assertIn("--restart", p.stderr)
+        self.assertEqual(before, file_bytes(out))
+        # An atlas from before resolved_settings was stored: its `solver` attribute is compared.
+        with h5py.File(out, "r+") as f:
+            del f.attrs["resolved_settings"]
+            f.attrs["solver"] = f.attrs["solver"].replace("event_probes=1 ", "event_probes=3 ")
+        before = file_bytes(out)
+        p = run(1, LONG, out, expect=2)
+        self.assertIn("event_probes: atlas 3, this build 1", p.stderr)
+        self.assertEqual(before, file_bytes(out))
+        with h5py.File(out, "r+") as f:
+            f.attrs["solver"] = f.attrs["solver"].replace("event_probes=3 ", "event_probes=1 ")
+        p = run(1, LONG, out)
+        self.assertIn("complete; nothing to do", p.stderr)
+        run(2, LONG, out, "--restart")
+        assert_same(self, self.clean, out)
 
     def test_malformed_jobs_exit_2_and_touch_nothing(self):
         out = self.path("keep.h5")

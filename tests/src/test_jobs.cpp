@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <functional>
 #include <set>
 
 #include "src/backends/backend.hpp"
 #include "src/job/job_parser.hpp"
+#include "src/job/resolved_settings.hpp"
 #include "src/scan/batch_request.hpp"
 #include "src/scan/counter_rng.hpp"
 #include "src/scan/scan_space.hpp"
@@ -132,6 +134,29 @@ TEST(Jobs, OverridesReplaceCreateAndReportThemselves) {
 TEST(Jobs, SameJobSameHashWhateverTheFormatting) {
   const std::string reformatted = replace(replace(base, "k = 0.1", "k=0.1   # damping"), "rtol = 1e-9", "rtol = 1.0e-9");
   EXPECT_EQ(parse_job(base, "a.toml").hash, parse_job(reformatted, "b.toml").hash);
+}
+
+TEST(ResolvedSettings, FillInDefaultsExactlyAndNameWhatDiffers) {
+  const Job job = parse_job(base, "job.toml");
+  const std::string mine = resolved_settings(job);
+  // Defaults the job file does not mention are there, values read back exactly.
+  EXPECT_NE(mine.find(" event_probes=1 "), std::string::npos) << mine;
+  EXPECT_NE(mine.find(" rtol=1e-09 "), std::string::npos) << mine;
+  EXPECT_NE(mine.find(" section_period=6 "), std::string::npos) << mine;
+  Job other = job;
+  other.solver.rtol = {std::nextafter(1e-9, 1.0)};
+  other.solver.events.probes = 3;
+  EXPECT_EQ(settings_difference(mine, mine), "");
+  const std::string diff = settings_difference(resolved_settings(other), mine);
+  const std::string head = "event_probes: atlas 3, this build 1; rtol: atlas ", tail = ", this build 1e-09";
+  ASSERT_EQ(diff.rfind(head, 0), 0u) << diff;
+  ASSERT_GT(diff.size(), head.size() + tail.size()) << diff;
+  EXPECT_EQ(diff.substr(diff.size() - tail.size()), tail) << diff;
+  // One ulp away from 1e-9 is told apart, and printed so that it reads back exactly.
+  EXPECT_EQ(std::strtod(diff.substr(head.size(), diff.size() - head.size() - tail.size()).c_str(), nullptr),
+            other.solver.rtol[0]) << diff;
+  EXPECT_EQ(settings_difference("method=dopri5 max_steps=5", "method=dopri5"), "max_steps: atlas 5, this build (none)");
+  EXPECT_EQ(settings_difference("method=dopri5", "method=dopri5 max_steps=5"), "max_steps: atlas (none), this build 5");
 }
 
 TEST(ScanSpace, TilesCoverEveryProblemOnce) {

@@ -1,0 +1,97 @@
+#include "src/job/resolved_settings.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+namespace odeatlas {
+
+namespace {
+
+/// The shortest decimal that reads back as exactly x.
+std::string exact(double x) {
+  char buf[32];
+  for (int digits = 15; digits <= 17; ++digits) {
+    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
+    if (std::strtod(buf, nullptr) == x) break;
+  }
+  return buf;
+}
+
+std::string exact_list(const std::vector<double>& v) {
+  std::string s;
+  for (double x : v) s += (s.empty() ? "" : ",") + exact(x);
+  return s;
+}
+
+std::map<std::string, std::string> words(const std::string& description) {
+  std::map<std::string, std::string> out;
+  std::istringstream in(description);
+  std::string word;
+  while (in >> word) {
+    const std::size_t eq = word.find('=');
+    out[word.substr(0, eq)] = eq == std::string::npos ? "" : word.substr(eq + 1);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string solver_description(const SolverOptions& o) {
+  auto list = [](const std::vector<double>& v) {
+    std::string s;
+    for (double x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
+    return s;
+  };
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "method=%s rtol=%s atol=%s fixed_step=%g safety=%g min_growth=%g max_growth=%g min_step=%g "
+                "max_step=%g initial_step=%g max_steps=%lld event_time_tolerance=%g event_surface_tolerance=%g "
+                "event_probes=%d chatter_interval=%g chatter_count=%d",
+                o.method.c_str(), list(o.rtol).c_str(), list(o.atol).c_str(), o.fixed_step, o.control.safety,
+                o.control.min_growth, o.control.max_growth, o.control.min_step, o.control.max_step,
+                o.control.initial_step, o.max_steps, o.events.time_tolerance, o.events.surface_tolerance,
+                o.events.probes, o.events.chatter_interval, o.events.chatter_count);
+  return buf;
+}
+
+std::string resolved_settings(const Job& job) {
+  const SolverOptions& o = job.solver;
+  const Protocol& p = job.protocol;
+  const EarlyStop& e = p.early_stop;
+  std::ostringstream s;
+  s << "method=" << o.method << " rtol=" << exact_list(o.rtol) << " atol=" << exact_list(o.atol)
+    << " fixed_step=" << exact(o.fixed_step) << " safety=" << exact(o.control.safety)
+    << " min_growth=" << exact(o.control.min_growth) << " max_growth=" << exact(o.control.max_growth)
+    << " min_step=" << exact(o.control.min_step) << " max_step=" << exact(o.control.max_step)
+    << " initial_step=" << exact(o.control.initial_step) << " max_steps=" << o.max_steps
+    << " event_time_tolerance=" << exact(o.events.time_tolerance)
+    << " event_surface_tolerance=" << exact(o.events.surface_tolerance) << " event_probes=" << o.events.probes
+    << " chatter_interval=" << exact(o.events.chatter_interval) << " chatter_count=" << o.events.chatter_count
+    << " t0=" << exact(p.t0) << " t_end=" << exact(p.t_end) << " section_period=" << exact(p.section_period)
+    << " global_section=" << job.global_section << " transient_periods=" << p.transient_periods
+    << " recorded_periods=" << p.recorded_periods << " stop_event=" << p.stop_event << " stop_count=" << p.stop_count
+    << " early_stop_window=" << e.window << " early_stop_max_period=" << e.max_period
+    << " early_stop_tolerance=" << exact(e.tolerance) << " early_stop_recorded=" << e.recorded
+    << " early_stop_lyapunov_tolerance=" << exact(e.lyapunov_tolerance) << " section_points=" << job.section_points
+    << " max_period=" << job.max_period << " period_tolerance=" << exact(job.period_tolerance)
+    << " winding_hysteresis=" << exact(job.winding_hysteresis);
+  return s.str();
+}
+
+std::string settings_difference(const std::string& atlas, const std::string& current) {
+  const auto a = words(atlas), c = words(current);
+  std::map<std::string, int> keys;
+  for (const auto& kv : a) keys[kv.first];
+  for (const auto& kv : c) keys[kv.first];
+  std::string out;
+  for (const auto& k : keys) {
+    const auto ia = a.find(k.first), ic = c.find(k.first);
+    const std::string va = ia == a.end() ? "(none)" : ia->second, vc = ic == c.end() ? "(none)" : ic->second;
+    if (va != vc) out += (out.empty() ? "" : "; ") + k.first + ": atlas " + va + ", this build " + vc;
+  }
+  return out;
+}
+
+}  // namespace odeatlas
