@@ -407,7 +407,7 @@ void ParallelAtlas::write_tile(const TileResult& result, int rank) {
   write_entry(counts_, result.tile, atlas_status_columns, H5T_NATIVE_LLONG, counts);
   write_entry(done_, result.tile, 1, H5T_NATIVE_UCHAR, &one);  // last: the tile is complete
   const double finished = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  append_tile_timing(path_, result.tile, TileTiming{result.seconds, finished, rank});
+  append_tile_timing(path_, result.tile, TileTiming{result.seconds, finished, rank, result.backend});
 }
 
 void ParallelAtlas::close() {

@@ -46,6 +46,7 @@ struct TileResult {
   std::vector<double> y0;  ///< the initial states, [component][problem]
   BatchResult batch;
   double seconds = 0;  ///< compute time
+  std::string backend;  ///< the backend that computed it (for the run log)
 };
 
 /// The atlas opened by every rank for writing tiles.

@@ -80,6 +80,11 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank) {
       std::vector<RankLoad> loads;
       for (const auto& [rank, load] : by_rank) loads.push_back(load);
       out << fmt::format("ranks:      {}\n", load_summary(loads));
+      std::map<long long, TileTiming> done_timings;
+      for (const auto& [tile, timing] : timings)
+        if (tile >= 0 && tile < tiles && done[static_cast<std::size_t>(tile)]) done_timings[tile] = timing;
+      out << fmt::format("backends:   {}{}\n", tiles_per_backend(done_timings),
+                         mixes_backends(done_timings) ? " (mixed: these tiles agree to the solver's tolerance, not bit for bit)" : "");
       if (per_rank) out << load_table(loads) << "\n";
       if (tiles_done < tiles)
         out << fmt::format("ETA:        {:.3g} s at that rate ({} problems left)\n", (problems - problems_done) / rate,

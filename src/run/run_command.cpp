@@ -12,6 +12,7 @@
 
 #include "src/atlas/atlas.hpp"
 #include "src/atlas/rank_load.hpp"
+#include "src/atlas/run_log.hpp"
 #include "src/backends/backend.hpp"
 #include "src/job/job_parser.hpp"
 #include "src/job/resolved_settings.hpp"
@@ -141,6 +142,7 @@ void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& write
       const auto t0 = std::chrono::steady_clock::now();
       backend.run(rq, result.batch);
       result.seconds = seconds_since(t0);
+      result.backend = backend.name();
       spdlog::debug("tile {}: {} problems set up in {:.3f} s, computed in {:.3f} s (kernel {:.3f} s)", tile, rq.count,
                     std::chrono::duration<double>(t0 - filling).count(), result.seconds, result.batch.kernel_seconds);
       if (stop_requested().load()) {  // possibly cut short: recomputed on resume
@@ -322,6 +324,10 @@ int scan(const RunArguments& a, const Ranks& r) {
                  complete ? "" : fmt::format("; {} tiles left, run again to resume", static_cast<long long>(pending.size()) - sums[0]));
     if (r.size > 1) spdlog::info("load: {}", load_summary(loads));
     spdlog::debug("load per rank:\n{}", load_table(loads));
+    const auto timings = read_tile_timings(a.out);
+    if (mixes_backends(timings))
+      spdlog::warn("{} holds tiles computed on more than one backend ({}): they agree to the solver's tolerance, not bit "
+                   "for bit (odeatlas status lists them)", a.out, tiles_per_backend(timings));
   }
   if (complete) return 0;
   if (flags[1]) return 1;

@@ -305,6 +305,30 @@ class Scans(unittest.TestCase):
             self.assertIn(needle, p.stderr)
 
 
+    def test_tiles_from_several_backends_are_named(self):
+        s = subprocess.run([BIN, "status", self.clean], capture_output=True, text=True, check=True).stdout
+        self.assertIn("backends:   cpu 64 tiles\n", s)
+        # Stand in for a scan begun on GPUs and resumed on a CPU: the run log says cuda for the
+        # first tiles (one logged by an older build, without a backend), the rest are redone.
+        out = self.path("mixed.h5")
+        shutil.copy(self.clean, out)
+        with open(self.clean + ".runlog") as f:
+            lines = [l for l in f if int(l.split()[1]) < 40]
+        self.assertEqual(len(lines), 40)
+        lines = [l.replace("backend cpu", "backend cuda") for l in lines]
+        lines[0] = lines[0].split(" backend ")[0] + "\n"
+        with open(out + ".runlog", "w") as f:
+            f.writelines(lines)
+        with h5py.File(out, "r+") as f:
+            f["progress/tile_done"][40:] = 0
+        p = run(2, LONG, out)
+        self.assertIn("cpu 24 tiles, cuda 39 tiles, unrecorded 1 tile", p.stderr)
+        self.assertIn("not bit for bit", p.stderr)
+        s = subprocess.run([BIN, "status", out], capture_output=True, text=True, check=True).stdout
+        self.assertIn("backends:   cpu 24 tiles, cuda 39 tiles, unrecorded 1 tile (mixed", s)
+        assert_same(self, self.clean, out)  # the cpu computed every tile after all
+        self.assertNotIn("more than one backend", run(1, LONG, self.path("one.h5")).stderr)
+
 class AtlasContent(unittest.TestCase):
     def test_every_shipped_demo_job_runs(self):
         d = tempfile.mkdtemp(prefix="odeatlas-jobs-")
