@@ -293,6 +293,8 @@ class Scans(unittest.TestCase):
         self.assertIn("tiles:      64 of 64 done", s)
         self.assertIn("problems:   1024 of 1024 done (32 x 32)", s)
         self.assertIn("statuses:   completed 1024", s)
+        version = subprocess.run([BIN, "--version"], capture_output=True, text=True, check=True).stdout.splitlines()[0]
+        self.assertIn(f"begun by:   {version}\n", s)
         self.assertIn("problems/s", s)
         damaged = self.path("damaged.h5")
         with open(self.clean, "rb") as f:
