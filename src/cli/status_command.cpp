@@ -12,6 +12,7 @@
 #include "src/atlas/atlas.hpp"
 #include "src/atlas/rank_load.hpp"
 #include "src/atlas/run_log.hpp"
+#include "src/util/build_info.hpp"
 #include "src/util/errors.hpp"
 
 namespace odeatlas {
@@ -66,7 +67,7 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank) {
     out << fmt::format("job:        {} (hash {}), model {}\n", h5::read_string_attribute(file, "job_source"), id.job_hash,
                        h5::read_string_attribute(file, "model"));
     if (!id.code_version.empty())
-      out << fmt::format("begun by:   {}\n", id.code_version.substr(0, id.code_version.find('\n')));
+      out << fmt::format("begun by:   {}\n", build_name(id.code_version));
     out << fmt::format("problems:   {} of {} done ({})\n", problems_done, problems, shape);
     out << fmt::format("tiles:      {} of {} done ({:.1f}%)\n", tiles_done, tiles, tiles ? 100.0 * tiles_done / tiles : 100.0);
     std::string st;

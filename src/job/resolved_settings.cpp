@@ -1,27 +1,24 @@
 #include "src/job/resolved_settings.hpp"
 
+#include <fmt/format.h>
+
 #include <cstdio>
-#include <cstdlib>
 #include <map>
+#include <set>
 #include <sstream>
 
 namespace odeatlas {
 
 namespace {
 
-/// The shortest decimal that reads back as exactly x.
-std::string exact(double x) {
-  char buf[32];
-  for (int digits = 15; digits <= 17; ++digits) {
-    std::snprintf(buf, sizeof buf, "%.*g", digits, x);
-    if (std::strtod(buf, nullptr) == x) break;
-  }
-  return buf;
-}
+/// The shortest decimal that reads back as exactly x (fmt's default for doubles).
+std::string exact(double x) { return fmt::format("{}", x); }
 
-std::string exact_list(const std::vector<double>& v) {
+/// The values, each as `format` writes it, joined by commas.
+template <class Format>
+std::string joined(const std::vector<double>& v, Format format) {
   std::string s;
-  for (double x : v) s += (s.empty() ? "" : ",") + exact(x);
+  for (double x : v) s += (s.empty() ? "" : ",") + format(x);
   return s;
 }
 
@@ -39,11 +36,7 @@ std::map<std::string, std::string> words(const std::string& description) {
 }  // namespace
 
 std::string solver_description(const SolverOptions& o) {
-  auto list = [](const std::vector<double>& v) {
-    std::string s;
-    for (double x : v) s += (s.empty() ? "" : ",") + std::to_string(x);
-    return s;
-  };
+  const auto list = [](const std::vector<double>& v) { return joined(v, [](double x) { return std::to_string(x); }); };
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "method=%s rtol=%s atol=%s fixed_step=%g safety=%g min_growth=%g max_growth=%g min_step=%g "
@@ -61,7 +54,7 @@ std::string resolved_settings(const Job& job) {
   const Protocol& p = job.protocol;
   const EarlyStop& e = p.early_stop;
   std::ostringstream s;
-  s << "method=" << o.method << " rtol=" << exact_list(o.rtol) << " atol=" << exact_list(o.atol)
+  s << "method=" << o.method << " rtol=" << joined(o.rtol, exact) << " atol=" << joined(o.atol, exact)
     << " fixed_step=" << exact(o.fixed_step) << " safety=" << exact(o.control.safety)
     << " min_growth=" << exact(o.control.min_growth) << " max_growth=" << exact(o.control.max_growth)
     << " min_step=" << exact(o.control.min_step) << " max_step=" << exact(o.control.max_step)
@@ -82,14 +75,14 @@ std::string resolved_settings(const Job& job) {
 
 std::string settings_difference(const std::string& atlas, const std::string& current) {
   const auto a = words(atlas), c = words(current);
-  std::map<std::string, int> keys;
-  for (const auto& kv : a) keys[kv.first];
-  for (const auto& kv : c) keys[kv.first];
+  std::set<std::string> keys;
+  for (const auto& kv : a) keys.insert(kv.first);
+  for (const auto& kv : c) keys.insert(kv.first);
   std::string out;
-  for (const auto& k : keys) {
-    const auto ia = a.find(k.first), ic = c.find(k.first);
+  for (const std::string& key : keys) {
+    const auto ia = a.find(key), ic = c.find(key);
     const std::string va = ia == a.end() ? "(none)" : ia->second, vc = ic == c.end() ? "(none)" : ic->second;
-    if (va != vc) out += (out.empty() ? "" : "; ") + k.first + ": atlas " + va + ", this build " + vc;
+    if (va != vc) out += (out.empty() ? "" : "; ") + key + ": atlas " + va + ", this build " + vc;
   }
   return out;
 }

@@ -185,8 +185,6 @@ std::string settings_changed_since(const AtlasIdentity& id, const Job& job) {
   return "";
 }
 
-std::string first_line(const std::string& s) { return s.substr(0, s.find('\n')); }
-
 int scan(const RunArguments& a, const Ranks& r) {
   auto phase = std::chrono::steady_clock::now();
   const Job job = load_job(a.job, a.sets);
@@ -210,13 +208,14 @@ int scan(const RunArguments& a, const Ranks& r) {
       if (!changed.empty()) {
         action = static_cast<int>(AtlasAction::refuse);
         refusal = a.out + " was begun by a build that resolves this job to other settings (" + changed +
-                  "; begun by " + first_line(id.code_version) + "): resuming would mix tiles computed two ways. Use --restart "
+                  "; begun by " + build_name(id.code_version) + "): resuming would mix tiles computed two ways. Use --restart "
                   "to replace it, another --out, or the build that began it";
       } else {
         action = static_cast<int>(AtlasAction::resume);
+        const std::string theirs = build_name(id.code_version), mine = build_name(build_description());
         if (id.code_version != build_description())
           spdlog::warn("resuming {}, begun by another build ({}; this is {}): the resolved settings agree", a.out,
-                       first_line(id.code_version), first_line(build_description()));
+                       theirs == mine ? "the same version, configured otherwise" : theirs, mine);
       }
     }
     if (action == static_cast<int>(AtlasAction::create)) {  // a new atlas is written beside it, then renamed
