@@ -143,6 +143,21 @@ ODEATLAS_HD void take_sample(ProblemState<Model>& s, const Protocol& p, Observer
 
 }  // namespace detail
 
+/// An event found inside an accepted step, being landed on: the iterations after the step
+/// attempt `h` from the step's start instead of a step of their own (first the located
+/// fraction of the step, then, if needed, one Newton-corrected length), through the same
+/// attempt as every other step. On the GPU a warp whose lanes meet events at different steps
+/// thus runs one attempt an iteration, not a landing's two more beside every lane's step.
+template <int NE>
+struct Landing {
+  enum Phase : signed char { none, located, corrected };
+  Phase phase = none;
+  int event = -1;      ///< the first event of the step
+  double h = 0.0;      ///< the step to attempt from the step's start
+  double step = 0.0;   ///< the step the event was found in
+  FixedArray<bool, NE> fires;  ///< the events that happen together
+};
+
 /// Integrates a started problem until it ends: at p.t_end (completed, or time_limit when a
 /// stopping event was asked for), at the stopping event, or with a failure status. A problem
 /// that completed one phase continues from where it stopped, with its step size, when called
@@ -158,14 +173,18 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
   if (s.status == Status::completed) s.status = Status::running;
 
   Stages<Method, N> st;
+  Landing<NE> landing;
   while (s.status == Status::running) {
-    if (!(s.t < p.t_end)) {
-      s.status = p.stop_event >= 0 ? Status::time_limit : Status::completed;
-      break;
-    }
-    if (s.attempts >= cfg.max_steps) {
-      s.status = Status::max_steps;
-      break;
+    const bool landing_now = NE > 0 && landing.phase != Landing<NE>::none;
+    if (!landing_now) {
+      if (!(s.t < p.t_end)) {
+        s.status = p.stop_event >= 0 ? Status::time_limit : Status::completed;
+        break;
+      }
+      if (s.attempts >= cfg.max_steps) {
+        s.status = Status::max_steps;
+        break;
+      }
     }
     // Where this step must stop: the end, or the next section sample.
     double target = p.t_end;
@@ -178,33 +197,35 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
       }
     }
     const double h_proposed = s.h;
-    double h = h_proposed;
+    double h = landing_now ? landing.h : h_proposed;
     // A step within a rounding error of the target lands on it (no sliver step after it).
-    const bool clipped = !(h * (1.0 + 1e-12) < target - s.t);
+    const bool clipped = !landing_now && !(h * (1.0 + 1e-12) < target - s.t);
     if (clipped) h = target - s.t;
 
     Vec<N> y_new, err;
     detail::attempt_step<Method>(m, s, h, st, y_new, err);
 
     double h_next = h_proposed;
-    if (adaptive) {
-      const double norm = error_norm(s.y, y_new, err, cfg.tolerances);
-      const bool finite = all_finite(y_new) && is_finite(norm);
-      if (!finite || norm > 1.0) {
-        ++s.rejected;
-        s.h = h * (finite ? step_factor<Method::error_order>(norm, false, ctl) : ctl.min_growth);
-        if (s.h < ctl.min_step) s.status = finite ? Status::step_underflow : Status::non_finite;
-        continue;
+    if (!landing_now) {
+      if (adaptive) {
+        const double norm = error_norm(s.y, y_new, err, cfg.tolerances);
+        const bool finite = all_finite(y_new) && is_finite(norm);
+        if (!finite || norm > 1.0) {
+          ++s.rejected;
+          s.h = h * (finite ? step_factor<Method::error_order>(norm, false, ctl) : ctl.min_growth);
+          if (s.h < ctl.min_step) s.status = finite ? Status::step_underflow : Status::non_finite;
+          continue;
+        }
+        const double grown = min_value(h * step_factor<Method::error_order>(norm, true, ctl), ctl.max_step);
+        h_next = clipped ? min_value(max_value(grown, h_proposed), ctl.max_step) : grown;
+      } else if (!all_finite(y_new)) {
+        s.status = Status::non_finite;
+        break;
       }
-      const double grown = min_value(h * step_factor<Method::error_order>(norm, true, ctl), ctl.max_step);
-      h_next = clipped ? min_value(max_value(grown, h_proposed), ctl.max_step) : grown;
-    } else if (!all_finite(y_new)) {
-      s.status = Status::non_finite;
-      break;
-    }
-    if (!clipped && !(s.t + h > s.t)) {
-      s.status = Status::step_underflow;
-      break;
+      if (!clipped && !(s.t + h > s.t)) {
+        s.status = Status::step_underflow;
+        break;
+      }
     }
     const double t_new = clipped ? target : s.t + h;
     Vec<N> f_new;
@@ -212,52 +233,60 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     const bool recording = p.section_period > 0 ? s.samples >= p.transient_periods : true;
 
     if constexpr (NE > 0) {
-      const ContinuousExtension<Method, N> ext{s.y, y_new, s.f, f_new, st, h};
-      FixedArray<double, NE> g_end;
-      FixedArray<signed char, NE> side_end;
-      const EventHits<NE> hits = scan_events(m, s, ext, y_new, h, cfg.events, g_end, side_end);
-      if (hits.first >= 0) {
-        // Land on the event with a real step of the method from the step's start, so the
-        // state at the event has the method's accuracy, not the interpolant's.
-        const double theta = hits.first_theta;
-        double t_event = (theta >= 1.0) ? t_new : s.t + theta * h;
-        Vec<N> y_event = y_new, f_event = f_new;
-        if (theta < 1.0) {
-          double h_event = theta * h;
-          detail::attempt_step<Method>(m, s, h_event, st, y_event, err);
-          detail::derivative_after_step<Method>(m, s, st, t_event, y_event, f_event);
-          // One Newton correction on real steps: the interpolant's location error (O(h^4) for
-          // the Hermite cubic) becomes second order in itself.
-          const double g_event = m.event(hits.first, t_event, y_event);
-          if (g_event != 0.0) {
-            const double dt = -g_event / departure_rate(m, hits.first, t_event, y_event, f_event, h_event);
-            if (is_finite(dt) && abs_value(dt) < 0.1 * h_event && h_event + dt <= h) {
-              h_event += dt;
-              t_event = s.t + h_event;
-              detail::attempt_step<Method>(m, s, h_event, st, y_event, err);
-              detail::derivative_after_step<Method>(m, s, st, t_event, y_event, f_event);
-            }
+      bool at_event = landing_now;
+      if (landing_now && landing.phase == Landing<NE>::located) {
+        // One Newton correction on real steps: the interpolant's location error (O(h^4) for
+        // the Hermite cubic) becomes second order in itself.
+        const double g_event = m.event(landing.event, t_new, y_new);
+        if (g_event != 0.0) {
+          const double dt = -g_event / departure_rate(m, landing.event, t_new, y_new, f_new, h);
+          if (is_finite(dt) && abs_value(dt) < 0.1 * h && h + dt <= landing.step) {
+            landing.h = h + dt;
+            landing.phase = Landing<NE>::corrected;
+            continue;
           }
         }
-        // Events located within the time tolerance of the first one happen together.
-        const double width = cfg.events.time_tolerance * max_value(1.0, abs_value(s.t)) / h;
-        FixedArray<bool, NE> fires;
-        ODEATLAS_UNROLL
-        for (int e = 0; e < NE; ++e) fires[e] = hits.theta[e] <= theta + width;
-        s.t = t_event;
-        s.y = y_event;
-        normalize_step_end(m, s.y, f_event);
-        s.h = h_next;
+      }
+      if (!landing_now) {
+        const ContinuousExtension<Method, N> ext{s.y, y_new, s.f, f_new, st, h};
+        FixedArray<double, NE> g_end;
+        FixedArray<signed char, NE> side_end;
+        const EventHits<NE> hits = scan_events(m, s, ext, y_new, h, cfg.events, g_end, side_end);
+        // The sides at the step's end, or, at an event, the sides the trajectory arrives on
+        // (kept here while landing: the problem's own state holds what a landing needs).
+        s.event_side = side_end;
+        if (hits.first >= 0) {
+          // Events located within the time tolerance of the first one happen together.
+          const double theta = hits.first_theta;
+          const double width = cfg.events.time_tolerance * max_value(1.0, abs_value(s.t)) / h;
+          ODEATLAS_UNROLL
+          for (int e = 0; e < NE; ++e) landing.fires[e] = hits.theta[e] <= theta + width;
+          s.h = h_next;
+          if (theta < 1.0) {
+            // Land on the event with a real step of the method from the step's start, so the
+            // state at the event has the method's accuracy, not the interpolant's.
+            landing.phase = Landing<NE>::located;
+            landing.event = hits.first;
+            landing.h = theta * h;
+            landing.step = h;
+            continue;
+          }
+          at_event = true;  // at the step's end
+        } else {
+          s.event_value = g_end;
+        }
+      }
+      if (at_event) {
+        landing.phase = Landing<NE>::none;
+        s.t = t_new;
+        s.y = y_new;
+        normalize_step_end(m, s.y, f_new);
         ++s.accepted;
-        obs.on_step(s.t, s.y, f_event, recording);
-        if (!detail::handle_events(m, s, fires, side_end, p, cfg.events, obs)) break;
+        obs.on_step(s.t, s.y, f_new, recording);
+        const FixedArray<signed char, NE> arrival = s.event_side;
+        if (!detail::handle_events(m, s, landing.fires, arrival, p, cfg.events, obs)) break;
         if (sample_target && s.t == target) detail::take_sample(s, p, obs);
         continue;
-      }
-      ODEATLAS_UNROLL
-      for (int e = 0; e < NE; ++e) {
-        s.event_side[e] = side_end[e];
-        s.event_value[e] = g_end[e];
       }
     }
 
