@@ -11,6 +11,7 @@ add_executable(test_kernels
   kernels/test_floquet.cpp
   kernels/test_keller_miksis.cpp
   kernels/test_pressure_relief_valve.cpp
+  kernels/test_root_finder.cpp
   kernels/test_sections.cpp
   kernels/test_status.cpp
   kernels/test_tangent.cpp)
