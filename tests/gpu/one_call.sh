@@ -10,7 +10,8 @@
 # resumed (ranks_one_gpu.sh: $OUT/ranks.txt, $OUT/atlases.tgz), PRV with other event probe counts,
 # and Nsight Compute's sections of the PRV kernel. The call's limit may cut the last parts:
 # everything before them is packed.
-# usage: tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
+# usage: [PARTS="bench prv ..."] tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
+#   (PARTS: only the parts named, in this script's order, for a call with little device time)
 #   (BUNDLE: bundle-runtime of build-cuda/odeatlas and test_gpu; VARIANTS: its folder's
 #   bin/odeatlas_mb*, e.g. odeatlas_mbK built with -DODEATLAS_CUDA_MIN_BLOCKS=K)
 set -u
@@ -28,6 +29,7 @@ timed() {
 part() {  # name, then the command: timed, logged in times.txt, results packed
   local name=$1 s=$(date +%s)
   shift
+  case " ${PARTS:-all} " in *" all "* | *" $name "*) ;; *) return 0 ;; esac
   "$@"
   echo "$name: exit $?, $(($(date +%s) - s)) s" >>"$R/times.txt"
   rm -f "$R"/*.tmp
