@@ -56,6 +56,17 @@ TEST(RootFinder, ARootNextToAnEndIsNotBisectedFromTheOtherEnd) {
   for (double root : {1e-6, 1e-8, 2e-10}) expect_located({root, -1.0, 0.3}, 1e-10, 6);
 }
 
+TEST(RootFinder, AToleranceBelowRoundingNarrowsTheBracketToAdjacentNumbers) {
+  // A secant point that rounds onto an end must not end the search early.
+  for (double curvature : {0.0, 0.5, -0.5}) {
+    const Quadratic g{0.3, 1.0, curvature};
+    const double x = locate_sign_change(g, 0.0, 1.0, g(0.0), g(1.0), 1e-300);
+    EXPECT_GE(x, 0.3);
+    EXPECT_LE(x - 0.3, 4 * 0x1p-53) << "curvature " << curvature;
+    EXPECT_LE(g.calls - 2, 200);
+  }
+}
+
 TEST(RootFinder, StaysBoundedOnAFunctionFlatAtItsRoot) {
   // g = (x - r)^3: no superlinear convergence for false position; the forced bisection bounds it.
   struct Cubic {
