@@ -234,20 +234,21 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
 
     if constexpr (NE > 0) {
       bool at_event = landing_now;
-      if (landing_now && landing.phase == Landing<NE>::located) {
-        // One Newton correction on real steps: the interpolant's location error (O(h^4) for
-        // the Hermite cubic) becomes second order in itself.
-        const double g_event = m.event(landing.event, t_new, y_new);
-        if (g_event != 0.0) {
-          const double dt = -g_event / departure_rate(m, landing.event, t_new, y_new, f_new, h);
-          if (is_finite(dt) && abs_value(dt) < 0.1 * h && h + dt <= landing.step) {
-            landing.h = h + dt;
-            landing.phase = Landing<NE>::corrected;
-            continue;
+      if (landing_now) {
+        if (landing.phase == Landing<NE>::located) {
+          // One Newton correction on real steps: the interpolant's location error (O(h^4) for
+          // the Hermite cubic) becomes second order in itself.
+          const double g_event = m.event(landing.event, t_new, y_new);
+          if (g_event != 0.0) {
+            const double dt = -g_event / departure_rate(m, landing.event, t_new, y_new, f_new, h);
+            if (is_finite(dt) && abs_value(dt) < 0.1 * h && h + dt <= landing.step) {
+              landing.h = h + dt;
+              landing.phase = Landing<NE>::corrected;
+              continue;
+            }
           }
         }
-      }
-      if (!landing_now) {
+      } else {
         const ContinuousExtension<Method, N> ext{s.y, y_new, s.f, f_new, st, h};
         FixedArray<double, NE> g_end;
         FixedArray<signed char, NE> side_end;

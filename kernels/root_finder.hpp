@@ -18,7 +18,7 @@ ODEATLAS_HD double locate_sign_change(const F& g, double a, double b, double ga,
                                       double width, int max_iterations = 200) {
   int side = 0;  // which end moved last time: when the same one moves twice, the other end's value
                  // is scaled down (Anderson-Bjorck), so that end moves too
-  double last_width = b - a;
+  double last_width = 0.0;  // the bracket's width at the last multiple of four iterations
   for (int it = 0; it < max_iterations && b - a > width; ++it) {
     double x = (a * gb - b * ga) / (gb - ga);
     const double w = b - a;

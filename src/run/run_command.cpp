@@ -212,10 +212,11 @@ int scan(const RunArguments& a, const Ranks& r) {
                   "to replace it, another --out, or the build that began it";
       } else {
         action = static_cast<int>(AtlasAction::resume);
-        const std::string theirs = build_name(id.code_version), mine = build_name(build_description());
-        if (id.code_version != build_description())
+        if (id.code_version != build_description()) {
+          const std::string theirs = build_name(id.code_version), mine = build_name(build_description());
           spdlog::warn("resuming {}, begun by another build ({}; this is {}): the resolved settings agree", a.out,
                        theirs == mine ? "the same version, configured otherwise" : theirs, mine);
+        }
       }
     }
     if (action == static_cast<int>(AtlasAction::create)) {  // a new atlas is written beside it, then renamed

@@ -11,7 +11,8 @@
 # and Nsight Compute's sections of the PRV kernel. The call's limit may cut the last parts:
 # everything before them is packed.
 # usage: [PARTS="bench prv ..."] tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
-#   (PARTS: only the parts named, in this script's order, for a call with little device time)
+#   (PARTS: only the parts named, in this script's order, for a call with little device time,
+#   e.g. PARTS="bench prv tuning test_gpu")
 #   (BUNDLE: bundle-runtime of build-cuda/odeatlas and test_gpu; VARIANTS: its folder's
 #   bin/odeatlas_mb*, e.g. odeatlas_mbK built with -DODEATLAS_CUDA_MIN_BLOCKS=K)
 set -u
