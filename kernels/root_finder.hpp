@@ -29,8 +29,10 @@ ODEATLAS_HD double locate_sign_change(const F& g, double a, double b, double ga,
     // then bracketed by this evaluation. (A guard relative to the bracket, as before, turned
     // such a root into a bisection from the other end: some 30 evaluations an event.)
     x = min_value(max_value(x, a + 0.5 * width), b - 0.5 * width);
-    if (!(x > a && x < b)) x = 0.5 * (a + b);  // on an end (a tolerance below its rounding)
-    if (!(x > a && x < b)) break;              // no representable point left inside
+    if (!(x > a && x < b)) {  // on an end: the tolerance is below the ends' rounding
+      x = 0.5 * (a + b);
+      if (!(x > a && x < b)) break;  // no representable point left inside
+    }
     const double gx = g(x);
     if ((gx < 0) == (gb < 0) && gx != 0.0) {
       if (side == -1) {
