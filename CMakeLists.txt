@@ -77,6 +77,17 @@ add_custom_target(odeatlas_version
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.cpp VERBATIM)
 configure_file(src/util/build_info.cpp.in ${CMAKE_BINARY_DIR}/generated/build_info.cpp @ONLY)
 
+# The sources that decide a problem's numbers (models, kernels) and the compiler flags: hashed at
+# every build into each atlas's identity (docs/atlas.md, "What makes an atlas the same job").
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _odeatlas_build_type)
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_odeatlas_build_type}}" _odeatlas_flags)
+string(REGEX REPLACE " +" "_" _odeatlas_flags "${_odeatlas_flags}")
+set(ODEATLAS_FP_BUILD "${CMAKE_CXX_COMPILER_ID}-${CMAKE_CXX_COMPILER_VERSION}:${_odeatlas_flags}")
+add_custom_target(odeatlas_source_hashes
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/source_hashes.cpp
+          -DODEATLAS_FP_BUILD=${ODEATLAS_FP_BUILD} -P ${CMAKE_SOURCE_DIR}/cmake/source_hashes.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/source_hashes.cpp VERBATIM)
+
 # --- The numerical core (header-only, single source) -------------------------------------------
 add_library(odeatlas_kernels INTERFACE)
 target_include_directories(odeatlas_kernels INTERFACE ${CMAKE_SOURCE_DIR})
@@ -89,7 +100,11 @@ add_library(odeatlas_core STATIC
   src/analysis/focal_refinement.cpp
   src/analysis/jump_lines.cpp
   src/atlas/atlas.cpp
+  src/atlas/atlas_budget.cpp
+  src/atlas/atlas_check.cpp
+  src/atlas/atlas_lock.cpp
   src/atlas/field_grid.cpp
+  src/atlas/field_layout.cpp
   src/atlas/h5.cpp
   src/atlas/rank_load.cpp
   src/atlas/run_log.cpp
@@ -101,6 +116,7 @@ add_library(odeatlas_core STATIC
   src/cli/render_command.cpp
   src/cli/status_command.cpp
   src/cli/trace_command.cpp
+  src/job/job_difference.cpp
   src/job/job_parser.cpp
   src/job/resolved_settings.cpp
   src/model_catalog.cpp
@@ -117,14 +133,16 @@ add_library(odeatlas_core STATIC
   src/scan/batch_request.cpp
   src/scan/scan_space.cpp
   src/solver_keys.cpp
+  src/util/disk_space.cpp
   src/util/huge_pages.cpp
   src/util/logging.cpp
   src/util/output_path.cpp
   src/util/parse.cpp
   src/util/rational.cpp
   ${CMAKE_BINARY_DIR}/generated/build_info.cpp
-  ${CMAKE_BINARY_DIR}/generated/version.cpp)
-add_dependencies(odeatlas_core odeatlas_version)
+  ${CMAKE_BINARY_DIR}/generated/version.cpp
+  ${CMAKE_BINARY_DIR}/generated/source_hashes.cpp)
+add_dependencies(odeatlas_core odeatlas_version odeatlas_source_hashes)
 target_link_libraries(odeatlas_core PUBLIC odeatlas_kernels MPI::MPI_CXX HDF5::HDF5 ${HDF5_HL_LIBRARIES}
                                            spdlog::spdlog fmt::fmt CLI11::CLI11 OpenMP::OpenMP_CXX
                                            tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG Freetype::Freetype)

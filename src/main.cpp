@@ -1,5 +1,6 @@
 // The odeatlas command line: subcommands, and the one place where errors become exit codes.
 #include <CLI/CLI.hpp>
+#include <hdf5.h>
 #include <spdlog/spdlog.h>
 
 #include <iostream>
@@ -17,6 +18,9 @@
 
 int main(int argc, char** argv) {
   using namespace odeatlas;
+  // Every HDF5 object is closed by its owner; a close that failed (a full disk) must not be
+  // retried by HDF5's exit handler, which then crashes. Before any other HDF5 call.
+  H5dont_atexit();
   CLI::App app{"odeatlas: brute-force maps of nonlinear ODE dynamics on CPUs and GPUs"};
   app.require_subcommand(1);
   app.fallthrough();  // --log-level may follow the subcommand
@@ -39,6 +43,28 @@ int main(int argc, char** argv) {
   status->add_option("atlas", status_path, "atlas file")->required();
   bool status_per_rank = false;
   status->add_flag("--ranks", status_per_rank, "a line per rank: tiles, problems and tile compute time (load balance)");
+  bool status_verify = false;
+  status->add_flag("--verify", status_verify, "read every done tile's status values and check them against its counts (reads /status)");
+  // The first word that is no option names the command: say so when it names none.
+  for (int i = 1; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word == "--log-level") {
+      ++i;
+      continue;
+    }
+    if (word.rfind('-', 0) == 0) continue;
+    std::string known;
+    bool found = false;
+    for (const CLI::App* s : app.get_subcommands([](CLI::App*) { return true; })) {
+      known += (known.empty() ? "" : ", ") + s->get_name();
+      found = found || s->get_name() == word;
+    }
+    if (!found) {
+      std::cerr << "odeatlas: error: '" << word << "' is not a command (" << known << "); see odeatlas --help\n";
+      return 2;
+    }
+    break;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -64,7 +90,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (status->parsed()) {
-      print_status(status_path, std::cout, status_per_rank);
+      print_status(status_path, std::cout, status_per_rank, status_verify);
       return 0;
     }
   } catch (const InputError& e) {

@@ -48,6 +48,13 @@ add_test(NAME scan.mpi
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scan/test_scans.py $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(scan.mpi PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE LABELS mpi)
 
+# Nothing corrupts or silently loses an atlas: concurrent writers, stale locks, job limits,
+# signals in every phase, full disks (small tmpfs mounts: skipped without root), leftovers,
+# damaged atlases, identity, provenance. Real concurrent processes: run alone.
+add_test(NAME scan.hardening
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scan/test_hardening.py $<TARGET_FILE:odeatlas>)
+set_tests_properties(scan.hardening PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+
 # The multi-GPU call's script (tests/gpu/multi_gpu_runs.sh) on two CPU ranks: scaling rows,
 # load lines, SIGKILL mid-scan and resume to the same atlas. Kills mid-run: run alone.
 add_test(NAME scan.multi_gpu_script

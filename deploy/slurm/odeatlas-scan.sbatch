@@ -56,6 +56,12 @@ while kill -0 "$pid" 2>/dev/null; do  # wait returns early when a trap runs: wai
 done
 wait "$pid"  # the launcher's own exit status, also when it ended while a trap ran
 rc=$?
+# mpirun signalled with TERM stops the ranks cleanly (75) yet itself exits 1 (Open MPI's
+# behaviour): after a stop request, judge by the atlas, not by the launcher's code.
+if [ "$warned" = 1 ] && [ "$rc" -ne 0 ] && [ "$rc" -ne 75 ] && "$ODEATLAS" status "$ATLAS" >/dev/null 2>&1; then
+  say "the launcher exited $rc after the stop request, and the atlas is consistent: taken as interrupted"
+  rc=75
+fi
 
 case $rc in
   0)

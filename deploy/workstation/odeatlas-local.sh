@@ -44,12 +44,16 @@ else
   setsid "${MPIRUN:-mpirun}" -np "$ranks" --oversubscribe --bind-to none ${mpi_env[@]+"${mpi_env[@]}"} \
     "$odeatlas" run "$job" --out "$atlas" --backend "$backend" "$@" &
   pid=$!
-  trap 'echo "odeatlas-local: stopping (the ranks finish writing)"; kill -USR1 $pid 2>/dev/null' INT TERM
+  stopping=0
+  trap 'stopping=1; echo "odeatlas-local: stopping (the ranks finish writing)"; kill -USR1 $pid 2>/dev/null' INT TERM
   while kill -0 "$pid" 2>/dev/null; do  # wait returns early when the trap runs
     wait "$pid"
   done
   wait "$pid"  # mpirun's own exit status, also when it ended while the trap ran
   rc=$?
+  # After a stop request mpirun may exit 1 although every rank stopped cleanly (75): judge by
+  # the atlas, not by mpirun's code.
+  if [ "$stopping" = 1 ] && [ "$rc" -ne 0 ] && [ "$rc" -ne 75 ] && "$odeatlas" status "$atlas" >/dev/null 2>&1; then rc=75; fi
 fi
 case $rc in
   0) echo "odeatlas-local: $atlas is complete" ;;

@@ -1,68 +1,33 @@
 // The atlas: creation, identity, parallel tile writes.
 #include "src/atlas/atlas.hpp"
 
+#include <fmt/format.h>
 #include <hdf5_hl.h>
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <sys/stat.h>
 
+#include <filesystem>
+
+#include "src/atlas/atlas_budget.hpp"
+#include "src/atlas/field_layout.hpp"
 #include "src/atlas/run_log.hpp"
 #include "src/job/resolved_settings.hpp"
 #include "src/scan/attractors.hpp"
 #include "src/model_catalog.hpp"
 #include "src/util/build_info.hpp"
+#include "src/util/disk_space.hpp"
 #include "src/util/huge_pages.hpp"
 
 namespace odeatlas {
 namespace {
-
-int kept_section_points(const Job& job) { return std::min(job.section_points, job.protocol.recorded_periods); }
-
-struct FieldLayout {
-  Field field;
-  hid_t file_type, mem_type;
-  std::vector<hsize_t> trailing;
-  std::vector<std::string> trailing_dims;  ///< coordinate dataset names under /coords
-  const char* description;
-  bool per_grid_point = false;  ///< one value per grid point: the member dimension is dropped
-};
-
-std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
-  const hsize_t nc = job.components.size();
-  const hsize_t ns = static_cast<hsize_t>(kept_section_points(job));
-  const hsize_t ne = model.events.size();
-  std::vector<FieldLayout> out;
-  for (Field f : job.fields) {
-    switch (f) {
-      case Field::status: out.push_back({f, H5T_STD_I8LE, H5T_NATIVE_SCHAR, {}, {}, "how each problem ended (docs/solver.md); -1: not computed"}); break;
-      case Field::t_end: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "time at which the problem ended"}); break;
-      case Field::y_end: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "final state"}); break;
-      case Field::y0: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "initial state"}); break;
-      case Field::max: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "maximum over the recorded part (accepted steps)"}); break;
-      case Field::min: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "minimum over the recorded part (accepted steps)"}); break;
-      case Field::sections: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {ns, nc}, {"section_time", "component"}, "the last recorded section points (NaN where a problem recorded fewer)"}); break;
-      case Field::period: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "period of the attractor on the section (1..max_period; 0: none found)"}); break;
-      case Field::attractor: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "index of the member's attractor at its grid point (-1: not periodic)"}); break;
-      case Field::attractor_count: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "distinct periodic attractors among the grid point's members", true}); break;
-      case Field::basin_share: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {static_cast<hsize_t>(job.ensemble.count)}, {"attractor_index"}, "share of the members on each attractor (a crude basin size; NaN past the count)", true}); break;
-      case Field::lyapunov: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "largest Lyapunov exponent over the recorded part, per unit of model time"}); break;
-      case Field::collapse: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {2}, {"collapse_value"}, "max of y1 over the recorded part, then the min of y1 after it"}); break;
-      case Field::event_counts: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {ne}, {"event"}, "occurrences of each event"}); break;
-      case Field::event_time: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "time of the last occurrence of the stopping event (of any event without one); NaN: none"}); break;
-      case Field::event_state: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {nc}, {"component"}, "state just before the affect at that occurrence (y2E of the grazing protocol)"}); break;
-      case Field::min_speed: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "least phase-space speed |f(t, y)| over the recorded steps (0 in the limit: the trajectory runs into an equilibrium)"}); break;
-      case Field::winding: out.push_back({f, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, {}, "winding number: maxima of y1 per section period over the recorded part"}); break;
-      case Field::transient_length: out.push_back({f, H5T_STD_I32LE, H5T_NATIVE_INT, {}, {}, "section periods of transient run (protocol.early_stop may end it before transient_periods)"}); break;
-      case Field::accepted_steps: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, {}, "accepted steps"}); break;
-      case Field::rejected_steps: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, {}, "rejected steps"}); break;
-      case Field::rhs_evaluations: out.push_back({f, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, {}, "right-hand-side evaluations"}); break;
-    }
-  }
-  return out;
-}
 
 h5::Handle make_coordinate(hid_t group, const std::string& name, const std::vector<double>& values, const std::string& unit) {
   h5::Handle space = h5::simple_space({values.size()});
@@ -115,16 +80,65 @@ AtlasIdentity inspect_atlas(const std::string& path) {
   }
   id.is_atlas = true;
   id.job_hash = h5::read_string_attribute(file, "job_hash");
+  if (h5::has_attribute(file, "job_text")) id.job_text = h5::read_string_attribute(file, "job_text");
   if (h5::has_attribute(file, "resolved_settings")) id.resolved_settings = h5::read_string_attribute(file, "resolved_settings");
+  if (h5::has_attribute(file, "resolved_problem")) id.resolved_problem = h5::read_string_attribute(file, "resolved_problem");
   if (h5::has_attribute(file, "solver")) id.solver = h5::read_string_attribute(file, "solver");
   if (h5::has_attribute(file, "code_version")) id.code_version = h5::read_string_attribute(file, "code_version");
   return id;
 }
 
-void create_atlas(const std::string& path, const Job& job, const ScanSpace& space) {
-  h5::quiet_errors();
+namespace {
+
+/// Writes `data` (row-major over the box, then the trailing dims) into the box of a dataset.
+void write_box(hid_t dset, const Box& box, const std::vector<hsize_t>& trailing, hid_t mem_type, const void* data) {
+  std::vector<hsize_t> start, count;
+  for (std::size_t k = 0; k < box.start.size(); ++k) {
+    start.push_back(static_cast<hsize_t>(box.start[k]));
+    count.push_back(static_cast<hsize_t>(box.count[k]));
+  }
+  for (hsize_t t : trailing) {
+    start.push_back(0);
+    count.push_back(t);
+  }
+  h5::Handle fspace(H5Dget_space(dset), "dataspace");
+  h5::check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select tile");
+  h5::Handle mspace = h5::simple_space(count);
+  h5::check(H5Dwrite(dset, mem_type, mspace, fspace, H5P_DEFAULT, data), "write tile");
+}
+
+void write_entry(hid_t dset, long long tile, hsize_t width, hid_t mem_type, const void* data) {
+  h5::Handle fspace(H5Dget_space(dset), "dataspace");
+  const int rank = H5Sget_simple_extent_ndims(fspace);
+  hsize_t start[2] = {static_cast<hsize_t>(tile), 0}, count[2] = {1, width};
+  h5::check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr), "select progress");
+  h5::Handle mspace = h5::simple_space(std::vector<hsize_t>(count, count + rank));
+  h5::check(H5Dwrite(dset, mem_type, mspace, fspace, H5P_DEFAULT, data), "write progress");
+}
+
+}  // namespace
+
+namespace {
+
+void stop_if_asked(const std::atomic<bool>* cancel) {
+  if (cancel && cancel->load()) throw CreationStopped("the creation of the atlas was stopped");
+}
+
+/// Writes every value of `status` (-1: not computed) tile by tile, so that a stop is honoured
+/// between tiles however large the atlas.
+void fill_status(hid_t status, const ScanSpace& space, const std::atomic<bool>* cancel) {
+  std::vector<signed char> not_computed;
+  for (long long t = 0; t < space.tile_count(); ++t) {
+    if ((t & 63) == 0) stop_if_asked(cancel);
+    const Box box = space.tile_box(t);
+    not_computed.assign(static_cast<std::size_t>(box.size()), -1);
+    write_box(status, box, {}, H5T_NATIVE_SCHAR, not_computed.data());
+  }
+}
+
+/// The whole new atlas at `tmp`, every dataset allocated, closed on return.
+void write_new_atlas(const std::string& tmp, const Job& job, const ScanSpace& space, const std::atomic<bool>* cancel) {
   const ModelInfo& model = find_model(job.model);
-  const std::string tmp = path + ".creating-" + std::to_string(getpid());
   {
     h5::Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + tmp);
     h5::write_attribute(file, "odeatlas_format", std::string(atlas_format));
@@ -144,6 +158,7 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
     h5::write_attribute(file, "initial_state", job.initial_state);
     h5::write_attribute(file, "solver", solver_description(job.solver));
     h5::write_attribute(file, "resolved_settings", resolved_settings(job));
+    h5::write_attribute(file, "resolved_problem", resolved_problem(job));
     h5::write_attribute(file, "tile_size", job.tile_size);
     h5::write_attribute(file, "problem_count", space.problem_count());
     h5::write_attribute(file, "tile_count", space.tile_count());
@@ -230,7 +245,8 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
       // Only `status` is filled at creation (-1: not computed); the bulky fields are allocated
       // but not written, so creating a campaign-sized atlas costs metadata, not a pass over
       // the file (their values for problems not yet computed are unspecified, usually 0).
-      if (f.field != Field::status) h5::check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "fill time");
+      // `status` is then written tile by tile (fill_status), interruptibly.
+      h5::check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "fill time");
       h5::Handle fspace = h5::simple_space(dims);
       const char* name = field_name(f.field);
       h5::Handle d(H5Dcreate2(file, name, f.file_type, fspace, H5P_DEFAULT, dcpl, H5P_DEFAULT), std::string("create /") + name);
@@ -261,7 +277,69 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
     const long long zero_ll = 0;
     make_progress(progress, "tile_done", H5T_STD_U8LE, {nt}, &zero);
     make_progress(progress, "tile_status_counts", H5T_STD_I64LE, {nt, atlas_status_columns}, &zero_ll);
+    for (const auto& [name, width] : {std::pair{"tile_backend", provenance_backend_chars}, std::pair{"tile_build", provenance_build_chars},
+                                      std::pair{"tile_host", provenance_host_chars}}) {
+      h5::Handle type(H5Tcopy(H5T_C_S1), "string type");
+      h5::check(H5Tset_size(type, static_cast<std::size_t>(width)), "string size");
+      h5::check(H5Tset_strpad(type, H5T_STR_NULLPAD), "string padding");
+      const std::string empty(static_cast<std::size_t>(width), '\0');
+      make_progress(progress, name, type, {nt}, empty.data());
+    }
+    stop_if_asked(cancel);
+    h5::Handle status(H5Dopen2(file, "/status", H5P_DEFAULT), "open /status");
+    fill_status(status, space, cancel);
     h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+  }
+}
+
+/// Allocates the disk blocks of the file's unwritten parts (the fields are allocated in the
+/// file but not written: holes), so that a full disk shows now, not hours into the scan.
+/// Metadata-only where the file system implements fallocate (ext4, XFS, Lustre, GPFS, NFS 4.2);
+/// skipped where it does not.
+void reserve_blocks(const std::string& tmp) {
+  const int fd = ::open(tmp.c_str(), O_RDWR);
+  if (fd < 0) throw std::runtime_error("cannot reopen " + tmp + ": " + std::strerror(errno));
+  struct stat st;
+  int failure = 0;
+  if (fstat(fd, &st) == 0 && st.st_size > 0 && fallocate(fd, 0, 0, st.st_size) != 0) failure = errno;
+  ::close(fd);
+  if (failure && failure != EOPNOTSUPP && failure != ENOSYS)
+    throw std::runtime_error("cannot reserve the atlas's space: " + std::string(std::strerror(failure)));
+}
+
+}  // namespace
+
+std::string creating_path(const std::string& path) { return path + ".creating-" + std::to_string(getpid()); }
+
+std::vector<std::string> leftover_creations(const std::string& path) {
+  std::vector<std::string> out;
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::absolute(path, ec);
+  const std::string prefix = p.filename().string() + ".creating-";
+  for (const auto& entry : std::filesystem::directory_iterator(p.parent_path(), ec))
+    if (entry.path().filename().string().rfind(prefix, 0) == 0) out.push_back(entry.path().string());
+  return out;
+}
+
+void create_atlas(const std::string& path, const Job& job, const ScanSpace& space, const std::atomic<bool>* cancel) {
+  h5::quiet_errors();
+  const std::string tmp = creating_path(path);
+  try {
+    write_new_atlas(tmp, job, space, cancel);
+    stop_if_asked(cancel);
+    reserve_blocks(tmp);
+  } catch (const CreationStopped&) {
+    std::remove(tmp.c_str());
+    throw;
+  } catch (const std::exception& e) {
+    std::remove(tmp.c_str());
+    // A failed write has no errno that HDF5 passes on: judge by the space that is left.
+    const FileSystemSpace fs = file_system_of(path);
+    const double needed = atlas_budget(job, space, 1).atlas_bytes;
+    if (fs.known && fs.free_bytes < needed)
+      throw std::runtime_error(fmt::format("no space left on {} for {} (needed about {}, {} free): nothing was written",
+                                           describe_file_system(fs, path), path, format_bytes(needed), format_bytes(fs.free_bytes)));
+    throw std::runtime_error(std::string(e.what()) + " while creating " + path + " (nothing was written)");
   }
   reset_run_log(path);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
@@ -288,35 +366,28 @@ ParallelAtlas::ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& 
                        f.trailing, f.per_grid_point});
   done_ = h5::Handle(H5Dopen2(file_, "/progress/tile_done", H5P_DEFAULT), "open progress");
   counts_ = h5::Handle(H5Dopen2(file_, "/progress/tile_status_counts", H5P_DEFAULT), "open progress");
+  const auto optional = [&](const char* name) {
+    return H5Lexists(file_, name, H5P_DEFAULT) > 0 ? h5::Handle(H5Dopen2(file_, name, H5P_DEFAULT), name) : h5::Handle();
+  };
+  backend_ = optional("/progress/tile_backend");
+  build_ = optional("/progress/tile_build");
+  host_ = optional("/progress/tile_host");
+  sync_fd_ = ::open(path.c_str(), O_RDONLY);
+  if (sync_fd_ < 0) throw std::runtime_error("cannot open " + path + " to sync it: " + std::strerror(errno));
+}
+
+ParallelAtlas::~ParallelAtlas() {
+  if (sync_fd_ >= 0) ::close(sync_fd_);
+}
+
+void ParallelAtlas::sync() {
+  // fsync flushes every dirty page of the file on this client, whichever descriptor wrote it
+  // (MPI-IO writes through the same page cache: ROMIO's pwrite).
+  if (fsync(sync_fd_) != 0 && errno != EINVAL && errno != EROFS)
+    throw std::runtime_error("cannot make " + path_ + " durable (fsync): " + std::strerror(errno));
 }
 
 namespace {
-
-/// Writes `data` (row-major over the box, then the trailing dims) into the box of a dataset.
-void write_box(hid_t dset, const Box& box, const std::vector<hsize_t>& trailing, hid_t mem_type, const void* data) {
-  std::vector<hsize_t> start, count;
-  for (std::size_t k = 0; k < box.start.size(); ++k) {
-    start.push_back(static_cast<hsize_t>(box.start[k]));
-    count.push_back(static_cast<hsize_t>(box.count[k]));
-  }
-  for (hsize_t t : trailing) {
-    start.push_back(0);
-    count.push_back(t);
-  }
-  h5::Handle fspace(H5Dget_space(dset), "dataspace");
-  h5::check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select tile");
-  h5::Handle mspace = h5::simple_space(count);
-  h5::check(H5Dwrite(dset, mem_type, mspace, fspace, H5P_DEFAULT, data), "write tile");
-}
-
-void write_entry(hid_t dset, long long tile, hsize_t width, hid_t mem_type, const void* data) {
-  h5::Handle fspace(H5Dget_space(dset), "dataspace");
-  const int rank = H5Sget_simple_extent_ndims(fspace);
-  hsize_t start[2] = {static_cast<hsize_t>(tile), 0}, count[2] = {1, width};
-  h5::check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start, nullptr, count, nullptr), "select progress");
-  h5::Handle mspace = h5::simple_space(std::vector<hsize_t>(count, count + rank));
-  h5::check(H5Dwrite(dset, mem_type, mspace, fspace, H5P_DEFAULT, data), "write progress");
-}
 
 /// From the batch's [row][problem] layout to [problem][selected rows].
 template <class T>
@@ -331,7 +402,7 @@ std::vector<T> interleave(const std::vector<T>& soa, long long n, const std::vec
 
 }  // namespace
 
-void ParallelAtlas::write_tile(const TileResult& result, int rank) {
+void ParallelAtlas::write_fields(const TileResult& result) {
   const Box box = space_.tile_box(result.tile);
   const BatchResult& b = result.batch;
   const long long n = static_cast<long long>(b.status.size());
@@ -400,11 +471,43 @@ void ParallelAtlas::write_tile(const TileResult& result, int rank) {
       case Field::rhs_evaluations: write_box(d.id, box, d.trailing, d.mem_type, b.rhs_evaluations.data()); break;
     }
   }
-  long long counts[atlas_status_columns] = {};
-  for (int s : b.status)
-    if (s >= 0 && s < atlas_status_columns) ++counts[s];
+}
+
+namespace {
+
+/// Writes `text` into entry `tile` of a fixed-length string dataset (cut to its width).
+void write_fixed_string(hid_t dset, long long tile, const std::string& text, int width) {
+  if (dset < 0) return;
+  std::string padded = text.substr(0, static_cast<std::size_t>(width));
+  padded.resize(static_cast<std::size_t>(width), '\0');
+  h5::Handle type(H5Tcopy(H5T_C_S1), "string type");
+  h5::check(H5Tset_size(type, static_cast<std::size_t>(width)), "string size");
+  h5::check(H5Tset_strpad(type, H5T_STR_NULLPAD), "string padding");
+  h5::Handle fspace(H5Dget_space(dset), "dataspace");
+  const hsize_t start = static_cast<hsize_t>(tile), count = 1;
+  h5::check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr), "select provenance");
+  h5::Handle mspace = h5::simple_space({1});
+  h5::check(H5Dwrite(dset, type, mspace, fspace, H5P_DEFAULT, padded.data()), "write provenance");
+}
+
+}  // namespace
+
+TileDone summarize_tile(const TileResult& result) {
+  TileDone d;
+  d.tile = result.tile;
+  for (int s : result.batch.status)
+    if (s >= 0 && s < atlas_status_columns) ++d.counts[s];
+  d.seconds = result.seconds;
+  d.backend = result.backend;
+  return d;
+}
+
+void ParallelAtlas::mark_done(const TileDone& result, int rank, const TileProvenance& provenance) {
   const unsigned char one = 1;
-  write_entry(counts_, result.tile, atlas_status_columns, H5T_NATIVE_LLONG, counts);
+  write_entry(counts_, result.tile, atlas_status_columns, H5T_NATIVE_LLONG, result.counts);
+  write_fixed_string(backend_, result.tile, provenance.backend, provenance_backend_chars);
+  write_fixed_string(build_, result.tile, provenance.build, provenance_build_chars);
+  write_fixed_string(host_, result.tile, provenance.host, provenance_host_chars);
   write_entry(done_, result.tile, 1, H5T_NATIVE_UCHAR, &one);  // last: the tile is complete
   const double finished = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   append_tile_timing(path_, result.tile, TileTiming{result.seconds, finished, rank, result.backend});
@@ -414,6 +517,9 @@ void ParallelAtlas::close() {
   fields_.clear();
   done_.reset();
   counts_.reset();
+  backend_.reset();
+  build_.reset();
+  host_.reset();
   file_.reset();
 }
 

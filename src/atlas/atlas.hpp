@@ -6,6 +6,8 @@
 
 #include <mpi.h>
 
+#include <atomic>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,7 +26,9 @@ struct AtlasIdentity {
   bool exists = false;
   bool is_atlas = false;
   std::string job_hash;
+  std::string job_text;
   std::string resolved_settings;  ///< empty in atlases made before it was stored
+  std::string resolved_problem;   ///< likewise
   std::string solver;             ///< the `solver` attribute
   std::string code_version;
   std::string problem;  ///< why it is not a usable atlas
@@ -33,9 +37,21 @@ struct AtlasIdentity {
 /// Looks at `path` read-only, on one process; never modifies it.
 AtlasIdentity inspect_atlas(const std::string& path);
 
+/// Thrown by create_atlas when `cancel` was set: nothing was left behind.
+struct CreationStopped : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// The temporary name this process creates an atlas under (`path`.creating-PID).
+std::string creating_path(const std::string& path);
+
+/// Files left at `path`.creating-* by creations that did not finish (any process's).
+std::vector<std::string> leftover_creations(const std::string& path);
+
 /// Creates a complete, empty atlas for the job at `path` (replacing any file there only at
-/// the final rename). Serial: call on one rank.
-void create_atlas(const std::string& path, const Job& job, const ScanSpace& space);
+/// the final rename). Serial: call on one rank. A set `cancel` stops it between steps
+/// (CreationStopped); on any failure the temporary file is removed and a full disk is named.
+void create_atlas(const std::string& path, const Job& job, const ScanSpace& space, const std::atomic<bool>* cancel = nullptr);
 
 /// The per-tile completion flags of an atlas (1 = done). Serial, read-only.
 std::vector<unsigned char> read_tile_done(const std::string& path);
@@ -49,13 +65,38 @@ struct TileResult {
   std::string backend;  ///< the backend that computed it (for the run log)
 };
 
-/// The atlas opened by every rank for writing tiles.
+/// What a tile's done entry records once its fields are written.
+struct TileDone {
+  long long tile = -1;
+  long long counts[atlas_status_columns] = {};  ///< problems per status code
+  double seconds = 0;
+  std::string backend;
+};
+TileDone summarize_tile(const TileResult& result);
+
+/// Where and by what a tile was computed: kept per tile in /progress (tile_backend,
+/// tile_build, tile_host) beside its done flag.
+struct TileProvenance {
+  std::string backend, build, host;
+};
+
+/// Widths of the fixed-length provenance strings (parallel HDF5 writes no variable-length data).
+constexpr int provenance_backend_chars = 16, provenance_build_chars = 64, provenance_host_chars = 64;
+
+/// The atlas opened by every rank for writing tiles. A tile is written in two steps: its fields
+/// (write_fields), then, once they are durable (sync), its status counts, provenance and done
+/// flag (mark_done). Independent I/O throughout.
 class ParallelAtlas {
  public:
   ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& job, const ScanSpace& space);
-  /// Writes the tile's fields, then its status counts, then its done flag (independent I/O),
-  /// then its timing to the run log.
-  void write_tile(const TileResult& result, int rank);
+  ~ParallelAtlas();
+  /// Writes the tile's fields.
+  void write_fields(const TileResult& result);
+  /// Makes every write of this process so far durable (fsync of the file: not collective).
+  void sync();
+  /// Writes the tile's status counts, provenance and then its done flag, then its timing to the
+  /// run log.
+  void mark_done(const TileDone& tile, int rank, const TileProvenance& provenance);
   /// Collective: every rank must call it.
   void close();
 
@@ -72,7 +113,8 @@ class ParallelAtlas {
   const ScanSpace& space_;
   h5::Handle file_;
   std::vector<Dataset> fields_;
-  h5::Handle done_, counts_;
+  h5::Handle done_, counts_, backend_, build_, host_;  ///< provenance: absent in older atlases
+  int sync_fd_ = -1;
 };
 
 }  // namespace odeatlas

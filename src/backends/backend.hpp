@@ -126,6 +126,9 @@ int cuda_device_count();
 std::unique_ptr<Backend> make_backend(const std::string& name);
 /// Whether make_cuda_backend() would succeed; `why` says why not.
 bool cuda_usable(std::string* why = nullptr);
+/// For `--backend cuda`: InputError (exit 2, before any work) saying why the CUDA backend cannot
+/// be used here: this build has none, or no GPU is usable. One rule for every command.
+void require_cuda();
 
 /// Trims a trace's buffers to the rows kept and fills in how the trajectory ended
 /// (counters: accepted, rejected, right-hand-side evaluations).

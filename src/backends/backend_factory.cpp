@@ -2,12 +2,21 @@
 #include <stdexcept>
 
 #include "src/backends/backend.hpp"
+#include "src/util/errors.hpp"
 
 namespace odeatlas {
 
+void require_cuda() {
+  std::string why;
+  if (!cuda_usable(&why)) throw InputError("--backend cuda: " + why);
+}
+
 std::unique_ptr<Backend> make_backend(const std::string& name) {
   if (name == "cpu") return make_cpu_backend();
-  if (name == "cuda") return make_cuda_backend();
+  if (name == "cuda") {
+    require_cuda();
+    return make_cuda_backend();
+  }
   if (name == "auto") return cuda_usable() ? make_cuda_backend() : make_cpu_backend();
   throw std::invalid_argument("unknown backend '" + name + "' (known: auto, cpu, cuda)");
 }

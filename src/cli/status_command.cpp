@@ -6,22 +6,66 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <chrono>
+#include <filesystem>
 #include <map>
+#include <sstream>
 
 #include "kernels/status.hpp"
 #include "src/atlas/atlas.hpp"
+#include "src/atlas/atlas_check.hpp"
+#include "src/atlas/atlas_lock.hpp"
 #include "src/atlas/rank_load.hpp"
 #include "src/atlas/run_log.hpp"
 #include "src/util/build_info.hpp"
+#include "src/util/clock.hpp"
+#include "src/util/disk_space.hpp"
 #include "src/util/errors.hpp"
 
 namespace odeatlas {
 
-void print_status(const std::string& path, std::ostream& out, bool per_rank) {
+namespace {
+
+/// Who writes the atlas now, from its lock; leftovers of creations that did not finish are
+/// removed when no live run holds the lock (a live one may be creating right now).
+std::string writer_line(const std::string& path, std::ostream& out) {
+  const LockState lock = inspect_lock(path);
+  const bool live = lock.present && !lock.stale;
+  for (const std::string& f : leftover_creations(path)) {
+    std::error_code ec;
+    const double bytes = static_cast<double>(std::filesystem::file_size(f, ec));
+    if (live) out << fmt::format("creating:   {} ({} so far)\n", f, format_bytes(ec ? 0.0 : bytes));
+    else if (std::remove(f.c_str()) == 0)
+      out << fmt::format("removed:    {} ({}), left by a creation that did not finish\n", f, format_bytes(ec ? 0.0 : bytes));
+  }
+  if (!lock.present) return "none";
+  if (!lock.readable && !lock.stale) return "unknown: " + lock_path(path) + " names no holder";
+  if (lock.stale)
+    return fmt::format("none (a stale lock of {}: {}; the next run replaces it)", lock.readable ? lock.holder.describe() : "no holder",
+                       lock.why_stale);
+  return fmt::format("{} (heartbeat {:.0f} s ago)", lock.holder.describe(), lock.heartbeat_age);
+}
+
+}  // namespace
+
+void print_status(const std::string& path, std::ostream& out, bool per_rank, bool verify) {
   setenv("HDF5_USE_FILE_LOCKING", "FALSE", 0);  // read while a scan writes
+  std::ostringstream notes;
+  const std::string writer = writer_line(path, notes);
+  out << notes.str();  // what was found and removed, also when the atlas itself is missing
   const AtlasIdentity id = inspect_atlas(path);
-  if (!id.exists) throw InputError(path + ": no such file");
+  if (!id.exists)
+    throw InputError(path + ": no such file" + (writer.rfind("none", 0) == 0 ? "" : " (a run is creating it: " + writer + ")"));
   if (!id.is_atlas) throw InputError(id.problem);
+  AtlasCheck check;
+  const auto verify_start = std::chrono::steady_clock::now();
+  try {
+    check = check_atlas(path, verify);
+  } catch (const std::runtime_error& e) {
+    throw InputError(path + ": cannot read the atlas (damaged?): " + e.what());
+  }
+  if (!check.damage.empty()) throw InputError(path + " is damaged: " + check.damage);
+  const double verify_seconds = seconds_since(verify_start);
   try {
     h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
     const auto done = h5::read_all<unsigned char>(file, "/progress/tile_done", H5T_NATIVE_UCHAR);
@@ -29,8 +73,6 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank) {
     const auto counts = h5::read_all<long long>(file, "/progress/tile_status_counts", H5T_NATIVE_LLONG);
     const long long problems = h5::read_long_attribute(file, "problem_count");
     const long long tiles = h5::read_long_attribute(file, "tile_count");
-    if (static_cast<long long>(done.size()) != tiles || counts.size() != done.size() * atlas_status_columns)
-      throw InputError(path + ": the progress tables do not match the atlas (damaged?)");
     h5::Handle status(H5Dopen2(file, "/status", H5P_DEFAULT), "open /status");
     h5::Handle space(H5Dget_space(status), "dataspace");
     std::vector<hsize_t> dims(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
@@ -41,7 +83,7 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank) {
     long long timed = 0;
     std::map<int, RankLoad> by_rank;  // the done tiles of the run log, summed per rank
     for (std::size_t t = 0; t < done.size(); ++t) {
-      if (!done[t]) continue;
+      if (!done[t] || std::binary_search(check.unfinished_done.begin(), check.unfinished_done.end(), static_cast<long long>(t))) continue;
       ++tiles_done;
       long long tile_problems = 0;
       for (int s = 0; s < atlas_status_columns; ++s) {
@@ -93,7 +135,14 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank) {
         out << fmt::format("ETA:        {:.3g} s at that rate ({} problems left)\n", (problems - problems_done) / rate,
                            problems - problems_done);
     }
-    out << fmt::format("state:      {}\n", tiles_done == tiles ? "complete" : "incomplete: `odeatlas run` on it resumes");
+    out << fmt::format("writer:     {}\n", writer);
+    if (verify)
+      out << fmt::format("verified:   the status values of {} done tile(s) read in {:.3g} s\n", check.tiles_done, verify_seconds);
+    const long long unfinished = static_cast<long long>(check.unfinished_done.size());
+    if (unfinished)
+      out << fmt::format("unfinished: {} tile(s) marked done hold no complete results ({}); `odeatlas run` computes them again\n",
+                         unfinished, check.first_unfinished);
+    out << fmt::format("state:      {}\n", tiles_done == tiles && !unfinished ? "complete" : "incomplete: `odeatlas run` on it resumes");
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const InputError*>(&e)) throw;
     throw InputError(path + ": cannot read the atlas (damaged?): " + e.what());

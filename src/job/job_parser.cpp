@@ -1,6 +1,8 @@
 // Reads a job file (TOML, via toml++) with `--set key=value` overrides into a checked Job.
 #include "src/job/job_parser.hpp"
 
+#include <fmt/format.h>
+
 #include <toml++/toml.h>
 
 #include <cmath>
@@ -11,6 +13,7 @@
 #include <set>
 #include <sstream>
 
+#include "src/job/job_limits.hpp"
 #include "src/model_catalog.hpp"
 #include "src/solver_keys.hpp"
 #include "src/util/errors.hpp"
@@ -271,7 +274,11 @@ std::vector<double> spaced(const Reader& r, const toml::node& n, const std::stri
   const std::vector<double> v = r.numbers(n, key);
   if (v.size() != 3) r.fail(n, key, "expected [start, stop, count]");
   const double count = v[2];
-  if (count < 1 || count != std::floor(count) || count > 1e9) r.fail(n, key, "count must be an integer >= 1");
+  if (count < 1 || count != std::floor(count))
+    r.fail(n, key, fmt::format("count must be a whole number >= 1, got {}", count));
+  if (count > max_axis_values)
+    r.fail(n, key, fmt::format("count {:.0f} is above {:.0e}, the most values an axis holds (every rank keeps them in memory; "
+                               "the problems of a job are limited by their product, docs/jobs.md)", count, max_axis_values));
   const long long m = static_cast<long long>(count);
   std::vector<double> out;
   for (long long i = 0; i < m; ++i) {
@@ -279,6 +286,10 @@ std::vector<double> spaced(const Reader& r, const toml::node& n, const std::stri
     out.push_back(logarithmic ? std::pow(10.0, x) : x);
   }
   if (!out.empty()) out.back() = logarithmic ? std::pow(10.0, m == 1 ? v[0] : v[1]) : (m == 1 ? v[0] : v[1]);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    if (!std::isfinite(out[i]))
+      r.fail(n, key, fmt::format("value {} of {} is {}{}", i, m, out[i],
+                                 logarithmic ? " (logspace takes exponents of 10: [-1, 2, 4] is 0.1 .. 100)" : ""));
   return out;
 }
 
@@ -605,7 +616,9 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
 
   long double total = static_cast<long double>(job.ensemble.count);
   for (const Axis& a : job.axes) total *= static_cast<long double>(a.size());
-  if (total > 4e18L) throw InputError(source + ": the scan has more than 4e18 problems");
+  if (total > static_cast<long double>(max_problems))
+    throw InputError(fmt::format("{}: the axes and ensemble make {:.4g} problems (their product); one atlas holds at most {:.0e}",
+                                 source, static_cast<double>(total), max_problems));
 
   std::ostringstream canonical;
   canonical << root;
@@ -615,6 +628,8 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
 }
 
 Job load_job(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a folder, not a job file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot read the job file");
   std::ostringstream s;

@@ -7,6 +7,11 @@
 #include <set>
 #include <sstream>
 
+#include "src/model_catalog.hpp"
+#include "src/scan/counter_rng.hpp"
+#include "src/util/hash.hpp"
+#include "src/util/source_hashes.hpp"
+
 namespace odeatlas {
 
 namespace {
@@ -35,8 +40,10 @@ std::map<std::string, std::string> words(const std::string& description) {
 
 }  // namespace
 
-std::string solver_description(const SolverOptions& o) {
-  const auto list = [](const std::vector<double>& v) { return joined(v, [](double x) { return std::to_string(x); }); };
+std::string solver_description(const SolverOptions& o, bool six_decimals) {
+  const auto list = [six_decimals](const std::vector<double>& v) {
+    return six_decimals ? joined(v, [](double x) { return std::to_string(x); }) : joined(v, exact);
+  };
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "method=%s rtol=%s atol=%s fixed_step=%g safety=%g min_growth=%g max_growth=%g min_step=%g "
@@ -70,6 +77,29 @@ std::string resolved_settings(const Job& job) {
     << " early_stop_lyapunov_tolerance=" << exact(e.lyapunov_tolerance) << " section_points=" << job.section_points
     << " max_period=" << job.max_period << " period_tolerance=" << exact(job.period_tolerance)
     << " winding_hysteresis=" << exact(job.winding_hysteresis);
+  return s.str();
+}
+
+std::string resolved_problem(const Job& job) {
+  const ModelInfo& model = find_model(job.model);
+  std::ostringstream s;
+  s << "model=" << job.model << " model_source=" << model_source_hash(job.model) << " numerical_core=" << numerical_core_hash()
+    << " fp_build=" << floating_point_build();
+  for (std::size_t i = 0; i < job.parameters.size() && i < model.parameters.size(); ++i)
+    s << " parameter." << model.parameters[i].name << "=" << exact(job.parameters[i]);
+  for (std::size_t i = 0; i < job.initial_state.size(); ++i) s << " initial_state.y" << i + 1 << "=" << exact(job.initial_state[i]);
+  for (const Axis& a : job.axes) {
+    std::string values;
+    for (const auto& column : a.values) values += joined(column, exact) + ";";
+    s << " axis." << a.label << "=" << a.size() << ":" << fnv1a_hex(values);
+  }
+  if (job.ensemble.present) {
+    std::string probe;  // the generator's first states: a change of the generator shows here
+    for (const Ensemble::Range& r : job.ensemble.ranges)
+      for (std::uint64_t p = 0; p < 16; ++p)
+        probe += exact(r.low + (r.high - r.low) * counter_uniform(job.ensemble.seed, p, static_cast<std::uint64_t>(r.component))) + ",";
+    s << " ensemble=" << job.ensemble.count << ":" << job.ensemble.seed << " ensemble_states=" << fnv1a_hex(probe);
+  }
   return s.str();
 }
 

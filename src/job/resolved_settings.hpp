@@ -12,12 +12,20 @@ namespace odeatlas {
 
 /// The solver settings (method, tolerances, step control, events, budgets), for the atlas's
 /// human-readable `solver` attribute.
-std::string solver_description(const SolverOptions& o);
+/// The tolerances are exact; `six_decimals` writes them as atlases before 2026-12-20 did
+/// (rtol=0.000000), to compare such an atlas's `solver` attribute.
+std::string solver_description(const SolverOptions& o, bool six_decimals = false);
 
 /// Every resolved setting that changes what a problem's results are: the solver's (at full
 /// precision), the protocol's (early stop included) and the analysis settings (sections,
 /// periods, winding). Deterministic, one "key=value" word per setting.
 std::string resolved_settings(const Job& job);
+
+/// The fully resolved problem beyond the settings, as "key=value" words: the model and the hash
+/// of its source, the numerical core's hash, the compiler and flags, every parameter value and
+/// initial state (defaults filled in), a hash of every axis's values and of the ensemble's
+/// generated states. An atlas resumes only where this agrees.
+std::string resolved_problem(const Job& job);
 
 /// The settings that differ between two descriptions of the kind above, "key: atlas A, this
 /// build B" joined by "; " (a key missing on one side reads "(none)"); empty when they agree.

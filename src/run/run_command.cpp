@@ -7,13 +7,19 @@
 #include <spdlog/spdlog.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <thread>
 
 #include "src/atlas/atlas.hpp"
+#include "src/atlas/atlas_budget.hpp"
+#include "src/atlas/atlas_check.hpp"
+#include "src/atlas/atlas_lock.hpp"
 #include "src/atlas/rank_load.hpp"
 #include "src/atlas/run_log.hpp"
 #include "src/backends/backend.hpp"
+#include "src/job/job_difference.hpp"
 #include "src/job/job_parser.hpp"
 #include "src/job/resolved_settings.hpp"
 #include "src/model_catalog.hpp"
@@ -25,7 +31,9 @@
 #include "src/scan/scan_space.hpp"
 #include "src/util/build_info.hpp"
 #include "src/util/clock.hpp"
+#include "src/util/disk_space.hpp"
 #include "src/util/errors.hpp"
+#include "src/util/host_name.hpp"
 #include "src/util/logging.hpp"
 #include "src/util/output_path.hpp"
 #include "src/util/parse.hpp"
@@ -39,7 +47,8 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
   c->add_option("--set", a.sets, "override a job key: --set solver.rtol=1e-9 (repeatable)");
   c->add_option("--backend", a.backend, "auto | cpu | cuda (auto: a GPU per rank when the machine has GPUs, else the CPU)")
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
-  c->add_flag("--restart", a.restart, "start over: replace an atlas of a different (or the same) job");
+  c->add_flag("--restart", a.restart, "start over: replace an atlas of a different (or the same) job (never one another run is writing)");
+  c->add_option("--max-atlas-size", a.max_atlas_size, "refuse a job whose new atlas would be larger: 500G, 2T, 750GiB (default: the free space)");
   c->add_option("--progress-interval", a.progress_seconds, "seconds between progress lines (0: none)")
       ->check([](const std::string& text) -> std::string {
         try {
@@ -96,6 +105,7 @@ bool gpu_bound_per_task(int gpus) {
 std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted, int workers, const Ranks& r) {
   std::vector<std::unique_ptr<Backend>> out;
   const int gpus = cuda_device_count();
+  if (wanted == "cuda") require_cuda();
   if (wanted == "cuda" || (wanted == "auto" && gpus > 0)) {
     // Two tiles in flight per GPU by default: one tile's slowest problems overlap the next
     // tile's start, transfers and writing (docs/performance.md: within 5 % of the kernel time).
@@ -181,8 +191,123 @@ std::vector<RankLoad> gather_loads(const RankLoad& mine, const Ranks& r) {
 /// to (empty: they agree). Atlases from before `resolved_settings` was stored have `solver`.
 std::string settings_changed_since(const AtlasIdentity& id, const Job& job) {
   if (!id.resolved_settings.empty()) return settings_difference(id.resolved_settings, resolved_settings(job));
-  if (!id.solver.empty()) return settings_difference(id.solver, solver_description(job.solver));
+  if (!id.solver.empty()) {  // written with six decimals before it was exact: compared as then written
+    const std::string exact = settings_difference(id.solver, solver_description(job.solver));
+    return exact.empty() || settings_difference(id.solver, solver_description(job.solver, true)).empty() ? "" : exact;
+  }
   return "";
+}
+
+/// The lock of the atlas held by rank 0 for the whole run; a forced stop removes it too.
+struct HeldLock {
+  std::unique_ptr<AtlasLock> lock;
+  ~HeldLock() {
+    if (!lock) return;
+    keep_on_forced_stop(lock->path());
+    lock.reset();
+  }
+};
+
+/// Removes what earlier creations left at `out` (they held the lock, as this run now does, so
+/// none of them is running): the next run or status says so and cleans up.
+void remove_leftover_creations(const std::string& out) {
+  for (const std::string& f : leftover_creations(out)) {
+    std::error_code ec;
+    const auto bytes = std::filesystem::file_size(f, ec);
+    if (std::remove(f.c_str()) == 0)
+      spdlog::warn("removed {} ({}), left by a creation that did not finish", f, format_bytes(ec ? 0.0 : double(bytes)));
+  }
+}
+
+/// What rank 0 decided about the atlas path, before anything is written.
+struct AtlasDecision {
+  AtlasAction action = AtlasAction::create;
+  std::string refusal;
+  std::vector<long long> recompute;  ///< tiles marked done whose results are not all there
+  std::string recompute_why;
+};
+
+AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& space, const Ranks& r, HeldLock& held) {
+  AtlasDecision d;
+  const auto refuse = [&](const std::string& why) {
+    d.action = AtlasAction::refuse;
+    d.refusal = why;
+    return d;
+  };
+  // Before anything else: the job must fit (nothing is allocated for a job that cannot).
+  const int workers = a.workers > 0 ? a.workers : 2;
+  const AtlasBudget budget = atlas_budget(job, space, workers);
+  if (space.problem_count() > max_problems || space.tile_count() > max_tiles)
+    return refuse(budget_problem(job, space, budget, a.out, 0, r.local_size));
+  held.lock = AtlasLock::acquire(a.out, [] { stop_requested() = true; });  // InputError names the holder
+  remove_on_forced_stop(held.lock->path());
+  remove_leftover_creations(a.out);
+  const AtlasIdentity id = inspect_atlas(a.out);
+  if (id.exists && !id.is_atlas) return refuse(id.problem + ": left as it is (choose another --out)");
+  if (id.is_atlas && id.job_hash != job.hash && !a.restart)
+    return refuse(a.out + " belongs to a different job (job hash " + id.job_hash + ", this job " + job.hash + "; " +
+                  job_difference(id.job_text, job.text) + "); use --restart to replace it, or another --out");
+  if (id.is_atlas && !a.restart) {
+    const std::string changed = settings_changed_since(id, job);
+    if (!changed.empty())
+      return refuse(a.out + " was begun by a build that resolves this job to other settings (" + changed + "; begun by " +
+                    build_name(id.code_version) + "): resuming would mix tiles computed two ways. Use --restart "
+                    "to replace it, another --out, or the build that began it");
+    if (id.resolved_problem.empty())
+      spdlog::warn("{} predates the resolved_problem attribute: its model source and numerical core cannot be compared", a.out);
+    else if (const std::string other = settings_difference(id.resolved_problem, resolved_problem(job)); !other.empty())
+      return refuse(a.out + " was begun on another resolved problem (" + other + "; begun by " + build_name(id.code_version) +
+                    "): resuming would mix tiles computed two ways. Use --restart to replace it, another --out, or the build that began it");
+    const AtlasCheck check = check_atlas(a.out, true);
+    if (!check.damage.empty())
+      return refuse(a.out + " is damaged: " + check.damage + ". `--restart` replaces it (its results are lost), or choose another --out");
+    d.action = AtlasAction::resume;
+    d.recompute = check.unfinished_done;
+    d.recompute_why = check.first_unfinished;
+    if (id.code_version != build_description()) {
+      const std::string theirs = build_name(id.code_version), mine = build_name(build_description());
+      spdlog::warn("resuming {}, begun by another build ({}; this is {}): the resolved settings agree", a.out,
+                   theirs == mine ? "the same version, configured otherwise" : theirs, mine);
+    }
+    return d;
+  }
+  // A new atlas is written beside the path, then renamed: its folder must take it.
+  const std::string folder = output_folder_problem(a.out, "--out");
+  if (!folder.empty()) return refuse(folder);
+  const double cap = a.max_atlas_size.empty() ? 0 : parse_size(a.max_atlas_size, "--max-atlas-size");
+  const std::string too_big = budget_problem(job, space, budget, a.out, cap, r.local_size);
+  if (!too_big.empty()) return refuse(too_big);
+  const FileSystemSpace fs = file_system_of(a.out);
+  spdlog::info("{}: {} problems in {} tiles; the atlas takes about {} ({} free on {}), about {} of memory per rank", a.out,
+               space.problem_count(), space.tile_count(), format_bytes(budget.atlas_bytes), format_bytes(fs.free_bytes),
+               describe_file_system(fs, a.out), format_bytes(budget.rank_memory_bytes));
+  return d;
+}
+
+/// Creates the atlas on rank 0 (stopped by a signal between its steps); every rank learns the
+/// outcome: 0 created, 1 failed (`error`), 2 stopped.
+int create_on_rank0(const RunArguments& a, const Job& job, const ScanSpace& space, const Ranks& r, std::string& error) {
+  int outcome = 0;
+  if (r.rank == 0) {
+    const std::string tmp = creating_path(a.out);
+    remove_on_forced_stop(tmp);
+    try {
+      const auto phase = std::chrono::steady_clock::now();
+      create_atlas(a.out, job, space, &stop_requested());
+      spdlog::info("created {}: {} problems in {} tiles of up to {} (dimensions {})", a.out, space.problem_count(),
+                   space.tile_count(), job.tile_size, fmt::join(space.dim_names(), " x "));
+      spdlog::debug("atlas created in {:.3f} s", seconds_since(phase));
+    } catch (const CreationStopped& e) {
+      outcome = 2;
+    } catch (const std::exception& e) {
+      outcome = 1;
+      error = e.what();
+    }
+    keep_on_forced_stop(tmp);
+  }
+  MPI_Bcast(&outcome, 1, MPI_INT, 0, r.world);
+  broadcast_string(error, r.world);
+  return outcome;
 }
 
 int scan(const RunArguments& a, const Ranks& r) {
@@ -191,64 +316,44 @@ int scan(const RunArguments& a, const Ranks& r) {
   const ScanSpace space(job);
   spdlog::debug("job read in {:.3f} s", seconds_since(phase));
 
-  // Rank 0 decides what happens to the atlas; every rank learns it.
-  int action = static_cast<int>(AtlasAction::create);
-  std::string refusal;
+  // Rank 0 takes the atlas's lock and decides what happens to it; every rank learns it.
+  HeldLock held;
+  AtlasDecision decision;
   if (r.rank == 0) {
-    const AtlasIdentity id = inspect_atlas(a.out);
-    if (id.exists && !id.is_atlas) {
-      action = static_cast<int>(AtlasAction::refuse);
-      refusal = id.problem + ": left as it is (choose another --out)";
-    } else if (id.is_atlas && id.job_hash != job.hash && !a.restart) {
-      action = static_cast<int>(AtlasAction::refuse);
-      refusal = a.out + " belongs to a different job (job hash " + id.job_hash + ", this job " + job.hash +
-                "); use --restart to replace it, or another --out";
-    } else if (id.is_atlas && !a.restart) {
-      const std::string changed = settings_changed_since(id, job);
-      if (!changed.empty()) {
-        action = static_cast<int>(AtlasAction::refuse);
-        refusal = a.out + " was begun by a build that resolves this job to other settings (" + changed +
-                  "; begun by " + build_name(id.code_version) + "): resuming would mix tiles computed two ways. Use --restart "
-                  "to replace it, another --out, or the build that began it";
-      } else {
-        action = static_cast<int>(AtlasAction::resume);
-        if (id.code_version != build_description()) {
-          const std::string theirs = build_name(id.code_version), mine = build_name(build_description());
-          spdlog::warn("resuming {}, begun by another build ({}; this is {}): the resolved settings agree", a.out,
-                       theirs == mine ? "the same version, configured otherwise" : theirs, mine);
-        }
-      }
-    }
-    if (action == static_cast<int>(AtlasAction::create)) {  // a new atlas is written beside it, then renamed
-      refusal = output_folder_problem(a.out, "--out");
-      if (!refusal.empty()) action = static_cast<int>(AtlasAction::refuse);
+    try {
+      decision = decide(a, job, space, r, held);
+    } catch (const InputError& e) {
+      decision.action = AtlasAction::refuse;
+      decision.refusal = e.what();
     }
   }
+  int action = static_cast<int>(decision.action);
   MPI_Bcast(&action, 1, MPI_INT, 0, r.world);
-  broadcast_string(refusal, r.world);
-  if (action == static_cast<int>(AtlasAction::refuse)) throw InputError(refusal);
+  broadcast_string(decision.refusal, r.world);
+  if (action == static_cast<int>(AtlasAction::refuse)) throw InputError(decision.refusal);
 
   phase = std::chrono::steady_clock::now();
   auto backends = choose_backends(a.backend, a.workers, r);
   spdlog::debug("backend ready in {:.3f} s", seconds_since(phase));
 
-  std::string creation_error;
-  if (r.rank == 0 && action == static_cast<int>(AtlasAction::create)) {
-    try {
-      phase = std::chrono::steady_clock::now();
-      create_atlas(a.out, job, space);
-      spdlog::info("created {}: {} problems in {} tiles of up to {} (dimensions {})", a.out, space.problem_count(),
-                   space.tile_count(), job.tile_size, fmt::join(space.dim_names(), " x "));
-      spdlog::debug("atlas created in {:.3f} s", seconds_since(phase));
-    } catch (const std::exception& e) {
-      creation_error = e.what();
+  if (action == static_cast<int>(AtlasAction::create)) {
+    std::string creation_error;
+    const int outcome = create_on_rank0(a, job, space, r, creation_error);
+    if (outcome == 1) throw std::runtime_error(creation_error);
+    if (outcome == 2) {
+      if (r.rank == 0) spdlog::info("stopped while creating {}: nothing was written (run again to start it)", a.out);
+      return exit_interrupted;
     }
   }
-  broadcast_string(creation_error, r.world);
-  if (!creation_error.empty()) throw std::runtime_error(creation_error);
 
   std::vector<unsigned char> done(static_cast<std::size_t>(space.tile_count()), 0);
-  if (r.rank == 0 && action == static_cast<int>(AtlasAction::resume)) done = read_tile_done(a.out);
+  if (r.rank == 0 && action == static_cast<int>(AtlasAction::resume)) {
+    done = read_tile_done(a.out);
+    if (!decision.recompute.empty())
+      spdlog::warn("{}: {} tile(s) marked done hold no complete results ({}): computing them again", a.out,
+                   decision.recompute.size(), decision.recompute_why);
+    for (long long t : decision.recompute) done[static_cast<std::size_t>(t)] = 0;
+  }
   if (static_cast<long long>(done.size()) != space.tile_count()) throw std::runtime_error(a.out + ": progress table has the wrong size");
   MPI_Bcast(done.data(), static_cast<int>(done.size()), MPI_UNSIGNED_CHAR, 0, r.world);
   std::vector<long long> pending, sizes;
@@ -276,7 +381,7 @@ int scan(const RunArguments& a, const Ranks& r) {
   std::string failure;
   {
     TileScheduler scheduler(r.world, pending, sizes, a.progress_seconds);
-    TileWriter writer(atlas, r.rank);
+    TileWriter writer(atlas, r.rank, TileProvenance{backends.front()->name(), build_name(build_description()), host_name()});
     std::vector<WorkerTally> tallies(backends.size());
     std::vector<std::thread> workers;
     for (std::size_t w = 1; w < backends.size(); ++w)
@@ -340,6 +445,7 @@ int run_scan(const RunArguments& a, const std::string& log_level) {
   // Starting the CUDA driver takes a good part of a second on a GPU machine: it runs while MPI
   // starts (it touches no device, so the rank-to-GPU choice is still made later).
   const auto process_start = std::chrono::steady_clock::now();
+  install_stop_handlers();  // a signal during MPI's start counts too
   std::thread cuda_start;
   if (a.backend != "cpu") cuda_start = std::thread([] { cuda_device_count(); });
   const int provided = start_mpi();

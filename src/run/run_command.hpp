@@ -16,6 +16,7 @@ struct RunArguments {
   std::vector<std::string> sets;
   std::string backend = "auto";
   bool restart = false;
+  std::string max_atlas_size;  ///< "" for none: only the free space limits a new atlas
   double progress_seconds = 10;
   int workers = 0;  ///< tiles in flight per rank, each on its own thread and backend (a GPU: its own stream); 0: 2 on a GPU, 1 on the CPU
 };
