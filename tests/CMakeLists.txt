@@ -20,6 +20,7 @@ target_compile_options(test_kernels PRIVATE -Wall -Wextra)
 gtest_discover_tests(test_kernels TEST_PREFIX "kernels.")
 
 add_executable(test_host
+  src/test_atlas_guards.cpp
   src/test_backends.cpp
   src/test_diagnostics.cpp
   src/test_early_stop.cpp

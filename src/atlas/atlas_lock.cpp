@@ -38,18 +38,32 @@ double env_seconds(const char* name, double fallback) {
 double stale_seconds() { return env_seconds("ODEATLAS_LOCK_STALE_SECONDS", 600); }
 double heartbeat_seconds() { return env_seconds("ODEATLAS_LOCK_HEARTBEAT_SECONDS", 30); }
 
-/// Field 22 of /proc/PID/stat: the start time in clock ticks since boot (0: unknown).
-long long process_start_ticks(long long pid) {
+/// Field `k` (3 or later) of /proc/PID/stat; "" when unknown.
+std::string process_stat_field(long long pid, int k) {
   std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
   std::string line;
-  if (!std::getline(in, line)) return 0;
+  if (!std::getline(in, line)) return "";
   const std::size_t close = line.rfind(')');
-  if (close == std::string::npos) return 0;
+  if (close == std::string::npos || close + 2 > line.size()) return "";
   std::istringstream rest(line.substr(close + 2));
   std::string field;
-  for (int k = 3; k <= 22 && rest >> field; ++k)
-    if (k == 22) return std::atoll(field.c_str());
-  return 0;
+  for (int i = 3; i <= k && rest >> field; ++i)
+    if (i == k) return field;
+  return "";
+}
+
+/// The start time in clock ticks since boot (0: unknown).
+long long process_start_ticks(long long pid) { return std::atoll(process_stat_field(pid, 22).c_str()); }
+
+/// Whether the process has ended but is not yet reaped (a zombie answers kill(pid, 0)).
+bool process_ended(long long pid) {
+  const std::string state = process_stat_field(pid, 3);
+  return state == "Z" || state == "X";
+}
+
+long long batch_restart_count() {
+  const char* v = std::getenv("SLURM_RESTART_COUNT");
+  return v ? std::atoll(v) : 0;
 }
 
 std::string batch_job_id() {
@@ -86,6 +100,7 @@ bool parse_holder(const std::string& text, LockHolder& h) {
   h.pid = std::atoll(kv["pid"].c_str());
   h.process_start = std::atoll(kv["process_start"].c_str());
   h.job_id = kv.count("job_id") ? kv["job_id"] : "-";
+  h.restart_count = std::atoll(kv["restart_count"].c_str());
   h.started = std::atof(kv["started"].c_str());
   h.command = kv["command"];
   return h.pid > 0 && !h.host.empty();
@@ -94,15 +109,21 @@ bool parse_holder(const std::string& text, LockHolder& h) {
 std::string holder_text(const LockHolder& h) {
   std::ostringstream s;
   s << lock_format << "\nhost=" << h.host << "\npid=" << h.pid << "\nprocess_start=" << h.process_start
-    << "\njob_id=" << h.job_id << "\nstarted=" << static_cast<long long>(h.started) << "\ncommand=" << h.command << "\n";
+    << "\njob_id=" << h.job_id << "\nrestart_count=" << h.restart_count << "\nstarted=" << static_cast<long long>(h.started) << "\ncommand=" << h.command << "\n";
   return s.str();
 }
 
 /// Judges a readable lock: its holder is gone when, on this host, its PID is not running or runs
 /// another process; from another host, when its heartbeat is older than the stale time.
 void judge(LockState& s) {
+  if (s.holder.job_id != "-" && s.holder.job_id == batch_job_id() && s.holder.restart_count < batch_restart_count()) {
+    s.stale = true;  // one batch job runs once at a time: its earlier run is over
+    s.why_stale = "its batch job " + s.holder.job_id + " was requeued (run " + std::to_string(s.holder.restart_count) +
+                  ", this is run " + std::to_string(batch_restart_count()) + ")";
+    return;
+  }
   if (s.holder.host == host_name()) {
-    if (kill(static_cast<pid_t>(s.holder.pid), 0) != 0 && errno == ESRCH) {
+    if ((kill(static_cast<pid_t>(s.holder.pid), 0) != 0 && errno == ESRCH) || process_ended(s.holder.pid)) {
       s.stale = true;
       s.why_stale = "its process (PID " + std::to_string(s.holder.pid) + ") is gone";
       return;
@@ -220,6 +241,7 @@ std::unique_ptr<AtlasLock> AtlasLock::acquire(const std::string& atlas_path, std
   me.pid = getpid();
   me.process_start = process_start_ticks(me.pid);
   me.job_id = batch_job_id();
+  me.restart_count = batch_restart_count();
   me.started = static_cast<double>(std::time(nullptr));
   me.command = command_line();
   const std::string text = holder_text(me);

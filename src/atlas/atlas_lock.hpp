@@ -1,9 +1,11 @@
 // One writer per atlas: a lock file ATLAS.h5.lock beside the atlas, naming its holder (host,
 // PID, the process's start time, the batch job id), created atomically with link(2) (O_EXCL
 // where the file system has no hard links) and kept fresh by a heartbeat (its mtime, every
-// 30 s). A lock is stale when its holder is gone: on the holder's own host, when that PID no
-// longer runs the process that took it; from any other host, when its heartbeat is older than
-// the stale time (10 minutes, ODEATLAS_LOCK_STALE_SECONDS). docs/atlas.md says what it relies on.
+// 30 s). A lock is stale when its holder is gone: when it was taken by an earlier run of this
+// same batch job (requeued: a later SLURM_RESTART_COUNT); on the holder's own host, when that
+// PID no longer runs the process that took it; from any other host, when its heartbeat is older
+// than the stale time (10 minutes, ODEATLAS_LOCK_STALE_SECONDS). docs/atlas.md says what it
+// relies on.
 #pragma once
 
 #include <atomic>
@@ -21,6 +23,7 @@ struct LockHolder {
   long long pid = 0;
   long long process_start = 0;  ///< the process's start time in clock ticks since boot (/proc)
   std::string job_id;           ///< SLURM_JOB_ID (PBS, LSF, ...), "-" outside a batch job
+  long long restart_count = 0;  ///< SLURM_RESTART_COUNT: a requeued job keeps its id
   double started = 0;           ///< Unix time the lock was taken
   std::string command;
   /// "host HOST, PID N, job J, since DATE"

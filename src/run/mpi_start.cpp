@@ -22,6 +22,11 @@ int start_mpi() {
     setenv("OMPI_MCA_ess_singleton_isolated", "1", 0);
     setenv("OMPI_MCA_pml", "ob1", 0);
     setenv("OMPI_MCA_btl", "self", 0);
+    // Isolated singletons share one job session folder (jf.0/1): the shared-file-pointer files
+    // that ompio's "sm" component puts there at every MPI_File_open collide with another
+    // singleton's, and vanish when that one finalizes (two runs started together: "unable to
+    // open file for mmap"). odeatlas uses no shared file pointers.
+    setenv("OMPI_MCA_sharedfp", "individual", 0);
   }
   int provided = 0;
   MPI_Init_thread(nullptr, nullptr, MPI_THREAD_MULTIPLE, &provided);

@@ -239,6 +239,8 @@ AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& spa
   const AtlasBudget budget = atlas_budget(job, space, workers);
   if (space.problem_count() > max_problems || space.tile_count() > max_tiles)
     return refuse(budget_problem(job, space, budget, a.out, 0, r.local_size));
+  // The lock lives beside the atlas: its folder must exist and be writable (also to resume).
+  if (const std::string folder = output_folder_problem(a.out, "--out"); !folder.empty()) return refuse(folder);
   held.lock = AtlasLock::acquire(a.out, [] { stop_requested() = true; });  // InputError names the holder
   remove_on_forced_stop(held.lock->path());
   remove_leftover_creations(a.out);
@@ -271,9 +273,7 @@ AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& spa
     }
     return d;
   }
-  // A new atlas is written beside the path, then renamed: its folder must take it.
-  const std::string folder = output_folder_problem(a.out, "--out");
-  if (!folder.empty()) return refuse(folder);
+  // A new atlas is written beside the path, then renamed: it must fit.
   const double cap = a.max_atlas_size.empty() ? 0 : parse_size(a.max_atlas_size, "--max-atlas-size");
   const std::string too_big = budget_problem(job, space, budget, a.out, cap, r.local_size);
   if (!too_big.empty()) return refuse(too_big);
@@ -402,6 +402,7 @@ int scan(const RunArguments& a, const Ranks& r) {
       if (failure.empty()) failure = e.what();
     }
     written = writer.tiles_written();
+    spdlog::debug("{} sync(s) of the atlas before its done flags took {:.3f} s", writer.syncs(), writer.sync_seconds());
     for (int s = 0; s < atlas_status_columns; ++s) counts[s] = writer.status_counts()[s];
     scheduler.finish();
   }

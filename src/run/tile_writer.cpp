@@ -7,8 +7,20 @@
 
 namespace odeatlas {
 
-TileWriter::TileWriter(ParallelAtlas& atlas, int rank, TileProvenance provenance, double sync_interval)
-    : atlas_(atlas), rank_(rank), provenance_(std::move(provenance)), sync_interval_(sync_interval), thread_([this] { loop(); }) {}
+namespace {
+std::chrono::steady_clock::duration seconds(double s) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+}
+}  // namespace
+
+TileWriter::TileWriter(ParallelAtlas& atlas, int rank, TileProvenance provenance, double min_gap, double max_delay)
+    : atlas_(atlas),
+      rank_(rank),
+      provenance_(std::move(provenance)),
+      min_gap_(seconds(min_gap)),
+      max_delay_(seconds(max_delay)),
+      last_sync_(std::chrono::steady_clock::now() - seconds(min_gap)),
+      thread_([this] { loop(); }) {}
 
 TileWriter::~TileWriter() {
   {
@@ -48,6 +60,7 @@ void TileWriter::flag_pending() {
   }
   ++syncs_;
   sync_seconds_ += seconds_since(start);
+  last_sync_ = std::chrono::steady_clock::now();
   spdlog::debug("{} tile(s) synced and flagged done in {:.3f} s", pending_.size(), seconds_since(start));
   pending_.clear();
 }
@@ -61,7 +74,11 @@ void TileWriter::loop() {
         std::unique_lock<std::mutex> lock(mutex_);
         const auto ready = [&] { return !queue_.empty() || closing_; };
         if (pending_.empty()) cv_.wait(lock, ready);
-        else cv_.wait_until(lock, oldest_pending_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(sync_interval_), ready);
+        else if (!cv_.wait_until(lock, last_sync_ + min_gap_, ready)) {  // idle: flag what is written
+          lock.unlock();
+          flag_pending();
+          continue;
+        }
         if (!queue_.empty()) {
           r = std::move(queue_.front());
           queue_.pop_front();
@@ -81,7 +98,7 @@ void TileWriter::loop() {
         if (pending_.empty()) oldest_pending_ = std::chrono::steady_clock::now();
         pending_.push_back(summarize_tile(r));
       }
-      if (!pending_.empty() && std::chrono::steady_clock::now() - oldest_pending_ >= sync_interval_) flag_pending();
+      if (!pending_.empty() && std::chrono::steady_clock::now() - oldest_pending_ >= max_delay_) flag_pending();
     }
   } catch (...) {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -119,7 +119,8 @@ export TMPDIR=$TMP/tmp   # Open MPI's session directories (HNP, orteds) land her
 # shellcheck disable=SC2054  # "tcp,self" is one MCA value
 MCA=(--mca plm_rsh_agent "$AGENT" --mca plm_rsh_no_tree_spawn 1
      --mca btl tcp,self --mca btl_tcp_if_include "$SUBNET.0/24" --mca oob_tcp_if_include "$SUBNET.0/24"
-     --mca mpi_yield_when_idle 1 --bind-to none)
+     --mca mpi_yield_when_idle 1 --bind-to none
+     -x ODEATLAS_LOCK_HEARTBEAT_SECONDS=1 -x ODEATLAS_LOCK_STALE_SECONDS=4)  # a dead node's lock: stale after 4 s
 mpirun_on() {  # HOSTFILE NP ARGS...
   local hf=$1 np=$2
   shift 2
@@ -191,7 +192,13 @@ status=$("$BIN" status "$OUT" 2>&1) || fail "status of the interrupted atlas fai
 grep -q incomplete <<<"$status" || fail "the atlas is not incomplete after the kill: $status"
 say "mpirun exited $rc; atlas incomplete: $(grep -m1 'tiles:' <<<"$status" | sed 's/^ *//')"
 
-# 5. Resume on the surviving nodes only.
+# 5. Resume on the surviving nodes only: first refused while the dead node's lock is fresh (its
+# host is another, so only its heartbeat can tell), then taken over once it is stale.
+early=$(ODEATLAS_LOCK_STALE_SECONDS=4 "$BIN" run "$JOB" --out "$OUT" --backend cpu "${SETS[@]}" 2>&1)
+rc=$?
+((rc == 2)) && grep -q "is being written by another run (host $(awk -v k="$KILL" 'NR == k {print $3}' "$NDIR/hosts")" <<<"$early" ||
+  fail "a resume while the dead node's lock is fresh was not refused (exit $rc): $early"
+sleep 5
 awk -v k="$KILL" 'NR != k' "$NDIR/hostfile" >"$TMP/hostfile.survivors"
 NP2=$(((NODES - 1) * RPN))
 mpirun_on "$TMP/hostfile.survivors" "$NP2" "$BIN" --log-level debug run "$JOB" --out "$OUT" --backend cpu \
@@ -215,11 +222,12 @@ MPIRUN_PID=
 ((rc == 0)) || fail "resume on the surviving nodes exited $rc: $(tail -20 "$TMP/run2.log")"
 [[ -n $seen ]] || fail "never saw the $NP2 resumed ranks on the surviving nodes"
 resumed=$(grep -o 'resuming .*' "$TMP/run2.log") || fail "the second run did not resume: $(tail -5 "$TMP/run2.log")"
+grep -q "replaced a stale lock (.*no heartbeat from host" "$TMP/run2.log" || fail "the dead node's lock was not replaced as stale: $(grep -i lock "$TMP/run2.log")"
 grep -q " 0 of $TILES tiles done" <<<"$resumed" && fail "nothing had been saved before the kill: $resumed"
 say "resumed on $((NODES - 1)) node(s), $NP2 ranks (odeatlas processes per node: $seen): $resumed; $(grep -o 'scan complete.*' "$TMP/run2.log")"
 
 # 6. Bit for bit against the reference.
-cmp_out=$("$PY" - "$REF" "$OUT" <<'EOF' 2>&1
+cmp_out=$("$PY" - "$REF" "$OUT" "$NDIR/hosts" <<'EOF' 2>&1
 import sys
 import h5py
 import numpy as np
@@ -232,7 +240,7 @@ def datasets(path):
 
 a, b = datasets(sys.argv[1]), datasets(sys.argv[2])
 bad = sorted(set(a) ^ set(b))
-for k in sorted(set(a) & set(b)):
+for k in sorted(set(a) & set(b) - {"progress/tile_host"}):  # the host of each tile's rank: these differ by design
     x, y = np.asarray(a[k]), np.asarray(b[k])
     if x.shape != y.shape or x.dtype != y.dtype:
         bad.append(f"{k} (shape/type)")
@@ -248,7 +256,12 @@ with h5py.File(sys.argv[2], "r") as f:
     if not (f["status"][()] >= 0).all() or not f["progress/tile_done"][()].all():
         print("the resumed atlas has problems not computed")
         sys.exit(1)
-print(f"{len(a)} datasets identical")
+with h5py.File(sys.argv[2], "r") as f:
+    hosts = set(f["progress/tile_host"][()].tolist())
+if not all(h.decode().startswith(tuple(n.split()[2] for n in open(sys.argv[3]))) for h in hosts):
+    print("tile hosts are not the nodes':", hosts)
+    sys.exit(1)
+print(f"{len(a)} datasets identical (tile_host aside: {len(hosts)} node(s) named)")
 EOF
 ) || fail "atlas differs from the single-process run: $cmp_out"
 say "$cmp_out"

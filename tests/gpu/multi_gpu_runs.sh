@@ -92,6 +92,9 @@ echo "killing rank process $victim" >>"$log"
 kill -9 "$victim"
 wait "$launcher"
 echo "launcher exit $?" >>"$log"
+# mpirun can end before its other ranks do (they stop on its SIGTERM, or the stop watchdog ends
+# them within seconds): the resume would be refused while one still holds the atlas's lock.
+for _ in $(seq 300); do pgrep -f "^(\S*/)?odeatlas run ${dual[0]} .*--out $atlas" >/dev/null || break; sleep 0.1; done
 odeatlas status "$atlas" >>"$log" 2>&1
 echo "killed one of $n ranks with $(odeatlas status "$atlas" 2>&1 | awk '/^tiles:/{print $2 " of " $4}') tiles done" |
   tee -a "$log" >>"$table"

@@ -156,6 +156,12 @@ class Scans(unittest.TestCase):
             for k in kids:
                 os.kill(int(k), sig)
         _, err = p.communicate(timeout=300)
+        # mpirun can end before its other ranks do (they stop on its SIGTERM within seconds):
+        # a resume is refused while one of them still holds the atlas's lock.
+        for _ in range(300):
+            if subprocess.run(["pgrep", "-f", f"odeatlas run .*--out {out}"], capture_output=True).returncode != 0:
+                break
+            time.sleep(0.1)
         return p.returncode, err
 
     def test_kill9_of_one_rank_at_random_moments_resumes_identically(self):
