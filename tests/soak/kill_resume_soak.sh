@@ -111,8 +111,8 @@ EOF
 now() { date +%s.%N; }
 RAND=0
 rand_below() { RAND=$((RANDOM % $1)); }            # sets RAND in this shell
-rand_delay() {                                      # sets DELAY: 0.05 .. REF seconds
-  DELAY=$(awk -v r="$RANDOM" -v t="$REF" 'BEGIN { d = 0.05 + r / 32767.0 * (t - 0.05); printf "%.2f", d < 0.05 ? 0.05 : d }')
+rand_delay() {  # NP: sets DELAY, 0.05 s .. 60 % of what NP ranks on 2 cores need for the whole scan
+  DELAY=$(awk -v r="$RANDOM" -v t="$REF" -v n="$1" 'BEGIN { t = 0.6 * t / (n < 2 ? 1 : 2); d = 0.05 + r / 32767.0 * (t - 0.05); printf "%.2f", d < 0.05 ? 0.05 : d }')
 }
 alive() {  # PID: running (not gone, not a zombie)
   local s
@@ -246,7 +246,7 @@ for ((i = 1; i <= TRIALS; i++)); do
   done_int=0 n_done=-1 refusals=0 final_rc=""
   while :; do
     if ((done_int < nint)); then
-      rand_delay
+      rand_delay "$np"
       sleep "$DELAY"
       if find_ranks "$np"; then
         if [ "$np" -eq 1 ]; then rand_below ${#KINDS_ONE[@]}; kind=${KINDS_ONE[$RAND]}

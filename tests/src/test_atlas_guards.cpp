@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -141,4 +142,47 @@ TEST(CreateAtlas, AStoppedCreationLeavesNothing) {
   EXPECT_TRUE(leftover_creations(path).empty());
   fs::remove(path);
   fs::remove(path + ".runlog");
+}
+
+TEST(CreateAtlas, AFullDiskIsNamedAndLeavesNothing) {
+  // A creation that runs out of space without the size check having foreseen it (the budget is
+  // run's, not create_atlas's): on a 40 kB tmpfs. In a child process, which ends with _exit:
+  // HDF5 keeps the file whose close failed, and the test binary's exit must not retry it.
+  const fs::path where = fs::temp_directory_path() / ("odeatlas-full-" + std::to_string(getpid()));
+  fs::create_directories(where);
+  if (std::system(("mount -t tmpfs -o size=40k tmpfs " + where.string() + " 2>/dev/null").c_str()) != 0) {
+    fs::remove(where);
+    GTEST_SKIP() << "cannot mount a tmpfs here (not root?)";
+  }
+  const Job job = parse_job(small_job, "small.toml", {"axes.0.linspace=[0,1,4000]", "output.fields=[\"status\",\"y_end\",\"y0\"]"});
+  const ScanSpace space(job);
+  const std::string path = (where / "x.h5").string();
+  int pipe_fds[2];
+  ASSERT_EQ(pipe(pipe_fds), 0);
+  const pid_t child = fork();
+  if (child == 0) {
+    close(pipe_fds[0]);
+    std::string message = "created";
+    try {
+      create_atlas(path, job, space);
+    } catch (const std::exception& e) {
+      message = e.what();
+    }
+    [[maybe_unused]] const ssize_t n = write(pipe_fds[1], message.data(), message.size());
+    _exit(0);
+  }
+  close(pipe_fds[1]);
+  std::string message;
+  char buf[512];
+  for (ssize_t n; (n = read(pipe_fds[0], buf, sizeof buf)) > 0;) message.append(buf, static_cast<std::size_t>(n));
+  close(pipe_fds[0]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  const bool empty = fs::is_empty(where);
+  std::system(("umount " + where.string()).c_str());
+  fs::remove(where);
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  EXPECT_NE(message.find("no space left on tmpfs (mounted at " + where.string() + ") for " + path), std::string::npos) << message;
+  EXPECT_NE(message.find("nothing was written"), std::string::npos) << message;
+  EXPECT_TRUE(empty) << "the temporary file was left";
 }
