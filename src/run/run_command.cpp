@@ -48,7 +48,15 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
   c->add_option("--backend", a.backend, "auto | cpu | cuda (auto: a GPU per rank when the machine has GPUs, else the CPU)")
       ->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   c->add_flag("--restart", a.restart, "start over: replace an atlas of a different (or the same) job (never one another run is writing)");
-  c->add_option("--max-atlas-size", a.max_atlas_size, "refuse a job whose new atlas would be larger: 500G, 2T, 750GiB (default: the free space)");
+  c->add_option("--max-atlas-size", a.max_atlas_size, "refuse a job whose new atlas would be larger: 500G, 2T, 750GiB (default: the free space)")
+      ->check([](const std::string& text) -> std::string {
+        try {
+          parse_size(text, "--max-atlas-size");
+        } catch (const InputError&) {
+          return "expected a size such as 500G, 2T or 750GiB, got '" + text + "'";
+        }
+        return "";
+      });
   c->add_option("--progress-interval", a.progress_seconds, "seconds between progress lines (0: none)")
       ->check([](const std::string& text) -> std::string {
         try {
@@ -260,7 +268,12 @@ AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& spa
     else if (const std::string other = settings_difference(id.resolved_problem, resolved_problem(job)); !other.empty())
       return refuse(a.out + " was begun on another resolved problem (" + other + "; begun by " + build_name(id.code_version) +
                     "): resuming would mix tiles computed two ways. Use --restart to replace it, another --out, or the build that began it");
-    const AtlasCheck check = check_atlas(a.out, true);
+    AtlasCheck check;
+    try {
+      check = check_atlas(a.out, true);
+    } catch (const std::runtime_error& e) {
+      check.damage = std::string("it cannot be read (") + e.what() + ")";
+    }
     if (!check.damage.empty())
       return refuse(a.out + " is damaged: " + check.damage + ". `--restart` replaces it (its results are lost), or choose another --out");
     d.action = AtlasAction::resume;
