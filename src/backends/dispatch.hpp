@@ -82,19 +82,13 @@ const std::vector<double>& coefficient_rows(const std::vector<double>& params, l
   }
 }
 
-/// The compile-time settings of a model from the run-time options. Only the system's own
-/// components take part in the step-size control: a variational run's tangent vector w and its
-/// log-norm L get an infinite absolute tolerance, so their error counts zero in the maximum norm
-/// (error_norm) and the steps, and with them every other field, are those of the plain run bit
-/// for bit (as CVODES leaves sensitivities out of the error test by default). A non-finite
-/// error of w still rejects the step.
-template <class Model>
-SolverSettings<Model::dimension> make_settings(const SolverOptions& o) {
-  constexpr int N = Model::dimension, own = system_dimension<Model>();
+/// The compile-time settings of a dimension-N model from the run-time options.
+template <int N>
+SolverSettings<N> make_settings(const SolverOptions& o) {
   SolverSettings<N> s;
-  for (int i = 0; i < N; ++i) {
-    s.tolerances.rtol[i] = i < own ? o.rtol[static_cast<std::size_t>(i) % o.rtol.size()] : 0.0;
-    s.tolerances.atol[i] = i < own ? o.atol[static_cast<std::size_t>(i) % o.atol.size()] : INFINITY;
+  for (int i = 0; i < N; ++i) {  // a variational run repeats the model's tolerances for w (and L)
+    s.tolerances.rtol[i] = o.rtol[static_cast<std::size_t>(i) % o.rtol.size()];
+    s.tolerances.atol[i] = o.atol[static_cast<std::size_t>(i) % o.atol.size()];
   }
   s.control = o.control;
   s.events = o.events;

@@ -116,59 +116,6 @@ TEST(Lyapunov, HarmonicOscillatorIsNeutral) {
   EXPECT_NEAR(largest_lyapunov("harmonic", {1.3}, {1.0, 0.0}, 500.0, 1.0, 10), 0.0, 1e-2);
 }
 
-TEST(Lyapunov, AskingForItChangesNoOtherResult) {
-  // The tangent vector takes no part in the step-size control: the steps, and so every other
-  // result, are the plain run's bit for bit. Forced Duffing over periodic and chaotic forcing,
-  // and the Lorenz attractor, each with a section, extrema and the collapse pair.
-  struct Case {
-    std::string model;
-    std::vector<double> params, y0;
-    double period;
-  };
-  const std::vector<Case> cases = {{"duffing", {0.1, 1.0, 0.3, 1.0, 0.1, 1.0, 7.5, 1.0}, {0.1, 0.0, 1.0, 0.5}, 2 * pi},
-                                   {"lorenz", {10.0, 28.0, 8.0 / 3.0, 10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0, -3.0, 2.0, 20.0}, 0.5}};
-  for (const Case& c : cases) {
-    const long long n = 2;
-    BatchRequest rq = sectioned_harmonic({0.0, 0.0}, c.period, 30, 40);
-    rq.model = c.model;
-    rq.solver.method = "rkck45";
-    rq.solver.rtol = {1e-9};
-    rq.solver.atol = {1e-9};
-    rq.count = n;
-    // [parameter][problem] and [component][problem] from per-problem lists
-    const std::size_t np = c.params.size() / n, nc = c.y0.size() / n;
-    rq.params.assign(c.params.size(), 0.0);
-    rq.y0.assign(c.y0.size(), 0.0);
-    for (std::size_t p = 0; p < static_cast<std::size_t>(n); ++p) {
-      for (std::size_t k = 0; k < np; ++k) rq.params[k * n + p] = c.params[p * np + k];
-      for (std::size_t k = 0; k < nc; ++k) rq.y0[k * n + p] = c.y0[p * nc + k];
-    }
-    rq.record_samples = rq.record_period = rq.record_collapse = rq.record_extrema = true;
-    rq.section_points = 8;
-    const BatchResult plain = run_cpu(rq);
-    rq.record_lyapunov = true;
-    const BatchResult tangent = run_cpu(rq);
-    ASSERT_EQ(plain.status, tangent.status) << c.model;
-    EXPECT_EQ(plain.accepted, tangent.accepted) << c.model;
-    EXPECT_EQ(plain.rejected, tangent.rejected) << c.model;
-    EXPECT_EQ(plain.t, tangent.t) << c.model;
-    EXPECT_EQ(plain.periods, tangent.periods) << c.model;
-    EXPECT_EQ(plain.collapse, tangent.collapse) << c.model;
-    for (std::size_t k = 0; k < nc * n; ++k) {  // the system's rows of y, extrema (tangent rows follow)
-      EXPECT_EQ(plain.y[k], tangent.y[k]) << c.model << " y " << k;
-      EXPECT_EQ(plain.maxima[k], tangent.maxima[k]) << c.model << " max " << k;
-      EXPECT_EQ(plain.minima[k], tangent.minima[k]) << c.model << " min " << k;
-    }
-    const std::size_t slots = 8;
-    for (std::size_t s = 0; s < slots; ++s)
-      for (std::size_t k = 0; k < nc; ++k)
-        for (std::size_t p = 0; p < static_cast<std::size_t>(n); ++p)
-          EXPECT_EQ(plain.samples[(s * nc + k) * n + p], tangent.samples[(s * static_cast<std::size_t>(tangent.dimension) + k) * n + p])
-              << c.model << " sample " << s;
-    EXPECT_TRUE(std::isfinite(tangent.lyapunov[0]) && std::isfinite(tangent.lyapunov[1])) << c.model;
-  }
-}
-
 TEST(Lyapunov, ModelsWithEventsAreRefused) {
   BatchRequest rq = sectioned_harmonic({1.0}, 0.5, 0, 2);
   rq.model = "bouncing_ball";
