@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cmath>
 
+#include "src/atlas/atlas.hpp"
 #include "src/atlas/field_layout.hpp"
 #include "src/model_catalog.hpp"
 #include "src/util/disk_space.hpp"
@@ -17,8 +18,8 @@ namespace {
 /// Bytes per chunk of the chunk index (a B-tree entry and its share of the nodes; measured on
 /// HDF5 1.10: about 40 B, rounded up).
 constexpr double index_bytes_per_chunk = 64;
-/// Bytes per tile of the progress tables: done flag, 7 status counts, provenance.
-constexpr double progress_bytes_per_tile = 1 + 7 * 8 + 8 + 64 + 48;
+/// Bytes per tile of the progress tables: done flag, 7 status counts, provenance strings.
+constexpr double progress_bytes_per_tile = 1 + 7 * 8 + provenance_backend_chars + provenance_build_chars + provenance_host_chars;
 
 }  // namespace
 

@@ -24,8 +24,8 @@ extern "C" void on_stop_signal(int sig) {
 
 std::mutex registry_mutex;
 std::set<std::string>& registry() {
-  static std::set<std::string> files;
-  return files;
+  static auto* files = new std::set<std::string>;  // never destroyed: the watchdog may fire during exit
+  return *files;
 }
 
 double grace_seconds() {
