@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -214,6 +215,34 @@ std::string date_text(double unix_time) {
   return buf;
 }
 
+/// Removes the private files of lock takers that died between making and removing them
+/// (LOCK.HOST.PID, LOCK.stale.HOST.PID): on this host when their PID has ended, from other
+/// hosts once they are older than the stale time.
+void remove_dead_takers_files(const std::string& lock) {
+  std::error_code ec;
+  const std::filesystem::path p = std::filesystem::absolute(lock, ec);
+  const std::string prefix = p.filename().string() + ".";
+  for (const auto& entry : std::filesystem::directory_iterator(p.parent_path(), ec)) {
+    std::string rest = entry.path().filename().string();
+    if (rest.rfind(prefix, 0) != 0) continue;
+    rest = rest.substr(prefix.size());
+    if (rest.rfind("stale.", 0) == 0) rest = rest.substr(6);
+    const std::size_t dot = rest.rfind('.');
+    if (dot == std::string::npos) continue;
+    const std::string host = rest.substr(0, dot);
+    const long long pid = std::atoll(rest.c_str() + dot + 1);
+    if (pid <= 0 || pid == getpid()) continue;
+    bool dead;
+    if (host == host_name()) {
+      dead = (kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) || process_ended(pid);
+    } else {
+      struct stat st;
+      dead = stat(entry.path().c_str(), &st) == 0 && std::difftime(std::time(nullptr), st.st_mtime) > stale_seconds();
+    }
+    if (dead) std::filesystem::remove(entry.path(), ec);
+  }
+}
+
 }  // namespace
 
 std::string lock_path(const std::string& atlas_path) { return atlas_path + ".lock"; }
@@ -252,6 +281,7 @@ std::unique_ptr<AtlasLock> AtlasLock::acquire(const std::string& atlas_path, std
       struct stat st;
       if (stat(path.c_str(), &st) == 0) lock->inode_ = st.st_ino;
       lock->beat_->thread = std::thread([p = lock.get()] { p->heartbeat(); });
+      remove_dead_takers_files(path);
       return lock;
     }
     std::string judged;

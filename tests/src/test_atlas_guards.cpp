@@ -102,6 +102,25 @@ TEST(AtlasLock, StaleLocksAreJudgedByPidOnThisHostAndByHeartbeatElsewhere) {
   fs::remove(lock_path(atlas));
 }
 
+TEST(AtlasLock, FilesOfTakersThatDiedAreRemoved) {
+  const std::string atlas = temp_atlas("takers.h5");
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  waitpid(child, nullptr, 0);
+  const std::string dead = lock_path(atlas) + "." + host_name() + "." + std::to_string(child);
+  const std::string dead_aside = lock_path(atlas) + ".stale." + host_name() + "." + std::to_string(child);
+  const std::string live = lock_path(atlas) + "." + host_name() + "." + std::to_string(getppid());
+  const std::string remote_fresh = lock_path(atlas) + ".node9.4242";
+  for (const std::string& f : {dead, dead_aside, live, remote_fresh}) std::ofstream(f) << "x";
+  { auto lock = AtlasLock::acquire(atlas); }
+  EXPECT_FALSE(fs::exists(dead));
+  EXPECT_FALSE(fs::exists(dead_aside));
+  EXPECT_TRUE(fs::exists(live));          // its process runs: it may be taking the lock right now
+  EXPECT_TRUE(fs::exists(remote_fresh));  // another host's, younger than the stale time
+  fs::remove(live);
+  fs::remove(remote_fresh);
+}
+
 TEST(AtlasBudget, SizesAndRefusalsNameTheirLimits) {
   EXPECT_EQ(parse_size("500G", "--max-atlas-size"), 500e9);
   EXPECT_EQ(parse_size("2TB", "--max-atlas-size"), 2e12);
