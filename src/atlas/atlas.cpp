@@ -348,12 +348,6 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
   }
 }
 
-std::vector<unsigned char> read_tile_done(const std::string& path) {
-  h5::quiet_errors();
-  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
-  return h5::read_all<unsigned char>(file, "/progress/tile_done", H5T_NATIVE_UCHAR);
-}
-
 ParallelAtlas::ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& job, const ScanSpace& space)
     : path_(path), job_(job), space_(space) {
   h5::quiet_errors();

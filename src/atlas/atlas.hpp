@@ -53,9 +53,6 @@ std::vector<std::string> leftover_creations(const std::string& path);
 /// (CreationStopped); on any failure the temporary file is removed and a full disk is named.
 void create_atlas(const std::string& path, const Job& job, const ScanSpace& space, const std::atomic<bool>* cancel = nullptr);
 
-/// The per-tile completion flags of an atlas (1 = done). Serial, read-only.
-std::vector<unsigned char> read_tile_done(const std::string& path);
-
 /// One computed tile, in the batch's structure-of-arrays layout.
 struct TileResult {
   long long tile = -1;

@@ -105,15 +105,16 @@ AtlasCheck check_atlas(const std::string& path, bool read_data) {
       return c;
     }
   }
-  const auto done = h5::read_all<unsigned char>(file, "/progress/tile_done", H5T_NATIVE_UCHAR);
-  const auto counts = h5::read_all<long long>(file, "/progress/tile_status_counts", H5T_NATIVE_LLONG);
+  c.complete = h5::read_all<unsigned char>(file, "/progress/tile_done", H5T_NATIVE_UCHAR);
+  c.counts = h5::read_all<long long>(file, "/progress/tile_status_counts", H5T_NATIVE_LLONG);
   h5::Handle status(H5Dopen2(file, "/status", H5P_DEFAULT), "open /status");
   c.data_read = read_data;
   for (long long t = 0; t < c.tiles; ++t) {
-    if (!done[static_cast<std::size_t>(t)]) continue;
+    unsigned char& done = c.complete[static_cast<std::size_t>(t)];
+    if (!done) continue;
     ++c.tiles_done;
     const Box box = space.tile_box(t);
-    const long long* row = counts.data() + static_cast<std::size_t>(t) * atlas_status_columns;
+    const long long* row = c.counts.data() + static_cast<std::size_t>(t) * atlas_status_columns;
     long long sum = 0;
     for (int s = 0; s < atlas_status_columns; ++s) sum += row[s];
     std::string why;
@@ -131,6 +132,7 @@ AtlasCheck check_atlas(const std::string& path, bool read_data) {
     if (!why.empty()) {
       if (c.unfinished_done.empty()) c.first_unfinished = why;
       c.unfinished_done.push_back(t);
+      done = 0;
     }
   }
   return c;

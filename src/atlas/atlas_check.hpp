@@ -17,7 +17,11 @@ struct AtlasCheck {
   /// `odeatlas run` recomputes them.
   std::vector<long long> unfinished_done;
   std::string first_unfinished;  ///< why the first of those is not finished
-  long long tiles = 0, tiles_done = 0, problems = 0;
+  long long tiles = 0, tiles_done = 0, problems = 0;  ///< tiles_done: marked done, unfinished ones included
+  /// The progress tables as read: the done flags with the unfinished tiles cleared (1 = its
+  /// results are all there), and the status counts, tiles x atlas_status_columns.
+  std::vector<unsigned char> complete;
+  std::vector<long long> counts;
   bool data_read = false;
 };
 

@@ -68,11 +68,10 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank, boo
   const double verify_seconds = seconds_since(verify_start);
   try {
     h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
-    const auto done = h5::read_all<unsigned char>(file, "/progress/tile_done", H5T_NATIVE_UCHAR);
+    const std::vector<unsigned char>& done = check.complete;  // as the check read them
+    const std::vector<long long>& counts = check.counts;
     const auto timings = read_tile_timings(path);
-    const auto counts = h5::read_all<long long>(file, "/progress/tile_status_counts", H5T_NATIVE_LLONG);
-    const long long problems = h5::read_long_attribute(file, "problem_count");
-    const long long tiles = h5::read_long_attribute(file, "tile_count");
+    const long long problems = check.problems, tiles = check.tiles;
     h5::Handle status(H5Dopen2(file, "/status", H5P_DEFAULT), "open /status");
     h5::Handle space(H5Dget_space(status), "dataspace");
     std::vector<hsize_t> dims(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
@@ -83,7 +82,7 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank, boo
     long long timed = 0;
     std::map<int, RankLoad> by_rank;  // the done tiles of the run log, summed per rank
     for (std::size_t t = 0; t < done.size(); ++t) {
-      if (!done[t] || std::binary_search(check.unfinished_done.begin(), check.unfinished_done.end(), static_cast<long long>(t))) continue;
+      if (!done[t]) continue;
       ++tiles_done;
       long long tile_problems = 0;
       for (int s = 0; s < atlas_status_columns; ++s) {

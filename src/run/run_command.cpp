@@ -231,7 +231,8 @@ void remove_leftover_creations(const std::string& out) {
 struct AtlasDecision {
   AtlasAction action = AtlasAction::create;
   std::string refusal;
-  std::vector<long long> recompute;  ///< tiles marked done whose results are not all there
+  std::vector<unsigned char> complete;  ///< per tile, resuming: its results are all there
+  std::size_t recompute = 0;            ///< tiles marked done whose results are not all there
   std::string recompute_why;
 };
 
@@ -277,7 +278,8 @@ AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& spa
     if (!check.damage.empty())
       return refuse(a.out + " is damaged: " + check.damage + ". `--restart` replaces it (its results are lost), or choose another --out");
     d.action = AtlasAction::resume;
-    d.recompute = check.unfinished_done;
+    d.complete = std::move(check.complete);
+    d.recompute = check.unfinished_done.size();
     d.recompute_why = check.first_unfinished;
     if (id.code_version != build_description()) {
       const std::string theirs = build_name(id.code_version), mine = build_name(build_description());
@@ -361,11 +363,10 @@ int scan(const RunArguments& a, const Ranks& r) {
 
   std::vector<unsigned char> done(static_cast<std::size_t>(space.tile_count()), 0);
   if (r.rank == 0 && action == static_cast<int>(AtlasAction::resume)) {
-    done = read_tile_done(a.out);
-    if (!decision.recompute.empty())
+    done = std::move(decision.complete);  // the integrity check's reading of the progress table
+    if (decision.recompute)
       spdlog::warn("{}: {} tile(s) marked done hold no complete results ({}): computing them again", a.out,
-                   decision.recompute.size(), decision.recompute_why);
-    for (long long t : decision.recompute) done[static_cast<std::size_t>(t)] = 0;
+                   decision.recompute, decision.recompute_why);
   }
   if (static_cast<long long>(done.size()) != space.tile_count()) throw std::runtime_error(a.out + ": progress table has the wrong size");
   MPI_Bcast(done.data(), static_cast<int>(done.size()), MPI_UNSIGNED_CHAR, 0, r.world);
