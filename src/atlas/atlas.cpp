@@ -279,9 +279,7 @@ void write_new_atlas(const std::string& tmp, const Job& job, const ScanSpace& sp
     make_progress(progress, "tile_status_counts", H5T_STD_I64LE, {nt, atlas_status_columns}, &zero_ll);
     for (const auto& [name, width] : {std::pair{"tile_backend", provenance_backend_chars}, std::pair{"tile_build", provenance_build_chars},
                                       std::pair{"tile_host", provenance_host_chars}}) {
-      h5::Handle type(H5Tcopy(H5T_C_S1), "string type");
-      h5::check(H5Tset_size(type, static_cast<std::size_t>(width)), "string size");
-      h5::check(H5Tset_strpad(type, H5T_STR_NULLPAD), "string padding");
+      h5::Handle type = h5::fixed_string_type(width);
       const std::string empty(static_cast<std::size_t>(width), '\0');
       make_progress(progress, name, type, {nt}, empty.data());
     }
@@ -470,13 +468,12 @@ void ParallelAtlas::write_fields(const TileResult& result) {
 namespace {
 
 /// Writes `text` into entry `tile` of a fixed-length string dataset (cut to its width).
-void write_fixed_string(hid_t dset, long long tile, const std::string& text, int width) {
+void write_fixed_string(hid_t dset, long long tile, const std::string& text) {
   if (dset < 0) return;
-  std::string padded = text.substr(0, static_cast<std::size_t>(width));
-  padded.resize(static_cast<std::size_t>(width), '\0');
-  h5::Handle type(H5Tcopy(H5T_C_S1), "string type");
-  h5::check(H5Tset_size(type, static_cast<std::size_t>(width)), "string size");
-  h5::check(H5Tset_strpad(type, H5T_STR_NULLPAD), "string padding");
+  h5::Handle type(H5Dget_type(dset), "string type");
+  const std::size_t width = H5Tget_size(type);
+  std::string padded = text.substr(0, width);
+  padded.resize(width, '\0');
   h5::Handle fspace(H5Dget_space(dset), "dataspace");
   const hsize_t start = static_cast<hsize_t>(tile), count = 1;
   h5::check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, &start, nullptr, &count, nullptr), "select provenance");
@@ -499,9 +496,9 @@ TileDone summarize_tile(const TileResult& result) {
 void ParallelAtlas::mark_done(const TileDone& result, int rank, const TileProvenance& provenance) {
   const unsigned char one = 1;
   write_entry(counts_, result.tile, atlas_status_columns, H5T_NATIVE_LLONG, result.counts);
-  write_fixed_string(backend_, result.tile, provenance.backend, provenance_backend_chars);
-  write_fixed_string(build_, result.tile, provenance.build, provenance_build_chars);
-  write_fixed_string(host_, result.tile, provenance.host, provenance_host_chars);
+  write_fixed_string(backend_, result.tile, provenance.backend);
+  write_fixed_string(build_, result.tile, provenance.build);
+  write_fixed_string(host_, result.tile, provenance.host);
   write_entry(done_, result.tile, 1, H5T_NATIVE_UCHAR, &one);  // last: the tile is complete
   const double finished = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   append_tile_timing(path_, result.tile, TileTiming{result.seconds, finished, rank, result.backend});

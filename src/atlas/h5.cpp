@@ -35,6 +35,13 @@ Handle string_type() {
   return t;
 }
 
+Handle fixed_string_type(int width) {
+  Handle t(H5Tcopy(H5T_C_S1), "string type");
+  check(H5Tset_size(t, static_cast<std::size_t>(width)), "string size");
+  check(H5Tset_strpad(t, H5T_STR_NULLPAD), "string padding");
+  return t;
+}
+
 namespace {
 void write_raw(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& dims,
                const void* data) {

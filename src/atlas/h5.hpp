@@ -44,6 +44,8 @@ void quiet_errors();
 
 Handle simple_space(const std::vector<hsize_t>& dims);
 Handle string_type();
+/// A fixed-length string of `width` bytes, padded with NULs (parallel writes take no variable-length data).
+Handle fixed_string_type(int width);
 
 void write_attribute(hid_t obj, const std::string& name, const std::string& value);
 void write_attribute(hid_t obj, const std::string& name, double value);
