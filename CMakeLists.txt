@@ -105,17 +105,21 @@ add_library(odeatlas_core STATIC
   src/atlas/atlas_lock.cpp
   src/atlas/field_grid.cpp
   src/atlas/field_layout.cpp
+  src/atlas/field_values.cpp
   src/atlas/h5.cpp
   src/atlas/rank_load.cpp
   src/atlas/run_log.cpp
   src/backends/backend_factory.cpp
+  src/backends/batch_result.cpp
   src/backends/cpu_backend.cpp
   src/cli/bench_command.cpp
+  src/cli/fields_command.cpp
   src/cli/grazing_command.cpp
   src/cli/models_command.cpp
   src/cli/render_command.cpp
   src/cli/status_command.cpp
   src/cli/trace_command.cpp
+  src/fields/field_table.cpp
   src/job/job_difference.cpp
   src/job/job_parser.cpp
   src/job/resolved_settings.cpp

@@ -6,6 +6,7 @@
 
 #include <type_traits>
 
+#include "kernels/batch_view.hpp"
 #include "kernels/early_stop.hpp"
 #include "kernels/integrator.hpp"
 
@@ -15,39 +16,6 @@
 #include "kernels/tangent.hpp"
 
 namespace odeatlas {
-
-/// Device- or host-resident structure-of-arrays storage of a batch: element (row, problem)
-/// of an array lives at [row * count + problem]. Output pointers may be null (not recorded).
-struct BatchView {
-  long long count = 0;
-  const double* y0 = nullptr;      ///< [component][problem]
-  const double* params = nullptr;  ///< [coefficient][problem]: the model's constructor values (host_coefficients)
-  const double* section_periods = nullptr;  ///< per problem; null: the protocol's
-  double* t = nullptr;             ///< final time
-  double* y = nullptr;             ///< [component][problem] final state
-  int* status = nullptr;
-  long long* accepted = nullptr;
-  long long* rejected = nullptr;
-  long long* rhs_evaluations = nullptr;
-  long long* event_counts = nullptr;  ///< [event][problem]
-  double* samples = nullptr;          ///< [slot][component][problem]: the last recorded sections
-  int sample_capacity = 0;            ///< slots of the ring (recorded sample j is in slot j % capacity)
-  int* sample_counts = nullptr;       ///< recorded samples per problem
-  int* periods = nullptr;             ///< period of the attractor from the kept samples (0: none)
-  int max_period = 6;
-  double period_tolerance = 1e-6;
-  double* collapse = nullptr;         ///< [2][problem]: max of y1 over the recorded part, the min after it
-  double* lyapunov = nullptr;         ///< largest Lyapunov exponent (models run as Tangent<Model>)
-  double* maxima = nullptr;           ///< [component][problem] over the recorded part
-  double* minima = nullptr;
-  double* event_t = nullptr;          ///< time of the last (stopping) event occurrence
-  double* event_y = nullptr;          ///< [component][problem] state just before its affect
-  double* min_speed = nullptr;        ///< least |f(t, y)| over the recorded steps (SlowestPassage)
-  double* winding = nullptr;          ///< maxima of y1 per section period over the recorded part (TurnCounter)
-  double winding_hysteresis = 1e-6;
-  double* convergence = nullptr;      ///< [slot][component][problem]: transient section points (early stop)
-  int* transient_length = nullptr;    ///< section periods of transient run (early stop may end it sooner)
-};
 
 /// How a batch's section transient ends: after the protocol's periods, or as soon as it has
 /// converged (early_stop.hpp; BatchView::convergence is laid out). A compile-time choice, so
@@ -90,78 +58,42 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   ODEATLAS_UNROLL
   for (int c = 0; c < N; ++c) y0[c] = v.y0[c * n + i];
 
-  obs.head.samples = v.samples;
-  obs.head.stride = n;
-  obs.head.problem = i;
-  obs.head.capacity = v.sample_capacity;
-  obs.tail.tail.head.event = p.stop_event;
-
   Protocol protocol = p;
   if (v.section_periods) {
     protocol.section_period = v.section_periods[i];
     protocol.t_end = protocol.section_time(protocol.transient_periods + protocol.recorded_periods);
   }
-  LyapunovObserver<Model>& lyapunov = obs.tail.tail.tail.tail.head;
-  SlowestPassage<Model>& slowest = obs.tail.tail.tail.tail.tail.head;
-  slowest.enabled = v.min_speed != nullptr;
-  TurnCounter<N>& turns = obs.tail.tail.tail.tail.tail.tail.head;
-  turns.hysteresis = v.winding_hysteresis;
-  lyapunov.t_start = protocol.t0;  // without sections, from the start (w is a unit vector, L = 0)
-  lyapunov.started = !(protocol.section_period > 0);
+  obs.start(v, i, protocol);
   ProblemState<Model> s;
   start_problem<Method>(model, s, protocol, cfg, y0);
   if (s.status == Status::running) {
     if constexpr (T == Transient::early_stop) {
       const ConvergenceRing<Model> ring{v.convergence, n, i, protocol.early_stop.window};
-      const EarlyStopRun run = integrate_with_early_stop<Method>(model, s, protocol, cfg, obs, ring, v.sample_capacity, v.periods != nullptr);
+      const EarlyStopRun run = integrate_with_early_stop<Method>(model, s, protocol, cfg, obs, ring, v.sample_capacity,
+                                                                 v.get<Output::period>() != nullptr);
       protocol = run.protocol;
-      if (is_finite(run.exponent) && s.status == Status::completed) lyapunov.exponent = run.exponent;
+      if (is_finite(run.exponent) && s.status == Status::completed) observer<LyapunovObserver<Model>>(obs).exponent = run.exponent;
     } else {
       integrate<Method>(model, s, protocol, cfg, obs);
     }
   }
-  if (v.transient_length) v.transient_length[i] = protocol.transient_periods;
-  if (v.lyapunov) v.lyapunov[i] = lyapunov.exponent;
-  if (v.min_speed) v.min_speed[i] = slowest.speed < INFINITY ? slowest.speed : NAN;
-  if (v.winding) {
-    const int recorded = s.samples - protocol.transient_periods;  // whole periods recorded
-    v.winding[i] = recorded > 0 ? static_cast<double>(turns.turns) / recorded : NAN;
-  }
-
-  if (v.t) v.t[i] = s.t;
-  if (v.y) {
+  obs.store(v, i, s, protocol);
+  if (int* transient = v.get<Output::transient_length>()) transient[i] = protocol.transient_periods;
+  if (double* t = v.get<Output::final_time>()) t[i] = s.t;
+  if (double* y = v.get<Output::final_state>()) {
     ODEATLAS_UNROLL
-    for (int c = 0; c < N; ++c) v.y[c * n + i] = s.y[c];
+    for (int c = 0; c < N; ++c) y[c * n + i] = s.y[c];
   }
-  if (v.status) v.status[i] = static_cast<int>(s.status);
-  if (v.accepted) v.accepted[i] = s.accepted;
-  if (v.rejected) v.rejected[i] = s.rejected;
-  if (v.rhs_evaluations) v.rhs_evaluations[i] = s.rhs_evaluations;
+  if (int* status = v.get<Output::status>()) status[i] = static_cast<int>(s.status);
+  if (long long* accepted = v.get<Output::accepted>()) accepted[i] = s.accepted;
+  if (long long* rejected = v.get<Output::rejected>()) rejected[i] = s.rejected;
+  if (long long* evaluations = v.get<Output::rhs_evaluations>()) evaluations[i] = s.rhs_evaluations;
   if constexpr (NE > 0) {
-    if (v.event_counts) {
+    if (long long* counts = v.get<Output::event_counts>()) {
       ODEATLAS_UNROLL
-      for (int e = 0; e < NE; ++e) v.event_counts[e * n + i] = s.event_count[e];
+      for (int e = 0; e < NE; ++e) counts[e * n + i] = s.event_count[e];
     }
   }
-  const RunningExtrema<N>& ext = obs.tail.head;
-  const LastEvent<N>& last = obs.tail.tail.head;
-  const MaximumThenMinimum<N>& collapse = obs.tail.tail.tail.head;
-  const SectionWriter<N>& sections = obs.head;
-  if (v.sample_counts) v.sample_counts[i] = sections.count;
-  if (v.periods)  // reads back this thread's own section stores, after the time loop
-    v.periods[i] = detect_period<system_dimension<Model>()>(sections.ring(), sections.count, v.max_period, v.period_tolerance);
-  if (v.collapse) {
-    v.collapse[i] = collapse.seen ? collapse.max : NAN;
-    v.collapse[n + i] = collapse.seen ? collapse.min_after : NAN;
-  }
-  const double nan = NAN;
-  ODEATLAS_UNROLL
-  for (int c = 0; c < N; ++c) {
-    if (v.maxima) v.maxima[c * n + i] = ext.seen ? ext.max[c] : nan;
-    if (v.minima) v.minima[c * n + i] = ext.seen ? ext.min[c] : nan;
-    if (v.event_y) v.event_y[c * n + i] = last.seen ? last.y[c] : nan;
-  }
-  if (v.event_t) v.event_t[i] = last.seen ? last.t : nan;
 }
 
 /// Problem i of the batch with its observers on the stack (the CPU backend).

@@ -1,9 +1,18 @@
 // Observers: what the integration loop reports to (steps, events, section samples, the end).
 #pragma once
 
+#include <math.h>
+
+#include <type_traits>
+
+#include "kernels/batch_view.hpp"
 #include "kernels/hd.hpp"
+#include "kernels/periodicity.hpp"
+#include "kernels/problem_state.hpp"
 #include "kernels/sample_ring.hpp"
+#include "kernels/settings.hpp"
 #include "kernels/status.hpp"
+#include "kernels/tangent.hpp"
 #include "kernels/vec.hpp"
 
 namespace odeatlas {
@@ -14,8 +23,15 @@ namespace odeatlas {
 //   on_event(e, t, y)           at an event occurrence, with the state just before its affect
 //   on_sample(index, t, y)      at a recorded section sample (index 0 .. recorded_periods-1)
 //   on_end(status, t, y)        once, when the problem ends
+// An observer of a batch (BatchObservers) also has
+//   start(view, i, protocol)     before problem i starts: what it reads from the batch
+//   store(view, i, state, protocol) after it has ended: its outputs into the batch (those
+//                               not recorded are null pointers in the view)
 // A model-specific accumulator is just another observer type.
 struct ObserverBase {
+  ODEATLAS_HD void start(const BatchView&, long long, const Protocol&) {}
+  template <class Model>
+  ODEATLAS_HD void store(const BatchView&, long long, const ProblemState<Model>&, const Protocol&) const {}
   template <int N>
   ODEATLAS_HD void on_step(double, const Vec<N>&, const Vec<N>&, bool) {}
   template <int N>
@@ -54,7 +70,23 @@ struct Observers<Head, Tail...> {
     head.on_end(s, t, y);
     tail.on_end(s, t, y);
   }
+  ODEATLAS_HD void start(const BatchView& v, long long i, const Protocol& p) {
+    head.start(v, i, p);
+    tail.start(v, i, p);
+  }
+  template <class Model>
+  ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<Model>& s, const Protocol& p) const {
+    head.store(v, i, s, p);
+    tail.store(v, i, s, p);
+  }
 };
+
+/// The observer of type T among `obs` (by type: each appears once).
+template <class T, class Head, class... Tail>
+ODEATLAS_HD T& observer(Observers<Head, Tail...>& obs) {
+  if constexpr (std::is_same<T, Head>::value) return obs.head;
+  else return observer<T>(obs.tail);
+}
 
 /// Running maximum and minimum of every component over the recorded part of the run
 /// (every accepted step and section sample after the transient).
@@ -72,6 +104,17 @@ struct RunningExtrema : ObserverBase {
     }
     seen = true;
   }
+  template <class Model>
+  ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<Model>&, const Protocol&) const {
+    const long long n = v.count;
+    double* maxima = v.get<Output::maxima>();
+    double* minima = v.get<Output::minima>();
+    ODEATLAS_UNROLL
+    for (int c = 0; c < N; ++c) {
+      if (maxima) maxima[c * n + i] = seen ? max[c] : NAN;
+      if (minima) minima[c * n + i] = seen ? min[c] : NAN;
+    }
+  }
 };
 
 /// The time and state (just before its affect) of the latest occurrence of one event (or of
@@ -88,6 +131,15 @@ struct LastEvent : ObserverBase {
     seen = true;
     t = te;
     y = ye;
+  }
+  ODEATLAS_HD void start(const BatchView&, long long, const Protocol& p) { event = p.stop_event; }
+  template <class Model>
+  ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<Model>&, const Protocol&) const {
+    if (double* time = v.get<Output::event_time>()) time[i] = seen ? t : NAN;
+    if (double* state = v.get<Output::event_state>()) {
+      ODEATLAS_UNROLL
+      for (int c = 0; c < N; ++c) state[c * v.count + i] = seen ? y[c] : NAN;
+    }
   }
 };
 
@@ -110,6 +162,19 @@ struct SectionWriter : ObserverBase {
     ODEATLAS_UNROLL
     for (int i = 0; i < N; ++i) r.at(index, i) = y[i];
   }
+  ODEATLAS_HD void start(const BatchView& v, long long i, const Protocol&) {
+    samples = v.get<Output::sections>();
+    stride = v.count;
+    problem = i;
+    capacity = v.sample_capacity;
+  }
+  /// The period reads back this thread's own section stores, after the time loop.
+  template <class Model>
+  ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<Model>&, const Protocol&) const {
+    if (int* counts = v.get<Output::section_counts>()) counts[i] = count;
+    if (int* periods = v.get<Output::period>())
+      periods[i] = detect_period<system_dimension<Model>()>(ring(), count, v.max_period, v.period_tolerance);
+  }
 };
 
 /// The maximum of y1 over the recorded part and the minimum that follows it (the collapse
@@ -126,6 +191,13 @@ struct MaximumThenMinimum : ObserverBase {
       seen = true;
     } else if (y[0] < min_after) {
       min_after = y[0];
+    }
+  }
+  template <class Model>
+  ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<Model>&, const Protocol&) const {
+    if (double* out = v.get<Output::collapse>()) {
+      out[i] = seen ? max : NAN;
+      out[v.count + i] = seen ? min_after : NAN;
     }
   }
 };
@@ -157,6 +229,15 @@ struct TurnCounter : ObserverBase {
     } else if (direction <= 0 && v > extreme + hysteresis) {
       direction = 1;
       extreme = v;
+    }
+  }
+  ODEATLAS_HD void start(const BatchView& v, long long, const Protocol&) { hysteresis = v.winding_hysteresis; }
+  /// Turns per whole section period recorded (NaN: none recorded).
+  template <class Model>
+  ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<Model>& s, const Protocol& p) const {
+    if (double* out = v.get<Output::winding>()) {
+      const long long recorded = s.samples - p.transient_periods;
+      out[i] = recorded > 0 ? static_cast<double>(turns) / static_cast<double>(recorded) : NAN;
     }
   }
 };

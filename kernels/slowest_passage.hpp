@@ -26,6 +26,11 @@ struct SlowestPassage : ObserverBase {
     for (int i = 0; i < M; ++i) s += f[i] * f[i];
     speed = fmin(speed, sqrt(s));
   }
+  ODEATLAS_HD void start(const BatchView& v, long long, const Protocol&) { enabled = v.get<Output::min_speed>() != nullptr; }
+  template <class M>
+  ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<M>&, const Protocol&) const {
+    if (double* out = v.get<Output::min_speed>()) out[i] = speed < INFINITY ? speed : NAN;
+  }
 };
 
 }  // namespace odeatlas

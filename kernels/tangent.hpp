@@ -6,8 +6,11 @@
 
 #include <math.h>
 
+#include "kernels/batch_view.hpp"
 #include "kernels/dual.hpp"
 #include "kernels/model_traits.hpp"
+#include "kernels/problem_state.hpp"
+#include "kernels/settings.hpp"
 #include "kernels/status.hpp"
 #include "kernels/vec.hpp"
 
@@ -100,6 +103,15 @@ struct LyapunovObserver {
   ODEATLAS_HD void on_end(Status, double t, const Vec<Model::dimension>& y) {
     if constexpr (is_tangent<Model>::value)
       if (started && t > t_start) exponent = (Model::log_growth(y) - log_start) / (t - t_start);
+  }
+  /// Without sections, from the start (w is a unit vector, L = 0).
+  ODEATLAS_HD void start(const BatchView&, long long, const Protocol& p) {
+    t_start = p.t0;
+    started = !(p.section_period > 0);
+  }
+  template <class M>
+  ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<M>&, const Protocol&) const {
+    if (double* out = v.get<Output::lyapunov>()) out[i] = exponent;
   }
 };
 

@@ -7,6 +7,7 @@
 
 #include "src/cli/bench_command.hpp"
 #include "src/cli/grazing_command.hpp"
+#include "src/cli/fields_command.hpp"
 #include "src/cli/models_command.hpp"
 #include "src/cli/render_command.hpp"
 #include "src/cli/status_command.hpp"
@@ -28,6 +29,9 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   CLI::App* models = app.add_subcommand("models", "list the models, their parameters and events");
+  CLI::App* fields = app.add_subcommand("fields", "list the fields a job may record (output.fields)");
+  bool fields_markdown = false;
+  fields->add_flag("--markdown", fields_markdown, "as the Markdown table of docs/jobs.md");
   TraceArguments trace_args;
   CLI::App* trace = add_trace_command(app, trace_args);
   RunArguments run_args;
@@ -77,6 +81,10 @@ int main(int argc, char** argv) {
     init_logging(launcher_rank(), log_level);
     if (models->parsed()) {
       print_models(std::cout);
+      return 0;
+    }
+    if (fields->parsed()) {
+      print_fields(std::cout, fields_markdown);
       return 0;
     }
     if (trace->parsed()) return run_trace(trace_args, std::cout, std::cerr);

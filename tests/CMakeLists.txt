@@ -45,6 +45,9 @@ set_tests_properties(cli.trace PROPERTIES TIMEOUT 300)
 
 # Scans under mpirun: rank counts, tile sizes, kill -9 / SIGTERM / SIGUSR1 and resume, changed
 # and malformed jobs, the atlas through h5py. Timing-sensitive (signals mid-run): run alone.
+add_test(NAME cli.fields
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_fields_cli.py $<TARGET_FILE:odeatlas>
+                 ${PROJECT_SOURCE_DIR}/docs/jobs.md)
 add_test(NAME scan.mpi
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scan/test_scans.py $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(scan.mpi PROPERTIES TIMEOUT 1200 RUN_SERIAL TRUE LABELS mpi)

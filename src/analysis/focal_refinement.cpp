@@ -42,14 +42,14 @@ RefinedFocalPoint refine_focal_point(const Job& job, std::size_t x_axis, std::si
     std::vector<long long> problems(static_cast<std::size_t>(space.problem_count()));
     for (std::size_t i = 0; i < problems.size(); ++i) problems[i] = static_cast<long long>(i);
     BatchRequest rq = batch_request(window);
-    rq.record_min_speed = true;
+    rq.outputs.add(Output::min_speed);
     space.fill(problems, rq);
     BatchResult r;
     backend.run(rq, r);
     // Row-major over (outer axis, inner axis): rows are y when y is the outer axis.
     std::vector<double> speeds(n * n);
     for (std::size_t j = 0; j < n; ++j)
-      for (std::size_t i = 0; i < n; ++i) speeds[j * n + i] = r.min_speed[y_axis < x_axis ? j * n + i : i * n + j];
+      for (std::size_t i = 0; i < n; ++i) speeds[j * n + i] = r.get<Output::min_speed>()[y_axis < x_axis ? j * n + i : i * n + j];
     const std::vector<GridMinimum> m = find_minima(speeds, n, n, static_cast<double>(n), 1);
     if (m.empty()) throw InputError("refinement: no problem of a window has a min_speed");
     const double step_x = 2 * half_x / (s.cells - 1), step_y = 2 * half_y / (s.cells - 1);

@@ -18,6 +18,7 @@
 
 #include "src/atlas/atlas_budget.hpp"
 #include "src/atlas/field_layout.hpp"
+#include "src/atlas/field_values.hpp"
 #include "src/atlas/run_log.hpp"
 #include "src/job/resolved_settings.hpp"
 #include "src/scan/attractors.hpp"
@@ -266,9 +267,7 @@ void write_new_atlas(const std::string& tmp, const Job& job, const ScanSpace& sp
                 : td == "attractor_index" ? attractor_slots.get() : times.get();
         h5::check(H5DSattach_scale(d, s, k), "attach scale");
       }
-      if (f.field == Field::status)
-        h5::write_attribute(d, "codes", std::string("-1 not computed, 0 completed, 1 event_limit, 2 max_steps, "
-                                                    "3 step_underflow, 4 non_finite, 5 chatter, 6 time_limit"));
+      if (const char* codes = field_spec(f.field).codes) h5::write_attribute(d, "codes", std::string(codes));
     }
 
     h5::Handle progress(H5Gcreate2(file, "progress", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /progress");
@@ -379,89 +378,21 @@ void ParallelAtlas::sync() {
     throw std::runtime_error("cannot make " + path_ + " durable (fsync): " + std::strerror(errno));
 }
 
-namespace {
-
-/// From the batch's [row][problem] layout to [problem][selected rows].
-template <class T>
-std::vector<T> interleave(const std::vector<T>& soa, long long n, const std::vector<int>& rows) {
-  std::vector<T> out;
-  assign_in_huge_pages(out, static_cast<std::size_t>(n) * rows.size());
-  for (long long i = 0; i < n; ++i)
-    for (std::size_t r = 0; r < rows.size(); ++r)
-      out[static_cast<std::size_t>(i) * rows.size() + r] = soa[static_cast<std::size_t>(rows[r] * n + i)];
-  return out;
-}
-
-}  // namespace
-
 void ParallelAtlas::write_fields(const TileResult& result) {
   const Box box = space_.tile_box(result.tile);
-  const BatchResult& b = result.batch;
-  const long long n = static_cast<long long>(b.status.size());
-  const int dim = b.dimension;  // rows of the batch's arrays (2n + 1 for a variational run)
   Box grid_box = box;  // the tile's grid points (tiles always hold whole member sets)
   if (job_.ensemble.present) {
     grid_box.start.pop_back();
     grid_box.count.pop_back();
   }
   Attractors attractors;
-  for (const Dataset& d : fields_)
-    if (d.per_grid_point || d.field == Field::attractor) {
-      attractors = group_attractors(b, static_cast<int>(job_.ensemble.count), static_cast<int>(job_.initial_state.size()),
-                                    kept_section_points(job_), job_.period_tolerance);
-      break;
-    }
+  if (needs_attractors(job_))
+    attractors = group_attractors(result.batch, static_cast<int>(job_.ensemble.count), static_cast<int>(job_.initial_state.size()),
+                                  kept_section_points(job_), job_.period_tolerance);
+  FieldValues values;
   for (Dataset& d : fields_) {
-    switch (d.field) {
-      case Field::status: {
-        std::vector<signed char> s(b.status.begin(), b.status.end());
-        write_box(d.id, box, d.trailing, d.mem_type, s.data());
-        break;
-      }
-      case Field::t_end: write_box(d.id, box, d.trailing, d.mem_type, b.t.data()); break;
-      case Field::y_end: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.y, n, job_.components).data()); break;
-      case Field::y0: write_box(d.id, box, d.trailing, d.mem_type, interleave(result.y0, n, job_.components).data()); break;
-      case Field::max: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.maxima, n, job_.components).data()); break;
-      case Field::min: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.minima, n, job_.components).data()); break;
-      case Field::sections: {
-        // batch: a ring [slot][component][problem] -> [problem][the last K, oldest first][component]
-        const std::size_t K = static_cast<std::size_t>(kept_section_points(job_)), nc = job_.components.size();
-        std::vector<double> out;
-        assign_in_huge_pages(out, static_cast<std::size_t>(n) * K * nc, double(NAN));
-        for (long long i = 0; i < n; ++i) {
-          const std::size_t count = static_cast<std::size_t>(b.sample_counts[static_cast<std::size_t>(i)]);
-          const std::size_t kept = std::min(count, K);
-          for (std::size_t k = 0; k < kept; ++k) {
-            const std::size_t slot = (count - kept + k) % K, row = K - kept + k;
-            for (std::size_t c = 0; c < nc; ++c)
-              out[(static_cast<std::size_t>(i) * K + row) * nc + c] =
-                  b.samples[(slot * static_cast<std::size_t>(dim) + static_cast<std::size_t>(job_.components[c])) * static_cast<std::size_t>(n) + static_cast<std::size_t>(i)];
-          }
-        }
-        write_box(d.id, box, d.trailing, d.mem_type, out.data());
-        break;
-      }
-      case Field::period: write_box(d.id, box, d.trailing, d.mem_type, b.periods.data()); break;
-      case Field::attractor: write_box(d.id, box, d.trailing, d.mem_type, attractors.index.data()); break;
-      case Field::attractor_count: write_box(d.id, grid_box, d.trailing, d.mem_type, attractors.count.data()); break;
-      case Field::basin_share: write_box(d.id, grid_box, d.trailing, d.mem_type, attractors.share.data()); break;
-      case Field::lyapunov: write_box(d.id, box, d.trailing, d.mem_type, b.lyapunov.data()); break;
-      case Field::collapse: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.collapse, n, {0, 1}).data()); break;
-      case Field::event_counts: {
-        std::vector<int> rows;
-        for (hsize_t e = 0; e < d.trailing[0]; ++e) rows.push_back(static_cast<int>(e));
-        write_box(d.id, box, d.trailing, d.mem_type, interleave(b.event_counts, n, rows).data());
-        break;
-      }
-      case Field::event_time: write_box(d.id, box, d.trailing, d.mem_type, b.event_t.data()); break;
-      case Field::min_speed: write_box(d.id, box, d.trailing, d.mem_type, b.min_speed.data()); break;
-      case Field::winding: write_box(d.id, box, d.trailing, d.mem_type, b.winding.data()); break;
-      case Field::transient_length: write_box(d.id, box, d.trailing, d.mem_type, b.transient_length.data()); break;
-      case Field::event_state: write_box(d.id, box, d.trailing, d.mem_type, interleave(b.event_y, n, job_.components).data()); break;
-      case Field::accepted_steps: write_box(d.id, box, d.trailing, d.mem_type, b.accepted.data()); break;
-      case Field::rejected_steps: write_box(d.id, box, d.trailing, d.mem_type, b.rejected.data()); break;
-      case Field::rhs_evaluations: write_box(d.id, box, d.trailing, d.mem_type, b.rhs_evaluations.data()); break;
-    }
+    field_values(field_spec(d.field), result, job_, attractors, values);
+    write_box(d.id, d.per_grid_point ? grid_box : box, d.trailing, d.mem_type, values.data);
   }
 }
 
@@ -486,7 +417,7 @@ void write_fixed_string(hid_t dset, long long tile, const std::string& text) {
 TileDone summarize_tile(const TileResult& result) {
   TileDone d;
   d.tile = result.tile;
-  for (int s : result.batch.status)
+  for (int s : result.batch.get<Output::status>())
     if (s >= 0 && s < atlas_status_columns) ++d.counts[s];
   d.seconds = result.seconds;
   d.backend = result.backend;

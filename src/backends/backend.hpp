@@ -5,8 +5,10 @@
 #include <cmath>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
+#include "kernels/outputs.hpp"
 #include "kernels/settings.hpp"
 #include "kernels/status.hpp"
 
@@ -35,25 +37,16 @@ struct BatchRequest {
   /// Per-problem section periods (a global section of dual-frequency forcing); empty: all use
   /// protocol.section_period. With them, each problem ends after its own transient + recorded periods.
   std::vector<double> section_periods;
-  // What to keep. The final state, rejected steps and event counts are kept unless turned off
-  // (a scan keeps only what its fields need: a tile of a million problems spends more time
-  // allocating and copying unused outputs than integrating); the rest only when asked for.
-  bool record_final_state = true;   ///< t and y at the end
-  bool record_rejected = true;      ///< rejected steps per problem
-  bool record_event_counts = true;  ///< occurrences of each event per problem
-  bool record_samples = false;  ///< keep the last recorded section samples
-  int section_points = 0;       ///< how many of them (0: all recorded)
-  bool record_period = false;   ///< detect the period of the attractor from them
-  int max_period = 6;
+  /// What to keep (the outputs of kernels/outputs.hpp; always_recorded come whatever is asked).
+  /// By default the final state, the step counts and the event counts; a scan keeps only what
+  /// its fields need (a tile of a million problems spends more time allocating and copying
+  /// unused outputs than integrating).
+  OutputSet outputs{Output::final_time, Output::final_state, Output::status, Output::accepted,
+                    Output::rejected, Output::rhs_evaluations, Output::event_counts};
+  int section_points = 0;       ///< the section ring keeps the last K recorded samples (0: all recorded)
+  int max_period = 6;           ///< the period output looks for periods 1..max_period
   double period_tolerance = 1e-6;
-  bool record_collapse = false;  ///< max of y1 over the recorded part and the min after it
-  bool record_lyapunov = false;  ///< integrate the variational equation too: the largest Lyapunov exponent
-  bool record_extrema = false;  ///< keep max / min of each component over the recorded part
-  bool record_last_event = false;  ///< keep time and state of the last (stopping) event
-  bool record_min_speed = false;   ///< the least phase-space speed over the recorded steps
-  bool record_winding = false;     ///< maxima of y1 per section period over the recorded part
   double winding_hysteresis = 1e-6;
-  bool record_transient_length = false;  ///< section periods of transient actually run (early stop)
   /// Count the FP64 operations of the batch kernel with the GPU's hardware counters (CUDA
   /// only; the CPU backend ignores it). The counted run is the timed run, in one pass; off
   /// under an outside profiler such as Nsight Compute, which the counters would contend with.
@@ -63,30 +56,39 @@ struct BatchRequest {
   const std::atomic<bool>* cancel = nullptr;
 };
 
+/// A batch's outputs, [row][problem] each (kernels/outputs.hpp; the section ring is
+/// [slot][component][problem], recorded sample j in slot j % slots); empty when not recorded.
 struct BatchResult {
-  std::vector<double> t;
-  std::vector<double> y;  ///< dimension rows
-  std::vector<int> status;
-  std::vector<long long> accepted, rejected, rhs_evaluations;
-  std::vector<long long> event_counts;  ///< event rows
-  std::vector<double> samples;          ///< [slot][component][problem], a ring: sample j in slot j % slots
-  std::vector<int> sample_counts;       ///< recorded samples per problem
-  std::vector<int> periods;             ///< 0: no period up to max_period
-  std::vector<double> collapse;         ///< [2][problem]
-  std::vector<double> lyapunov;
-  int dimension = 0;                    ///< rows of y, samples, ... (2n + 1 for a variational run)
-  std::vector<double> maxima, minima;   ///< dimension rows
-  std::vector<double> event_t;          ///< time of the last (stopping) event occurrence
-  std::vector<double> event_y;          ///< dimension rows: the state just before its affect
-  std::vector<double> min_speed;        ///< least |f(t, y)| over the recorded steps
-  std::vector<double> winding;          ///< maxima of y1 per section period
-  std::vector<int> transient_length;    ///< section periods of transient run
+  int dimension = 0;  ///< rows of the state outputs (2n + 1 for a variational run)
+  template <Output O>
+  std::vector<output_element_t<O>>& get() { return buffer<output_element_t<O>>(O); }
+  template <Output O>
+  const std::vector<output_element_t<O>>& get() const { return buffer<output_element_t<O>>(O); }
+  /// The storage of output `o`, whose element type is T.
+  template <class T>
+  std::vector<T>& buffer(Output o) { return pick<T>(*this, o); }
+  template <class T>
+  const std::vector<T>& buffer(Output o) const { return pick<T>(*this, o); }
+  /// Elements of output `o` (rows x problems; 0: not recorded).
+  std::size_t size(Output o) const;
   double kernel_seconds = 0;            ///< the integration itself (GPU: the kernel, without transfers)
   // With BatchRequest::count_fp64 on a GPU (all NaN otherwise):
   double fp64_operations = NAN;        ///< FP64 operations of the kernel (2 x FMA + add + mul)
   double fp64_pipe_utilisation = NAN;  ///< FP64 pipe busy, % of peak while SMs were active (NaN: not counted)
   double fp64_peak_flops = NAN;        ///< the GPU's FP64 peak, FLOP/s (NaN: not known for this GPU)
   std::string fp64_unavailable;        ///< why fp64_operations is NaN although counting was asked
+
+ private:
+  template <class T, class Self>
+  static auto& pick(Self& self, Output o) {
+    const std::size_t k = static_cast<std::size_t>(o);
+    if constexpr (std::is_same_v<T, int>) return self.i32_[k];
+    else if constexpr (std::is_same_v<T, long long>) return self.i64_[k];
+    else return self.f64_[k];
+  }
+  std::vector<int> i32_[output_count];
+  std::vector<long long> i64_[output_count];
+  std::vector<double> f64_[output_count];
 };
 
 struct TraceRequest {

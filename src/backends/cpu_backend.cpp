@@ -17,7 +17,7 @@ class CpuBackend final : public Backend {
   std::string name() const override { return "cpu"; }
 
   void run(const BatchRequest& rq, BatchResult& r) override {
-    dispatch(rq.model, rq.solver.method, rq.record_lyapunov, [&](auto method_tag, auto model_tag) {
+    dispatch(rq.model, rq.solver.method, rq.outputs.variational(), [&](auto method_tag, auto model_tag) {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
       const auto settings = make_settings<Model::dimension>(rq.solver);

@@ -162,7 +162,7 @@ class CudaBackend final : public Backend {
 
   void run(const BatchRequest& rq, BatchResult& r) override {
     check(cudaSetDevice(device_), "cudaSetDevice");
-    dispatch(rq.model, rq.solver.method, rq.record_lyapunov, [&](auto method_tag, auto model_tag) {
+    dispatch(rq.model, rq.solver.method, rq.outputs.variational(), [&](auto method_tag, auto model_tag) {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
       DeviceOutputs out{stream_};

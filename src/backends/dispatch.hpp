@@ -97,6 +97,21 @@ SolverSettings<N> make_settings(const SolverOptions& o) {
   return s;
 }
 
+/// Rows of an output per problem, for a dimension-N model with NE events and a section ring
+/// of `slots`; 0: the output does not exist for this batch (output_table's `exists`).
+inline long long output_rows(const OutputSpec& o, int N, int NE, int slots) {
+  if (o.exists == Exists::with_events && NE == 0) return 0;
+  if (o.exists == Exists::with_sections && slots == 0) return 0;
+  switch (o.rows) {
+    case Rows::one: return 1;
+    case Rows::state: return N;
+    case Rows::events: return NE;
+    case Rows::pair: return 2;
+    case Rows::section_ring: return static_cast<long long>(N) * slots;
+  }
+  return 0;
+}
+
 /// Sizes every output of a batch for a model and points a BatchView at storage allocated by
 /// `alloc(vector&, size)` (host vectors directly, or device mirrors of them), and its work space
 /// (early stop's ring: not a result) at `scratch(size)`.
@@ -108,45 +123,27 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc, Sc
   BatchView v;
   v.count = n;
   r.dimension = N;
-  if (rq.record_final_state) {
-    v.t = alloc(r.t, n);
-    v.y = alloc(r.y, n * N);
-  }
-  v.status = alloc(r.status, n);
-  v.accepted = alloc(r.accepted, n);
-  if (rq.record_rejected) v.rejected = alloc(r.rejected, n);
-  v.rhs_evaluations = alloc(r.rhs_evaluations, n);
-  v.event_counts = NE > 0 && rq.record_event_counts ? alloc(r.event_counts, n * NE) : nullptr;
-  if ((rq.record_samples || rq.record_period) && rq.protocol.section_period > 0 && rq.protocol.recorded_periods > 0) {
-    v.sample_capacity = rq.section_points > 0 ? std::min(rq.section_points, rq.protocol.recorded_periods)
-                                              : rq.protocol.recorded_periods;
-    v.samples = alloc(r.samples, n * N * v.sample_capacity);
-    v.sample_counts = alloc(r.sample_counts, n);
-    if (rq.record_period) {
-      v.periods = alloc(r.periods, n);
-      v.max_period = rq.max_period;
-      v.period_tolerance = rq.period_tolerance;
+  const Protocol& p = rq.protocol;
+  if (p.section_period > 0 && p.recorded_periods > 0)
+    v.sample_capacity = rq.section_points > 0 ? std::min(rq.section_points, p.recorded_periods) : p.recorded_periods;
+  v.max_period = rq.max_period;
+  v.period_tolerance = rq.period_tolerance;
+  v.winding_hysteresis = rq.winding_hysteresis;
+  const OutputSet outputs = OutputSet(rq.outputs).add(always_recorded);
+  for (const OutputSpec& o : output_table) {
+    const long long rows = output_rows(o, N, NE, v.sample_capacity);
+    if (!outputs.has(o.output) || rows == 0) continue;
+    void*& target = v.out.pointers[static_cast<int>(o.output)];
+    switch (o.element) {
+      case Element::i8: break;  // no batch output
+      case Element::i32: target = alloc(r.buffer<int>(o.output), n * rows); break;
+      case Element::i64: target = alloc(r.buffer<long long>(o.output), n * rows); break;
+      case Element::f64: target = alloc(r.buffer<double>(o.output), n * rows); break;
     }
   }
-  if (rq.record_collapse) v.collapse = alloc(r.collapse, 2 * n);
-  if (rq.record_lyapunov) v.lyapunov = alloc(r.lyapunov, n);
-  if (rq.record_extrema) {
-    v.maxima = alloc(r.maxima, n * N);
-    v.minima = alloc(r.minima, n * N);
-  }
-  if (rq.record_min_speed) v.min_speed = alloc(r.min_speed, n);
-  if (rq.record_winding) {
-    v.winding = alloc(r.winding, n);
-    v.winding_hysteresis = rq.winding_hysteresis;
-  }
-  const EarlyStop& early = rq.protocol.early_stop;
-  if (early.window > 0 && rq.protocol.section_period > 0 && rq.protocol.transient_periods > 0)
+  const EarlyStop& early = p.early_stop;
+  if (early.window > 0 && p.section_period > 0 && p.transient_periods > 0)
     v.convergence = scratch(n * ring_slots<Model>() * early.window);
-  if (rq.record_transient_length) v.transient_length = alloc(r.transient_length, n);
-  if (rq.record_last_event && NE > 0) {
-    v.event_t = alloc(r.event_t, n);
-    v.event_y = alloc(r.event_y, n * N);
-  }
   return v;
 }
 

@@ -92,9 +92,9 @@ void compare(const std::vector<double>& a, const std::vector<double>& b, long lo
 /// Per-problem differences of two results of the same m problems over the outputs both recorded.
 std::vector<double> differences(const BatchResult& a, const BatchResult& b, long long m) {
   std::vector<double> worst(static_cast<std::size_t>(m), 0.0);
-  compare(a.y, b.y, m, worst);
-  compare(a.maxima, b.maxima, m, worst);
-  compare(a.event_y, b.event_y, m, worst);
+  compare(a.get<Output::final_state>(), b.get<Output::final_state>(), m, worst);
+  compare(a.get<Output::maxima>(), b.get<Output::maxima>(), m, worst);
+  compare(a.get<Output::event_state>(), b.get<Output::event_state>(), m, worst);
   return worst;
 }
 
@@ -124,14 +124,14 @@ Comparison check_against_cpu(const BatchRequest& full, const BatchResult& result
   for (double& t : tighter.solver.atol) t /= 10;
   make_cpu_backend()->run(tighter, tight);
   const long long d = result.dimension;
-  picked.y = gather(result.y, d);
-  if (!result.maxima.empty()) picked.maxima = gather(result.maxima, d);
-  if (!result.event_y.empty()) picked.event_y = gather(result.event_y, d);
+  picked.get<Output::final_state>() = gather(result.get<Output::final_state>(), d);
+  if (!result.get<Output::maxima>().empty()) picked.get<Output::maxima>() = gather(result.get<Output::maxima>(), d);
+  if (!result.get<Output::event_state>().empty()) picked.get<Output::event_state>() = gather(result.get<Output::event_state>(), d);
   const std::vector<double> against_cpu = differences(cpu, picked, m), against_tight = differences(cpu, tight, m);
   Comparison c;
   for (long long k = 0; k < m; ++k) {
     const std::size_t i = static_cast<std::size_t>(k);
-    if (cpu.status[i] != result.status[static_cast<std::size_t>(pick[i])]) ++c.status_mismatches;
+    if (cpu.get<Output::status>()[i] != result.get<Output::status>()[static_cast<std::size_t>(pick[i])]) ++c.status_mismatches;
     if (against_tight[i] > check_threshold) ++c.sensitive;
     else c.worst = std::fmax(c.worst, against_cpu[i]);
   }
@@ -216,7 +216,7 @@ int run_bench(const BenchArguments& a) {
     std::vector<long long> problems(static_cast<std::size_t>(space.problem_count()));
     for (std::size_t i = 0; i < problems.size(); ++i) problems[i] = static_cast<long long>(i);
     BatchRequest rq = batch_request(job);
-    rq.record_final_state = true;  // the CPU check compares final states
+    rq.outputs.add(Output::final_time).add(Output::final_state);  // the CPU check compares final states
     space.fill(problems, rq);
     rq.count_fp64 = count_fp64;
     BatchResult r;
@@ -227,9 +227,9 @@ int run_bench(const BenchArguments& a) {
       spdlog::warn("no FP64 counts: {}", r.fp64_unavailable);
     const double fp64_flops = r.fp64_operations / r.kernel_seconds;
     long long accepted = 0, rhs = 0;
-    for (std::size_t i = 0; i < r.accepted.size(); ++i) {
-      accepted += r.accepted[i];
-      rhs += r.rhs_evaluations[i];
+    for (std::size_t i = 0; i < r.get<Output::accepted>().size(); ++i) {
+      accepted += r.get<Output::accepted>()[i];
+      rhs += r.get<Output::rhs_evaluations>()[i];
     }
     const Work work = work_of(job, space);
     const double periods = work.periods ? work.amount : 0;

@@ -8,6 +8,7 @@
 
 #include "kernels/settings.hpp"
 #include "src/backends/backend.hpp"
+#include "src/fields/field_table.hpp"
 
 namespace odeatlas {
 
@@ -39,12 +40,6 @@ struct Ensemble {
   std::vector<Range> ranges;
 };
 
-/// The per-problem results a job may record, and the per-component ones among them.
-enum class Field {
-  status, t_end, y_end, y0, max, min, sections, period, attractor, attractor_count, basin_share, collapse, lyapunov, event_counts, event_time, event_state,
-  min_speed, winding, transient_length, accepted_steps, rejected_steps, rhs_evaluations
-};
-
 struct Job {
   std::string source;  ///< the job file's path (for messages)
   std::string model;
@@ -70,7 +65,5 @@ struct Job {
   std::string text;  ///< the effective job (file + overrides) in canonical TOML
   std::string hash;  ///< of `text`: an atlas belongs to exactly one job
 };
-
-const char* field_name(Field f);
 
 }  // namespace odeatlas

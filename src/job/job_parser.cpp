@@ -22,43 +22,7 @@
 
 namespace odeatlas {
 
-const char* field_name(Field f) {
-  switch (f) {
-    case Field::status: return "status";
-    case Field::t_end: return "t_end";
-    case Field::y_end: return "y_end";
-    case Field::y0: return "y0";
-    case Field::max: return "max";
-    case Field::min: return "min";
-    case Field::sections: return "sections";
-    case Field::period: return "period";
-    case Field::attractor: return "attractor";
-    case Field::attractor_count: return "attractor_count";
-    case Field::basin_share: return "basin_share";
-    case Field::collapse: return "collapse";
-    case Field::lyapunov: return "lyapunov";
-    case Field::event_counts: return "event_counts";
-    case Field::event_time: return "event_time";
-    case Field::event_state: return "event_state";
-    case Field::min_speed: return "min_speed";
-    case Field::winding: return "winding";
-    case Field::transient_length: return "transient_length";
-    case Field::accepted_steps: return "accepted_steps";
-    case Field::rejected_steps: return "rejected_steps";
-    case Field::rhs_evaluations: return "rhs_evaluations";
-  }
-  return "?";
-}
-
 namespace {
-
-constexpr Field all_fields[] = {Field::status,         Field::t_end,          Field::y_end,      Field::y0,
-                                Field::max,            Field::min,            Field::sections,   Field::period,
-                                Field::attractor,      Field::attractor_count, Field::basin_share,
-                                Field::collapse,       Field::lyapunov,       Field::event_counts,
-                                Field::event_time,     Field::event_state,    Field::min_speed,      Field::winding,
-                                Field::transient_length, Field::accepted_steps,
-                                Field::rejected_steps, Field::rhs_evaluations};
 
 /// Nodes put in by `--set`, with the override that did it (copies lose their source).
 using OverrideOrigins = std::map<const toml::node*, std::string>;
@@ -571,27 +535,19 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
       job.fields.clear();
       for (const auto& item : r.array(*f, "output.fields")) {
         const std::string name = r.string(item, "output.fields");
-        bool found = false;
-        for (Field candidate : all_fields)
-          if (name == field_name(candidate)) {
-            found = true;
-            if (std::find(job.fields.begin(), job.fields.end(), candidate) != job.fields.end())
-              r.fail(item, "output.fields", "'" + name + "' is listed twice");
-            job.fields.push_back(candidate);
-          }
-        if (!found) {
-          std::string known;
-          for (Field candidate : all_fields) known += std::string(known.empty() ? "" : ", ") + field_name(candidate);
-          r.fail(item, "output.fields", "unknown field '" + name + "' (known: " + known + ")");
-        }
-        const bool multistability = name == "attractor" || name == "attractor_count" || name == "basin_share";
-        if (multistability && !job.ensemble.present)
+        const FieldSpec* spec = find_field(name);
+        if (!spec) r.fail(item, "output.fields", "unknown field '" + name + "' (known: " + field_names() + ")");
+        if (std::find(job.fields.begin(), job.fields.end(), spec->field) != job.fields.end())
+          r.fail(item, "output.fields", "'" + name + "' is listed twice");
+        job.fields.push_back(spec->field);
+        if ((spec->requires & needs_ensemble) && !job.ensemble.present)
           r.fail(item, "output.fields", "'" + name + "' compares ensemble members: it needs [ensemble]");
-        if ((name == "sections" || name == "period" || name == "winding" || name == "transient_length" || multistability) && !(job.protocol.section_period > 0))
+        if ((spec->requires & needs_sections) && !(job.protocol.section_period > 0))
           r.fail(item, "output.fields", "'" + name + "' needs protocol.section_period");
-        if (name == "lyapunov" && !model.events.empty())
-          r.fail(item, "output.fields", "Lyapunov exponents of " + model.name + " (a model with events) are not available");
-        if ((name == "event_counts" || name == "event_time" || name == "event_state") && model.events.empty())
+        if ((spec->requires & needs_no_events) && !model.events.empty())
+          r.fail(item, "output.fields", "'" + name + "' needs the variational equation, which " + model.name +
+                                             " (a model with events) does not have");
+        if ((spec->requires & needs_events) && model.events.empty())
           r.fail(item, "output.fields", "model " + model.name + " has no events");
       }
       if (job.fields.empty()) r.fail(*f, "output.fields", "is empty");
@@ -606,7 +562,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
     }
     if (auto* s = t.get("tile_size")) job.tile_size = r.integer(*s, "output.tile_size", 1, 100000000);
     for (Field f : job.fields)
-      if ((f == Field::attractor || f == Field::attractor_count || f == Field::basin_share) && job.tile_size < job.ensemble.count)
+      if ((field_spec(f).requires & needs_ensemble) && job.tile_size < job.ensemble.count)
         r.fail(t, "output.tile_size", "must hold a grid point's " + std::to_string(job.ensemble.count) +
                                           " members to compare them (multistability fields)");
   }

@@ -8,9 +8,9 @@ namespace {
 
 /// Component c of the j-th last kept section point (j = 0: the last) of problem i.
 double point(const BatchResult& b, long long n, int dim, int slots, long long i, int j, int c) {
-  const int count = b.sample_counts[static_cast<std::size_t>(i)];
+  const int count = b.get<Output::section_counts>()[static_cast<std::size_t>(i)];
   const int slot = ((count - 1 - j) % slots + slots) % slots;
-  return b.samples[(static_cast<std::size_t>(slot) * static_cast<std::size_t>(dim) + static_cast<std::size_t>(c)) *
+  return b.get<Output::sections>()[(static_cast<std::size_t>(slot) * static_cast<std::size_t>(dim) + static_cast<std::size_t>(c)) *
                        static_cast<std::size_t>(n) + static_cast<std::size_t>(i)];
 }
 
@@ -31,7 +31,7 @@ bool same_orbit(const BatchResult& b, long long n, int dim, int compared, int sl
 }  // namespace
 
 Attractors group_attractors(const BatchResult& b, int members, int system_dimension, int section_slots, double tolerance) {
-  const long long n = static_cast<long long>(b.status.size());
+  const long long n = static_cast<long long>(b.get<Output::status>().size());
   const long long points = n / members;
   Attractors a;
   a.index.assign(static_cast<std::size_t>(n), -1);
@@ -42,12 +42,12 @@ Attractors group_attractors(const BatchResult& b, int members, int system_dimens
     std::vector<int> on;
     for (int m = 0; m < members; ++m) {
       const long long i = g * members + m;
-      const int p = b.periods[static_cast<std::size_t>(i)];
-      if (p < 1 || b.status[static_cast<std::size_t>(i)] != 0 || b.sample_counts[static_cast<std::size_t>(i)] < p) continue;
+      const int p = b.get<Output::period>()[static_cast<std::size_t>(i)];
+      if (p < 1 || b.get<Output::status>()[static_cast<std::size_t>(i)] != 0 || b.get<Output::section_counts>()[static_cast<std::size_t>(i)] < p) continue;
       int k = 0;
       for (; k < static_cast<int>(representative.size()); ++k) {
         const long long r = representative[static_cast<std::size_t>(k)];
-        if (b.periods[static_cast<std::size_t>(r)] == p &&
+        if (b.get<Output::period>()[static_cast<std::size_t>(r)] == p &&
             same_orbit(b, n, b.dimension, system_dimension, section_slots, i, r, p, tolerance))
           break;
       }

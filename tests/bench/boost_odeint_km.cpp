@@ -91,8 +91,8 @@ int main(int argc, char** argv) {
   long long steps = 0;
   int agree = 0;  // final radii within 1e-6: the rest are chaotic orbits that separate
   for (int i = 0; i < problems; ++i) {
-    steps += r.accepted[static_cast<std::size_t>(i)];
-    const double a = r.y[static_cast<std::size_t>(i)], b = boost_y1[static_cast<std::size_t>(i)];
+    steps += r.get<odeatlas::Output::accepted>()[static_cast<std::size_t>(i)];
+    const double a = r.get<odeatlas::Output::final_state>()[static_cast<std::size_t>(i)], b = boost_y1[static_cast<std::size_t>(i)];
     agree += std::fabs(a - b) <= 1e-6 * std::fmax(1.0, std::fabs(b));
   }
   const double pp = double(problems) * periods;

@@ -56,22 +56,22 @@ TEST(CudaBackend, HarmonicSectionsMatchCpu) {
   rq.protocol.transient_periods = 3;
   rq.protocol.recorded_periods = 8;
   rq.protocol.t_end = rq.protocol.section_time(11);
-  rq.record_samples = rq.record_extrema = rq.record_winding = rq.record_min_speed = true;
+  rq.outputs.add(Output::sections).add(Output::maxima).add(Output::minima).add(Output::winding).add(Output::min_speed);
   for (long long i = 0; i < n; ++i) rq.params.push_back(0.2 + 3.0 * double(i) / n);
   rq.y0.assign(2 * n, 1.0);
   BatchResult c, g;
   run_both(rq, c, g);
-  EXPECT_EQ(c.status, g.status);
-  expect_close(c.y, g.y, 1e-8, "final state");
-  expect_close(c.samples, g.samples, 1e-8, "section samples");
+  EXPECT_EQ(c.get<Output::status>(), g.get<Output::status>());
+  expect_close(c.get<Output::final_state>(), g.get<Output::final_state>(), 1e-8, "final state");
+  expect_close(c.get<Output::sections>(), g.get<Output::sections>(), 1e-8, "section samples");
   // Extrema are taken over accepted step points; FMA contraction on the GPU shifts the step
   // sequence slightly, so they agree to the step spacing's effect, not to the tolerance.
-  expect_close(c.maxima, g.maxima, 1e-6, "maxima");
-  expect_close(c.min_speed, g.min_speed, 1e-6, "min_speed");
-  expect_close(c.winding, g.winding, 0.0, "winding");
+  expect_close(c.get<Output::maxima>(), g.get<Output::maxima>(), 1e-6, "maxima");
+  expect_close(c.get<Output::min_speed>(), g.get<Output::min_speed>(), 1e-6, "min_speed");
+  expect_close(c.get<Output::winding>(), g.get<Output::winding>(), 0.0, "winding");
   for (long long i = 0; i < n; ++i) {  // y1 = cos(w t) + sin(w t) / w from (1, 1)
     const double w = rq.params[i], t = rq.protocol.t_end;
-    EXPECT_NEAR(g.y[i], std::cos(w * t) + std::sin(w * t) / w, 1e-7 * std::max(1.0, 1.0 / w));
+    EXPECT_NEAR(g.get<Output::final_state>()[i], std::cos(w * t) + std::sin(w * t) / w, 1e-7 * std::max(1.0, 1.0 / w));
   }
 }
 
@@ -86,8 +86,8 @@ TEST(CudaBackend, LorenzShortTimeMatchesCpu) {
   rq.y0.assign(3 * n, 1.0);
   BatchResult c, g;
   run_both(rq, c, g);
-  EXPECT_EQ(c.status, g.status);
-  expect_close(c.y, g.y, 1e-7, "final state");
+  EXPECT_EQ(c.get<Output::status>(), g.get<Output::status>());
+  expect_close(c.get<Output::final_state>(), g.get<Output::final_state>(), 1e-7, "final state");
 }
 
 TEST(CudaBackend, DuffingRk4FixedStepMatchesCpu) {
@@ -99,15 +99,15 @@ TEST(CudaBackend, DuffingRk4FixedStepMatchesCpu) {
   rq.protocol.transient_periods = 5;
   rq.protocol.recorded_periods = 5;
   rq.protocol.t_end = rq.protocol.section_time(10);
-  rq.record_samples = true;
+  rq.outputs.add(Output::sections);
   for (double v : {0.2, 1.0, 0.3}) for (long long i = 0; i < n; ++i) rq.params.push_back(v);
   for (long long i = 0; i < n; ++i) rq.params.push_back(0.5 + double(i) / n);
   rq.y0.assign(2 * n, 0.1);
   BatchResult c, g;
   run_both(rq, c, g);
-  EXPECT_EQ(c.status, g.status);
-  EXPECT_EQ(c.accepted, g.accepted);
-  expect_close(c.samples, g.samples, 1e-9, "section samples");
+  EXPECT_EQ(c.get<Output::status>(), g.get<Output::status>());
+  EXPECT_EQ(c.get<Output::accepted>(), g.get<Output::accepted>());
+  expect_close(c.get<Output::sections>(), g.get<Output::sections>(), 1e-9, "section samples");
 }
 
 TEST(CudaBackend, BouncingBallEventsMatchCpu) {
@@ -121,9 +121,9 @@ TEST(CudaBackend, BouncingBallEventsMatchCpu) {
   for (long long i = 0; i < n; ++i) rq.y0.push_back(0.0);
   BatchResult c, g;
   run_both(rq, c, g);
-  EXPECT_EQ(c.status, g.status);
-  EXPECT_EQ(c.event_counts, g.event_counts);
-  expect_close(c.y, g.y, 1e-7, "final state");
+  EXPECT_EQ(c.get<Output::status>(), g.get<Output::status>());
+  EXPECT_EQ(c.get<Output::event_counts>(), g.get<Output::event_counts>());
+  expect_close(c.get<Output::final_state>(), g.get<Output::final_state>(), 1e-7, "final state");
 }
 
 TEST(CudaBackend, PressureReliefValveGrazingProtocolMatchesCpu) {
@@ -134,20 +134,20 @@ TEST(CudaBackend, PressureReliefValveGrazingProtocolMatchesCpu) {
   rq.protocol.t_end = 200;
   rq.protocol.stop_event = 0;
   rq.protocol.stop_count = 3;
-  rq.record_last_event = rq.record_min_speed = true;
+  rq.outputs.add(Output::event_time).add(Output::event_state).add(Output::min_speed);
   for (double v : {1.25, 10.0, 20.0, 0.3, 0.8}) rq.params.insert(rq.params.end(), n, v);
   rq.y0.assign(n, 0.0);
   for (long long i = 0; i < n; ++i) rq.y0.push_back(0.76 + 0.05 * double(i % side) / side);
   for (long long i = 0; i < n; ++i) rq.y0.push_back(7.3 + 0.06 * double(i / side) / side);
   BatchResult c, g;
   run_both(rq, c, g);
-  EXPECT_EQ(c.status, g.status);
-  EXPECT_EQ(c.event_counts, g.event_counts);
+  EXPECT_EQ(c.get<Output::status>(), g.get<Output::status>());
+  EXPECT_EQ(c.get<Output::event_counts>(), g.get<Output::event_counts>());
   // A cell right at a grazing line may graze on one backend and just miss on the other (FMA
   // contraction moves the trajectory by ~1e-10): allow those few.
-  expect_close(c.event_t, g.event_t, 1e-6, "event time", 0.01);
-  expect_close(c.event_y, g.event_y, 1e-5, "event state (y2E)", 0.01);
-  expect_close(c.min_speed, g.min_speed, 1e-5, "min_speed", 0.01);
+  expect_close(c.get<Output::event_time>(), g.get<Output::event_time>(), 1e-6, "event time", 0.01);
+  expect_close(c.get<Output::event_state>(), g.get<Output::event_state>(), 1e-5, "event state (y2E)", 0.01);
+  expect_close(c.get<Output::min_speed>(), g.get<Output::min_speed>(), 1e-5, "min_speed", 0.01);
 }
 
 TEST(CudaBackend, FailureStatusesMatchCpu) {
@@ -159,9 +159,9 @@ TEST(CudaBackend, FailureStatusesMatchCpu) {
   rq.y0 = {1, 1, 1, 1e300, 1, 1, 1, 1e300, 1, 1, 1, 1e300};
   BatchResult c, g;
   run_both(rq, c, g);
-  EXPECT_EQ(c.status, g.status);
-  EXPECT_EQ(g.status[0], int(Status::completed));
-  EXPECT_EQ(g.status[1], int(Status::non_finite));
+  EXPECT_EQ(c.get<Output::status>(), g.get<Output::status>());
+  EXPECT_EQ(g.get<Output::status>()[0], int(Status::completed));
+  EXPECT_EQ(g.get<Output::status>()[1], int(Status::non_finite));
 }
 
 /// n damped driven Duffing oscillators x'' + 0.2 x' + x + x^3 = a cos t from rest, a over
@@ -177,7 +177,7 @@ BatchRequest duffing_early_stop(long long n, int levels, double tol, int transie
   rq.protocol.early_stop.max_period = 6;
   rq.protocol.early_stop.tolerance = early_tolerance;
   rq.protocol.early_stop.recorded = 16;
-  rq.record_period = rq.record_transient_length = true;
+  rq.outputs.add(Output::period).add(Output::transient_length);
   rq.section_points = 8;
   rq.period_tolerance = 1e-5;
   for (const double v : {0.2, 1.0}) rq.params.insert(rq.params.end(), n, v);  // k, b
@@ -195,19 +195,19 @@ TEST(CudaBackend, EarlyStopMatchesCpu) {
   SKIP_WITHOUT_GPU();
   const long long n = 120000;
   BatchRequest rq = duffing_early_stop(n, 4000, 1e-9, 120, 1e-7);
-  rq.record_samples = true;
+  rq.outputs.add(Output::sections);
   BatchResult cpu, gpu;
   run_both(rq, cpu, gpu);
   long long ended = 0, same = 0;
   for (long long i = 0; i < n; ++i) {
-    ended += cpu.transient_length[i] < 120;
-    same += cpu.transient_length[i] == gpu.transient_length[i] && cpu.periods[i] == gpu.periods[i];
+    ended += cpu.get<Output::transient_length>()[i] < 120;
+    same += cpu.get<Output::transient_length>()[i] == gpu.get<Output::transient_length>()[i] && cpu.get<Output::period>()[i] == gpu.get<Output::period>()[i];
   }
   EXPECT_GT(ended, n / 4);
   EXPECT_LT(ended, n);
   EXPECT_GE(same, n - n / 100);  // a few orbits at the tolerance's edge may end one period apart
-  EXPECT_EQ(cpu.status, gpu.status);
-  expect_close(cpu.samples, gpu.samples, 1e-5, "early-stop section points", 0.02);
+  EXPECT_EQ(cpu.get<Output::status>(), gpu.get<Output::status>());
+  expect_close(cpu.get<Output::sections>(), gpu.get<Output::sections>(), 1e-5, "early-stop section points", 0.02);
 }
 
 TEST(CudaBackend, VariationalEarlyStopMatchesCpu) {
@@ -216,20 +216,20 @@ TEST(CudaBackend, VariationalEarlyStopMatchesCpu) {
   SKIP_WITHOUT_GPU();
   const long long n = 10000;
   BatchRequest rq = duffing_early_stop(n, 1000, 1e-10, 200, 1e-8);
-  rq.record_lyapunov = true;
+  rq.outputs.add(Output::lyapunov);
   BatchResult cpu, gpu;
   run_both(rq, cpu, gpu);
   long long ended = 0, same = 0, close = 0;
   for (long long i = 0; i < n; ++i) {
-    const bool both = cpu.transient_length[i] < 200 && gpu.transient_length[i] < 200;
-    ended += cpu.transient_length[i] < 200;
-    same += cpu.transient_length[i] == gpu.transient_length[i];
-    close += both && std::fabs(cpu.lyapunov[i] - gpu.lyapunov[i]) < 1e-6;
+    const bool both = cpu.get<Output::transient_length>()[i] < 200 && gpu.get<Output::transient_length>()[i] < 200;
+    ended += cpu.get<Output::transient_length>()[i] < 200;
+    same += cpu.get<Output::transient_length>()[i] == gpu.get<Output::transient_length>()[i];
+    close += both && std::fabs(cpu.get<Output::lyapunov>()[i] - gpu.get<Output::lyapunov>()[i]) < 1e-6;
   }
   EXPECT_GT(ended, n / 2);  // nearly all (19,730 of 20,000 on the CPU at twice the density)
   EXPECT_GE(same, n - n / 100);
   EXPECT_GE(close, ended - n / 100);
-  EXPECT_EQ(cpu.status, gpu.status);
+  EXPECT_EQ(cpu.get<Output::status>(), gpu.get<Output::status>());
 }
 
 TEST(CudaBackend, TraceMatchesCpu) {

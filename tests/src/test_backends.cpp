@@ -25,8 +25,8 @@ BatchRequest harmonic_batch(long long n) {
   rq.protocol.recorded_periods = 3;
   rq.protocol.t_end = 4.0;
   rq.count = n;
-  rq.record_samples = true;
-  rq.record_extrema = true;
+  rq.outputs.add(Output::sections);
+  rq.outputs.add(Output::maxima).add(Output::minima);
   for (long long i = 0; i < n; ++i) rq.params.push_back(0.5 + 0.01 * double(i));
   rq.y0.assign(static_cast<std::size_t>(2 * n), 0.0);
   for (long long i = 0; i < n; ++i) rq.y0[static_cast<std::size_t>(i)] = 1.0;  // y1 = 1, y2 = 0
@@ -38,19 +38,19 @@ TEST(CpuBackend, BatchMatchesExactSolutionAndLayout) {
   const BatchRequest rq = harmonic_batch(n);
   BatchResult r;
   make_cpu_backend()->run(rq, r);
-  ASSERT_EQ(r.status.size(), std::size_t(n));
+  ASSERT_EQ(r.get<Output::status>().size(), std::size_t(n));
   for (long long i = 0; i < n; ++i) {
     const double w = rq.params[static_cast<std::size_t>(i)];
-    EXPECT_EQ(r.status[i], int(Status::completed));
-    EXPECT_NEAR(r.y[i], std::cos(4 * w), 1e-8);
-    EXPECT_NEAR(r.y[n + i], -w * std::sin(4 * w), 1e-8);
+    EXPECT_EQ(r.get<Output::status>()[i], int(Status::completed));
+    EXPECT_NEAR(r.get<Output::final_state>()[i], std::cos(4 * w), 1e-8);
+    EXPECT_NEAR(r.get<Output::final_state>()[n + i], -w * std::sin(4 * w), 1e-8);
     for (int k = 0; k < 3; ++k) {  // samples at t = 2, 3, 4: [sample][component][problem]
-      EXPECT_NEAR(r.samples[(k * 2 + 0) * n + i], std::cos((k + 2) * w), 1e-8);
-      EXPECT_NEAR(r.samples[(k * 2 + 1) * n + i], -w * std::sin((k + 2) * w), 1e-8);
+      EXPECT_NEAR(r.get<Output::sections>()[(k * 2 + 0) * n + i], std::cos((k + 2) * w), 1e-8);
+      EXPECT_NEAR(r.get<Output::sections>()[(k * 2 + 1) * n + i], -w * std::sin((k + 2) * w), 1e-8);
     }
-    EXPECT_LE(r.maxima[i], 1.0 + 1e-9);
-    EXPECT_GT(r.accepted[i], 0);
-    EXPECT_GE(r.rhs_evaluations[i], 6 * r.accepted[i]);
+    EXPECT_LE(r.get<Output::maxima>()[i], 1.0 + 1e-9);
+    EXPECT_GT(r.get<Output::accepted>()[i], 0);
+    EXPECT_GE(r.get<Output::rhs_evaluations>()[i], 6 * r.get<Output::accepted>()[i]);
   }
 }
 
@@ -63,9 +63,9 @@ TEST(CpuBackend, ResultDoesNotDependOnThreadCount) {
   omp_set_num_threads(std::max(2, threads));
   make_cpu_backend()->run(rq, b);
   omp_set_num_threads(threads);
-  EXPECT_EQ(a.y, b.y);
-  EXPECT_EQ(a.samples, b.samples);
-  EXPECT_EQ(a.accepted, b.accepted);
+  EXPECT_EQ(a.get<Output::final_state>(), b.get<Output::final_state>());
+  EXPECT_EQ(a.get<Output::sections>(), b.get<Output::sections>());
+  EXPECT_EQ(a.get<Output::accepted>(), b.get<Output::accepted>());
 }
 
 TEST(CpuBackend, BadProblemsOnlyMarkThemselves) {
@@ -81,11 +81,11 @@ TEST(CpuBackend, BadProblemsOnlyMarkThemselves) {
   rq.y0 = {1, 1, 1, 1e300, /**/ 1, 1, 1, 1e300, /**/ 1, 1, 1, 1e300};
   BatchResult r;
   make_cpu_backend()->run(rq, r);
-  EXPECT_EQ(r.status[0], int(Status::completed));
-  EXPECT_NE(r.status[1], int(Status::completed));
-  EXPECT_NE(r.status[2], int(Status::completed));
-  EXPECT_NE(r.status[3], int(Status::completed));
-  EXPECT_EQ(r.status[1], int(Status::non_finite));
+  EXPECT_EQ(r.get<Output::status>()[0], int(Status::completed));
+  EXPECT_NE(r.get<Output::status>()[1], int(Status::completed));
+  EXPECT_NE(r.get<Output::status>()[2], int(Status::completed));
+  EXPECT_NE(r.get<Output::status>()[3], int(Status::completed));
+  EXPECT_EQ(r.get<Output::status>()[1], int(Status::non_finite));
 }
 
 TEST(CpuBackend, BatchEqualsDirectIntegrationAndCountsEvents) {
@@ -105,10 +105,10 @@ TEST(CpuBackend, BatchEqualsDirectIntegrationAndCountsEvents) {
     const auto direct = testing::run<CashKarp45, models::BouncingBall>(
         {params[0], params[1]}, {1.0, 0.0}, rq.protocol,
         testing::tolerances<2>(1e-10, 1e-10));
-    EXPECT_EQ(r.y[i], direct.state.y[0]);
-    EXPECT_EQ(r.y[5 + i], direct.state.y[1]);
-    EXPECT_EQ(r.event_counts[i], direct.state.event_count[0]);
-    EXPECT_GT(r.event_counts[i], 1);
+    EXPECT_EQ(r.get<Output::final_state>()[i], direct.state.y[0]);
+    EXPECT_EQ(r.get<Output::final_state>()[5 + i], direct.state.y[1]);
+    EXPECT_EQ(r.get<Output::event_counts>()[i], direct.state.event_count[0]);
+    EXPECT_GT(r.get<Output::event_counts>()[i], 1);
   }
 }
 

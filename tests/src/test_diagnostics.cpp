@@ -43,47 +43,47 @@ TEST(Diagnostics, PeriodOfTheAttractorOnTheSection) {
   // none for T = 1 (incommensurate).
   for (const auto& [T, expected] : std::vector<std::pair<double, int>>{{2 * pi, 1}, {pi, 2}, {2 * pi / 3, 3}, {1.0, 0}, {2 * pi / 5, 5}}) {
     BatchRequest rq = sectioned_harmonic({1.0}, T, 3, 20);
-    rq.record_period = true;
+    rq.outputs.add(Output::period);
     rq.section_points = 12;
     const BatchResult r = run_cpu(rq);
-    EXPECT_EQ(r.periods[0], expected) << "T = " << T;
-    EXPECT_EQ(r.sample_counts[0], 20);
+    EXPECT_EQ(r.get<Output::period>()[0], expected) << "T = " << T;
+    EXPECT_EQ(r.get<Output::section_counts>()[0], 20);
   }
   BatchRequest chaos = sectioned_harmonic({1.0}, 0.7, 50, 32);  // then made the Lorenz attractor: no period
   chaos.model = "lorenz";
   chaos.params = {10.0, 28.0, 8.0 / 3.0};
   chaos.y0 = {1.0, 1.0, 1.0};
-  chaos.record_period = true;
+  chaos.outputs.add(Output::period);
   chaos.section_points = 32;
-  EXPECT_EQ(run_cpu(chaos).periods[0], 0);
+  EXPECT_EQ(run_cpu(chaos).get<Output::period>()[0], 0);
 }
 
 TEST(Diagnostics, PeriodIgnoresTheVariationalComponents) {
   BatchRequest rq = sectioned_harmonic({1.0}, pi, 2, 8);
-  rq.record_period = true;
-  rq.record_lyapunov = true;
+  rq.outputs.add(Output::period);
+  rq.outputs.add(Output::lyapunov);
   rq.section_points = 8;
-  EXPECT_EQ(run_cpu(rq).periods[0], 2);  // x alternates; w and L (not periodic) are not compared
+  EXPECT_EQ(run_cpu(rq).get<Output::period>()[0], 2);  // x alternates; w and L (not periodic) are not compared
 }
 
 TEST(Diagnostics, LastSectionPointsAndCollapse) {
   BatchRequest rq = sectioned_harmonic({2.0}, 0.5, 2, 16);  // recorded part: t in (1, 9]
-  rq.record_samples = true;
-  rq.record_collapse = true;
+  rq.outputs.add(Output::sections);
+  rq.outputs.add(Output::collapse);
   rq.section_points = 3;
   const BatchResult r = run_cpu(rq);
-  ASSERT_EQ(r.samples.size(), 3u * 2u);
-  EXPECT_EQ(r.sample_counts[0], 16);
+  ASSERT_EQ(r.get<Output::sections>().size(), 3u * 2u);
+  EXPECT_EQ(r.get<Output::section_counts>()[0], 16);
   // Recorded sample j is at t = 0.5 (3 + j); the ring keeps j = 13, 14, 15 (t = 8, 8.5, 9) in
   // slots 13 % 3 = 1, 2, 0.
   const double t_of_slot[3] = {9.0, 8.0, 8.5};
   for (int slot = 0; slot < 3; ++slot)
-    EXPECT_NEAR(r.samples[static_cast<std::size_t>(slot * 2)], 2 * std::cos(t_of_slot[slot]), 1e-8);
+    EXPECT_NEAR(r.get<Output::sections>()[static_cast<std::size_t>(slot * 2)], 2 * std::cos(t_of_slot[slot]), 1e-8);
   // y1 = 2 cos t on (1, 9]: its maximum 2 at t = 2 pi (to the spacing of accepted steps), then
   // the minimum after it, 2 cos 9 at the end.
-  EXPECT_NEAR(r.collapse[0], 2.0, 1e-3);
-  EXPECT_LE(r.collapse[0], 2.0 + 1e-9);
-  EXPECT_NEAR(r.collapse[1], 2 * std::cos(9.0), 1e-8);
+  EXPECT_NEAR(r.get<Output::collapse>()[0], 2.0, 1e-3);
+  EXPECT_LE(r.get<Output::collapse>()[0], 2.0 + 1e-9);
+  EXPECT_NEAR(r.get<Output::collapse>()[1], 2 * std::cos(9.0), 1e-8);
 }
 
 double largest_lyapunov(const std::string& model, std::vector<double> params, std::vector<double> y0, double t_end,
@@ -92,13 +92,13 @@ double largest_lyapunov(const std::string& model, std::vector<double> params, st
   rq.model = model;
   rq.solver.rtol = {1e-10};
   rq.solver.atol = {1e-10};
-  rq.record_lyapunov = true;
+  rq.outputs.add(Output::lyapunov);
   rq.params = std::move(params);
   rq.y0 = std::move(y0);
   const BatchResult r = run_cpu(rq);
-  EXPECT_EQ(r.status[0], 0);
+  EXPECT_EQ(r.get<Output::status>()[0], 0);
   EXPECT_EQ(r.dimension, 2 * static_cast<int>(rq.y0.size()) + 1);
-  return r.lyapunov[0];
+  return r.get<Output::lyapunov>()[0];
 }
 
 TEST(Lyapunov, LorenzMatchesThePublishedValue) {
@@ -119,7 +119,7 @@ TEST(Lyapunov, HarmonicOscillatorIsNeutral) {
 TEST(Lyapunov, ModelsWithEventsAreRefused) {
   BatchRequest rq = sectioned_harmonic({1.0}, 0.5, 0, 2);
   rq.model = "bouncing_ball";
-  rq.record_lyapunov = true;
+  rq.outputs.add(Output::lyapunov);
   rq.params = {9.81, 0.8};
   BatchResult r;
   EXPECT_THROW(make_cpu_backend()->run(rq, r), std::invalid_argument);
@@ -129,10 +129,10 @@ TEST(Multistability, CyclicShiftsOfOneOrbitAreOneAttractor) {
   // Sampled every half period, harmonic orbits are period 2. Members from (a, 0) and (-a, 0) lie
   // on one orbit, half a period apart: one attractor. Another amplitude is another orbit.
   BatchRequest rq = sectioned_harmonic({1.0, -1.0, 0.5, 1.0}, pi, 1, 8);  // one grid point, four members
-  rq.record_period = true;
+  rq.outputs.add(Output::period);
   rq.section_points = 8;
   const BatchResult r = run_cpu(rq);
-  ASSERT_EQ(r.periods, (std::vector<int>{2, 2, 2, 2}));
+  ASSERT_EQ(r.get<Output::period>(), (std::vector<int>{2, 2, 2, 2}));
   const Attractors a = group_attractors(r, 4, 2, 8, 1e-6);
   EXPECT_EQ(a.count, (std::vector<int>{2}));
   EXPECT_EQ(a.index, (std::vector<int>{0, 0, 1, 0}));
@@ -153,19 +153,19 @@ TEST(Diagnostics, WindingNumberIsMaximaOfY1PerSectionPeriod) {
   const int recorded = 200;
   for (const double ratio : {3.0, std::sqrt(2.0), 0.5}) {
     BatchRequest rq = sectioned_harmonic({1.0, 0.0}, 2 * pi * ratio, 7, recorded);
-    rq.record_winding = true;
+    rq.outputs.add(Output::winding);
     const BatchResult r = run_cpu(rq);
-    EXPECT_NEAR(r.winding[0], ratio, 1.0 / recorded) << "T = 2 pi x " << ratio;
-    EXPECT_EQ(r.winding[1], 0.0);  // x0 = 0: at rest, rounding noise counts nothing
+    EXPECT_NEAR(r.get<Output::winding>()[0], ratio, 1.0 / recorded) << "T = 2 pi x " << ratio;
+    EXPECT_EQ(r.get<Output::winding>()[1], 0.0);  // x0 = 0: at rest, rounding noise counts nothing
   }
   // A damped oscillator's maxima fade below the hysteresis: it stops counting.
   BatchRequest damped = sectioned_harmonic({1.0}, 2 * pi, 0, 100);
   damped.model = "duffing";  // x'' + k x' + x + b x^3 = a cos(omega t): here k = 0.5, b = a = 0
   damped.params = {0.5, 0.0, 0.0, 1.0};
-  damped.record_winding = true;
+  damped.outputs.add(Output::winding);
   const BatchResult d = run_cpu(damped);
-  EXPECT_LT(d.winding[0], 0.5);
-  EXPECT_GT(d.winding[0], 0.0);
+  EXPECT_LT(d.get<Output::winding>()[0], 0.5);
+  EXPECT_GT(d.get<Output::winding>()[0], 0.0);
 }
 
 }  // namespace

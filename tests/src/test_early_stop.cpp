@@ -30,7 +30,7 @@ BatchRequest sectioned(const std::string& model, std::vector<double> params, std
   rq.count = 1;
   rq.params = std::move(params);
   rq.y0 = std::move(y0);
-  rq.record_samples = rq.record_period = rq.record_extrema = rq.record_winding = rq.record_transient_length = true;
+  rq.outputs.add(Output::sections).add(Output::period).add(Output::maxima).add(Output::minima).add(Output::winding).add(Output::transient_length);
   rq.section_points = 8;
   rq.max_period = 6;
   rq.period_tolerance = 1e-6;
@@ -53,11 +53,11 @@ BatchResult run_cpu(const BatchRequest& rq) {
 
 /// The kept section points of problem 0, oldest first: [point][component].
 std::vector<std::vector<double>> kept_points(const BatchResult& r, int capacity) {
-  const int count = r.sample_counts[0], kept = count < capacity ? count : capacity;
+  const int count = r.get<Output::section_counts>()[0], kept = count < capacity ? count : capacity;
   std::vector<std::vector<double>> out;
   for (int k = 0; k < kept; ++k) {
     const int slot = (count - kept + k) % capacity;
-    out.push_back({r.samples[static_cast<std::size_t>(slot * r.dimension)], r.samples[static_cast<std::size_t>(slot * r.dimension + 1)]});
+    out.push_back({r.get<Output::sections>()[static_cast<std::size_t>(slot * r.dimension)], r.get<Output::sections>()[static_cast<std::size_t>(slot * r.dimension + 1)]});
   }
   return out;
 }
@@ -84,25 +84,25 @@ TEST(EarlyStop, SettledOrbitEndsTheTransientAndMatchesTheFixedProtocol) {
   const BatchRequest fixed = sectioned("duffing", {0.2, 1.0, 0.3, 1.0}, {1.0, 0.0}, 2 * pi, 400, 64);
   const BatchResult a = run_cpu(fixed);
   const BatchResult b = run_cpu(with_early_stop(fixed));
-  ASSERT_EQ(a.status[0], static_cast<int>(Status::completed));
-  ASSERT_EQ(b.status[0], static_cast<int>(Status::completed));
-  EXPECT_EQ(a.transient_length[0], 400);
-  EXPECT_GT(b.transient_length[0], 24);
-  EXPECT_LT(b.transient_length[0], 120);  // converged to 1e-9 within a hundred periods
-  EXPECT_EQ(b.periods[0], 1);
-  EXPECT_EQ(a.periods[0], 1);
-  EXPECT_EQ(b.sample_counts[0], 16);  // recorded: max(16, kept 8, 2 p)
-  EXPECT_LT(b.accepted[0] * 3, a.accepted[0]);
+  ASSERT_EQ(a.get<Output::status>()[0], static_cast<int>(Status::completed));
+  ASSERT_EQ(b.get<Output::status>()[0], static_cast<int>(Status::completed));
+  EXPECT_EQ(a.get<Output::transient_length>()[0], 400);
+  EXPECT_GT(b.get<Output::transient_length>()[0], 24);
+  EXPECT_LT(b.get<Output::transient_length>()[0], 120);  // converged to 1e-9 within a hundred periods
+  EXPECT_EQ(b.get<Output::period>()[0], 1);
+  EXPECT_EQ(a.get<Output::period>()[0], 1);
+  EXPECT_EQ(b.get<Output::section_counts>()[0], 16);  // recorded: max(16, kept 8, 2 p)
+  EXPECT_LT(b.get<Output::accepted>()[0] * 3, a.get<Output::accepted>()[0]);
   const auto pa = kept_points(a, 8), pb = kept_points(b, 8);
   ASSERT_EQ(pa.size(), pb.size());
   for (std::size_t k = 0; k < pa.size(); ++k)
     for (int c = 0; c < 2; ++c) EXPECT_NEAR(pa[k][c], pb[k][c], 1e-8) << "point " << k;
   for (int c = 0; c < 2; ++c) {
-    EXPECT_NEAR(a.maxima[c], b.maxima[c], 1e-8);
-    EXPECT_NEAR(a.minima[c], b.minima[c], 1e-8);
+    EXPECT_NEAR(a.get<Output::maxima>()[c], b.get<Output::maxima>()[c], 1e-8);
+    EXPECT_NEAR(a.get<Output::minima>()[c], b.get<Output::minima>()[c], 1e-8);
   }
-  EXPECT_NEAR(a.winding[0], 1.0, 1.0 / 64);
-  EXPECT_NEAR(b.winding[0], 1.0, 1.0 / 16);
+  EXPECT_NEAR(a.get<Output::winding>()[0], 1.0, 1.0 / 64);
+  EXPECT_NEAR(b.get<Output::winding>()[0], 1.0, 1.0 / 16);
 }
 
 TEST(EarlyStop, PeriodThreeKeepsTheFixedProtocolsOrderOfPoints) {
@@ -111,10 +111,10 @@ TEST(EarlyStop, PeriodThreeKeepsTheFixedProtocolsOrderOfPoints) {
   const BatchRequest fixed = sectioned("harmonic", {1.0}, {1.0, 0.0}, 2 * pi / 3, 200, 31);
   const BatchResult a = run_cpu(fixed);
   const BatchResult b = run_cpu(with_early_stop(fixed));
-  EXPECT_EQ(b.transient_length[0], 24);  // the first full window
-  EXPECT_EQ(a.periods[0], 3);
-  EXPECT_EQ(b.periods[0], 3);
-  EXPECT_EQ((24 + b.sample_counts[0]) % 3, (200 + 31) % 3);
+  EXPECT_EQ(b.get<Output::transient_length>()[0], 24);  // the first full window
+  EXPECT_EQ(a.get<Output::period>()[0], 3);
+  EXPECT_EQ(b.get<Output::period>()[0], 3);
+  EXPECT_EQ((24 + b.get<Output::section_counts>()[0]) % 3, (200 + 31) % 3);
   const auto pa = kept_points(a, 8), pb = kept_points(b, 8);
   ASSERT_EQ(pa.size(), pb.size());
   for (std::size_t k = 0; k < pa.size(); ++k)
@@ -125,27 +125,27 @@ TEST(EarlyStop, ChaosRunsTheFullProtocolUnchanged) {
   const BatchRequest fixed = sectioned("lorenz", {10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0}, 0.7, 120, 16);
   const BatchResult a = run_cpu(fixed);
   const BatchResult b = run_cpu(with_early_stop(fixed));
-  EXPECT_EQ(b.transient_length[0], 120);
-  EXPECT_EQ(b.periods[0], 0);
-  EXPECT_EQ(a.accepted[0], b.accepted[0]);
-  EXPECT_EQ(a.y, b.y);  // the same steps: bit for bit
-  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(b.get<Output::transient_length>()[0], 120);
+  EXPECT_EQ(b.get<Output::period>()[0], 0);
+  EXPECT_EQ(a.get<Output::accepted>()[0], b.get<Output::accepted>()[0]);
+  EXPECT_EQ(a.get<Output::final_state>(), b.get<Output::final_state>());  // the same steps: bit for bit
+  EXPECT_EQ(a.get<Output::sections>(), b.get<Output::sections>());
 }
 
 TEST(EarlyStop, ShortWindowOnlyEndsOnShortPeriods) {
   // a window of 4 points sees periods 1 and 2 only: period 3 never ends the transient
   const BatchRequest fixed = sectioned("harmonic", {1.0}, {1.0, 0.0}, 2 * pi / 3, 60, 8);
   const BatchResult b = run_cpu(with_early_stop(fixed, 4));
-  EXPECT_EQ(b.transient_length[0], 60);
+  EXPECT_EQ(b.get<Output::transient_length>()[0], 60);
   const BatchResult c = run_cpu(with_early_stop(sectioned("harmonic", {1.0}, {1.0, 0.0}, pi, 60, 8), 4));
-  EXPECT_EQ(c.transient_length[0], 4);
+  EXPECT_EQ(c.get<Output::transient_length>()[0], 4);
 }
 
 /// The variational run of a linear Duffing oscillator x'' + k x' + x = cos t: its exponent is
 /// known in closed form, and its transient converges at the same rate.
 BatchRequest linear_oscillator(double k, int transient) {
   BatchRequest rq = sectioned("duffing", {k, 0.0, 1.0, 1.0}, {0.5, 0.0}, 2 * pi, transient, 64);
-  rq.record_lyapunov = true;
+  rq.outputs.add(Output::lyapunov);
   return rq;
 }
 
@@ -155,13 +155,13 @@ TEST(EarlyStop, ComplexFloquetPairEndsEarlyWithTheExactExponent) {
   const BatchRequest fixed = linear_oscillator(0.2, 400);
   const BatchResult a = run_cpu(fixed);
   const BatchResult b = run_cpu(with_early_stop(fixed));
-  ASSERT_EQ(b.status[0], static_cast<int>(Status::completed));
-  EXPECT_EQ(a.transient_length[0], 400);
-  EXPECT_LT(b.transient_length[0], 120);
-  EXPECT_EQ(b.periods[0], 1);
-  EXPECT_NEAR(b.lyapunov[0], -0.1, 1e-7);  // exact for the orbit
-  EXPECT_NEAR(a.lyapunov[0], -0.1, 2e-3);  // the fixed protocol's slope over 64 periods oscillates
-  EXPECT_LT(b.accepted[0] * 3, a.accepted[0]);
+  ASSERT_EQ(b.get<Output::status>()[0], static_cast<int>(Status::completed));
+  EXPECT_EQ(a.get<Output::transient_length>()[0], 400);
+  EXPECT_LT(b.get<Output::transient_length>()[0], 120);
+  EXPECT_EQ(b.get<Output::period>()[0], 1);
+  EXPECT_NEAR(b.get<Output::lyapunov>()[0], -0.1, 1e-7);  // exact for the orbit
+  EXPECT_NEAR(a.get<Output::lyapunov>()[0], -0.1, 2e-3);  // the fixed protocol's slope over 64 periods oscillates
+  EXPECT_LT(b.get<Output::accepted>()[0] * 3, a.get<Output::accepted>()[0]);
 }
 
 TEST(EarlyStop, RealFloquetMultipliersEndEarlyOnTheSettledGrowth) {
@@ -170,9 +170,9 @@ TEST(EarlyStop, RealFloquetMultipliersEndEarlyOnTheSettledGrowth) {
   const double exact = (-3.0 + std::sqrt(5.0)) / 2;
   const BatchRequest fixed = linear_oscillator(3.0, 200);
   const BatchResult b = run_cpu(with_early_stop(fixed));
-  EXPECT_LT(b.transient_length[0], 60);
-  EXPECT_NEAR(b.lyapunov[0], exact, 1e-6);
-  EXPECT_NEAR(run_cpu(fixed).lyapunov[0], exact, 1e-6);
+  EXPECT_LT(b.get<Output::transient_length>()[0], 60);
+  EXPECT_NEAR(b.get<Output::lyapunov>()[0], exact, 1e-6);
+  EXPECT_NEAR(run_cpu(fixed).get<Output::lyapunov>()[0], exact, 1e-6);
 }
 
 Job early_stop_job(const std::string& protocol_extra, const std::string& output_extra = "") {

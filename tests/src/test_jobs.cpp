@@ -310,16 +310,16 @@ namespace {
 // A scan keeps only the outputs its fields need; the backends then leave the others unallocated.
 TEST(BatchRequest, KeepsOnlyWhatTheFieldsNeed) {
   const BatchRequest plain = batch_request(parse_job(base, "job.toml", {}));
-  EXPECT_FALSE(plain.record_final_state);
-  EXPECT_FALSE(plain.record_rejected);
-  EXPECT_FALSE(plain.record_event_counts);
-  EXPECT_TRUE(plain.record_samples);
+  EXPECT_FALSE(plain.outputs.has(Output::final_state));
+  EXPECT_FALSE(plain.outputs.has(Output::rejected));
+  EXPECT_FALSE(plain.outputs.has(Output::event_counts));
+  EXPECT_TRUE(plain.outputs.has(Output::sections));
   const BatchRequest full = batch_request(
       parse_job(base, "job.toml", {R"(output.fields=["status", "y_end", "rejected_steps"])"}));
-  EXPECT_TRUE(full.record_final_state);
-  EXPECT_TRUE(full.record_rejected);
-  EXPECT_FALSE(full.record_event_counts);
-  EXPECT_FALSE(full.record_samples);
+  EXPECT_TRUE(full.outputs.has(Output::final_state));
+  EXPECT_TRUE(full.outputs.has(Output::rejected));
+  EXPECT_FALSE(full.outputs.has(Output::event_counts));
+  EXPECT_FALSE(full.outputs.has(Output::sections));
 
   // Through a backend: what was not asked for stays empty, what was is there for every problem.
   const Job job = parse_job(base, "job.toml", {R"(output.fields=["status", "t_end"])"});
@@ -328,10 +328,10 @@ TEST(BatchRequest, KeepsOnlyWhatTheFieldsNeed) {
   space.fill(space.tile_problems(0), rq);
   BatchResult r;
   make_cpu_backend(1)->run(rq, r);
-  EXPECT_EQ(r.t.size(), static_cast<std::size_t>(rq.count));
-  EXPECT_EQ(r.y.size(), static_cast<std::size_t>(2 * rq.count));
-  EXPECT_TRUE(r.rejected.empty());
-  EXPECT_EQ(r.status.size(), static_cast<std::size_t>(rq.count));
+  EXPECT_EQ(r.get<Output::final_time>().size(), static_cast<std::size_t>(rq.count));
+  EXPECT_TRUE(r.get<Output::final_state>().empty());  // t_end needs the final time alone
+  EXPECT_TRUE(r.get<Output::rejected>().empty());
+  EXPECT_EQ(r.get<Output::status>().size(), static_cast<std::size_t>(rq.count));
 }
 
 }  // namespace
