@@ -89,17 +89,21 @@ ODEATLAS_HD T& observer(Observers<Head, Tail...>& obs) {
 }
 
 /// Running maximum and minimum of every component over the recorded part of the run
-/// (every accepted step and section sample after the transient).
+/// (every accepted step and section sample after the transient), and when each maximum was
+/// first reached.
 template <int N>
 struct RunningExtrema : ObserverBase {
   Vec<N> max;
   Vec<N> min;
+  Vec<N> time_of_max;
   bool seen = false;
-  ODEATLAS_HD void on_step(double, const Vec<N>& y, const Vec<N>&, bool recording) {
+  ODEATLAS_HD void on_step(double t, const Vec<N>& y, const Vec<N>&, bool recording) {
     if (!recording) return;
     ODEATLAS_UNROLL
     for (int i = 0; i < N; ++i) {
-      max[i] = (!seen || y[i] > max[i]) ? y[i] : max[i];
+      const bool higher = !seen || y[i] > max[i];
+      max[i] = higher ? y[i] : max[i];
+      time_of_max[i] = higher ? t : time_of_max[i];
       min[i] = (!seen || y[i] < min[i]) ? y[i] : min[i];
     }
     seen = true;
@@ -109,10 +113,12 @@ struct RunningExtrema : ObserverBase {
     const long long n = v.count;
     double* maxima = v.get<Output::maxima>();
     double* minima = v.get<Output::minima>();
+    double* times = v.get<Output::time_of_max>();
     ODEATLAS_UNROLL
     for (int c = 0; c < N; ++c) {
       if (maxima) maxima[c * n + i] = seen ? max[c] : NAN;
       if (minima) minima[c * n + i] = seen ? min[c] : NAN;
+      if (times) times[c * n + i] = seen ? time_of_max[c] : NAN;
     }
   }
 };

@@ -14,7 +14,7 @@ namespace odeatlas {
 enum class Output : int {
   final_time, final_state, status, accepted, rejected, rhs_evaluations, event_counts,
   sections, section_counts, period, collapse, lyapunov, maxima, minima,
-  event_time, event_state, min_speed, winding, transient_length,
+  event_time, event_state, min_speed, winding, transient_length, time_of_max,
 };
 
 /// Element types of outputs and of atlas fields (i8 only in the atlas: the status codes).
@@ -64,6 +64,7 @@ constexpr OutputSpec output_table[] = {
     {Output::min_speed, "min_speed", Element::f64, Rows::one, Exists::always, -1, false},
     {Output::winding, "winding", Element::f64, Rows::one, Exists::always, -1, false},
     {Output::transient_length, "transient_length", Element::i32, Rows::one, Exists::always, -1, false},
+    {Output::time_of_max, "time_of_max", Element::f64, Rows::state, Exists::always, -1, false},
 };
 
 constexpr int output_count = static_cast<int>(sizeof(output_table) / sizeof(output_table[0]));

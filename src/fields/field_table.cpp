@@ -62,6 +62,9 @@ std::vector<FieldSpec> make_table() {
        "rejected steps", nullptr},
       {Field::rhs_evaluations, "rhs_evaluations", E::i64, T::none, 0, {O::rhs_evaluations}, S::output, O::rhs_evaluations,
        false, "", "right-hand-side evaluations", nullptr},
+      {Field::time_of_max, "time_of_max", E::f64, T::component, 0, {O::time_of_max}, S::output_components, O::time_of_max,
+       false, "time", "time at which the maximum over the recorded part is reached (accepted steps; the first, if reached again)",
+       nullptr},
   };
 }
 

@@ -15,7 +15,7 @@ namespace odeatlas {
 enum class Field {
   status, t_end, y_end, y0, max, min, sections, period, attractor, attractor_count, basin_share, collapse, lyapunov,
   event_counts, event_time, event_state, min_speed, winding, transient_length, accepted_steps, rejected_steps,
-  rhs_evaluations,
+  rhs_evaluations, time_of_max,
 };
 
 /// The dimensions an entry of a field has beyond the problem's (their coordinates in /coords).

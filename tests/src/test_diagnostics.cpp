@@ -38,6 +38,31 @@ BatchResult run_cpu(const BatchRequest& rq) {
   return r;
 }
 
+TEST(Diagnostics, TimeOfMaximumIsWhenTheRecordedMaximumIsReached) {
+  // y1 = cos(t + phi), y2 = -sin(t + phi), recorded over [1.5, 7.5] (shorter than 2 pi): each
+  // component's one maximum inside is at t + phi = 2 pi k (y1) and 3 pi/2 + 2 pi k (y2).
+  const std::vector<double> phases{0.3, 1.7, 4.0};
+  BatchRequest rq = sectioned_harmonic(std::vector<double>(phases.size(), 0.0), 1.5, 1, 4);
+  const std::size_t n = phases.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    rq.y0[i] = std::cos(phases[i]);
+    rq.y0[n + i] = -std::sin(phases[i]);
+  }
+  rq.outputs.add(Output::time_of_max).add(Output::maxima);
+  const BatchResult r = run_cpu(rq);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t c = 0; c < 2; ++c) {
+      const double peak_phase = c == 0 ? 2 * pi : 1.5 * pi;
+      double peak = std::fmod(peak_phase - phases[i], 2 * pi);
+      while (peak < 1.5) peak += 2 * pi;
+      const double t = r.get<Output::time_of_max>()[c * n + i], max = r.get<Output::maxima>()[c * n + i];
+      const double exact = c == 0 ? std::cos(t + phases[i]) : -std::sin(t + phases[i]);
+      EXPECT_NEAR(t, peak, 0.2) << "phase " << phases[i] << ", component " << c;  // within a step of it
+      EXPECT_NEAR(max, exact, 1e-9) << "the maximum is the state at that time";
+      EXPECT_GT(max, 0.98);
+    }
+}
+
 TEST(Diagnostics, PeriodOfTheAttractorOnTheSection) {
   // x = cos t sampled every T: period 1 for T = 2 pi, 2 for pi, 3 for 2 pi/3, 5 for 2 pi/5,
   // none for T = 1 (incommensurate).
