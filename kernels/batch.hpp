@@ -35,7 +35,7 @@ void with_transient(const BatchView& v, F&& f) {
 
 /// Everything a batch problem's integration records along the way.
 template <class Model>
-using BatchObservers = Observers<SectionWriter<Model::dimension>, RunningExtrema<Model::dimension>,
+using BatchObservers = Observers<SectionWriter<Model::dimension>, RunningExtrema<Model::dimension, system_dimension<Model>()>,
                                  LastEvent<Model::dimension>, MaximumThenMinimum<Model::dimension>,
                                  LyapunovObserver<Model>, SlowestPassage<Model>, TurnCounter<Model::dimension>>;
 

@@ -9,6 +9,8 @@
 #include "kernels/rk_engine.hpp"
 #include "kernels/settings.hpp"
 #include "kernels/step_control.hpp"
+#include "kernels/tangent.hpp"
+#include "kernels/tangent_substeps.hpp"
 
 namespace odeatlas {
 
@@ -208,7 +210,8 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     double h_next = h_proposed;
     if (!landing_now) {
       if (adaptive) {
-        const double norm = error_norm(s.y, y_new, err, cfg.tolerances);
+        // The system's own components only: a variational run's steps are the plain run's.
+        const double norm = error_norm<N, system_dimension<Model>()>(s.y, y_new, err, cfg.tolerances);
         const bool finite = all_finite(y_new) && is_finite(norm);
         if (!finite || norm > 1.0) {
           ++s.rejected;
@@ -230,6 +233,10 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     const double t_new = clipped ? target : s.t + h;
     Vec<N> f_new;
     detail::derivative_after_step<Method>(m, s, st, t_new, y_new, f_new);
+    if constexpr (is_tangent<Model>::value)
+      if (adaptive)
+        s.rhs_evaluations += keep_tangent_accurate<Method>(m, s.t, h, s.y, y_new, s.f, f_new, err,
+                                                           tangent_tolerance<Model>(cfg.tolerances), ctl, st);
     const bool recording = p.section_period > 0 ? s.samples >= p.transient_periods : true;
 
     if constexpr (NE > 0) {

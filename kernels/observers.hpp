@@ -88,19 +88,21 @@ ODEATLAS_HD T& observer(Observers<Head, Tail...>& obs) {
   else return observer<T>(obs.tail);
 }
 
-/// Running maximum and minimum of every component over the recorded part of the run
-/// (every accepted step and section sample after the transient), and when each maximum was
-/// first reached.
-template <int N>
+/// Running maximum and minimum of the first M components (the system's own: a variational
+/// run's tangent vector has no extrema worth keeping) over the recorded part of the run (every
+/// accepted step and section sample after the transient), and when each maximum was first
+/// reached.
+template <int N, int M = N>
 struct RunningExtrema : ObserverBase {
-  Vec<N> max;
-  Vec<N> min;
-  Vec<N> time_of_max;
+  static_assert(M <= N, "extrema of the first M of N components");
+  Vec<M> max;
+  Vec<M> min;
+  Vec<M> time_of_max;
   bool seen = false;
   ODEATLAS_HD void on_step(double t, const Vec<N>& y, const Vec<N>&, bool recording) {
     if (!recording) return;
     ODEATLAS_UNROLL
-    for (int i = 0; i < N; ++i) {
+    for (int i = 0; i < M; ++i) {
       const bool higher = !seen || y[i] > max[i];
       max[i] = higher ? y[i] : max[i];
       time_of_max[i] = higher ? t : time_of_max[i];
@@ -115,7 +117,7 @@ struct RunningExtrema : ObserverBase {
     double* minima = v.get<Output::minima>();
     double* times = v.get<Output::time_of_max>();
     ODEATLAS_UNROLL
-    for (int c = 0; c < N; ++c) {
+    for (int c = 0; c < M; ++c) {
       if (maxima) maxima[c * n + i] = seen ? max[c] : NAN;
       if (minima) minima[c * n + i] = seen ? min[c] : NAN;
       if (times) times[c * n + i] = seen ? time_of_max[c] : NAN;

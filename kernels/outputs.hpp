@@ -28,8 +28,9 @@ template <> struct element_type<Element::i64> { using type = long long; };
 template <> struct element_type<Element::f64> { using type = double; };
 
 /// Rows an output has per problem (a dimension-N model with NE events, a section ring of
-/// `capacity` slots); N counts the tangent vector and its log-norm in a variational run.
-enum class Rows { one, state, events, pair, section_ring };
+/// `capacity` slots): `state` counts a variational run's tangent vector and its log-norm,
+/// `system` the system's own components alone.
+enum class Rows { one, state, system, events, pair, section_ring };
 
 /// When an output exists: always, only for a model with events, only for a section protocol.
 enum class Exists { always, with_events, with_sections };
@@ -57,14 +58,14 @@ constexpr OutputSpec output_table[] = {
     {Output::period, "period", Element::i32, Rows::one, Exists::with_sections, int(Output::sections), false},
     {Output::collapse, "collapse", Element::f64, Rows::pair, Exists::always, -1, false},
     {Output::lyapunov, "lyapunov", Element::f64, Rows::one, Exists::always, -1, true},
-    {Output::maxima, "maxima", Element::f64, Rows::state, Exists::always, -1, false},
-    {Output::minima, "minima", Element::f64, Rows::state, Exists::always, -1, false},
+    {Output::maxima, "maxima", Element::f64, Rows::system, Exists::always, -1, false},
+    {Output::minima, "minima", Element::f64, Rows::system, Exists::always, -1, false},
     {Output::event_time, "event_time", Element::f64, Rows::one, Exists::with_events, -1, false},
     {Output::event_state, "event_state", Element::f64, Rows::state, Exists::with_events, -1, false},
     {Output::min_speed, "min_speed", Element::f64, Rows::one, Exists::always, -1, false},
     {Output::winding, "winding", Element::f64, Rows::one, Exists::always, -1, false},
     {Output::transient_length, "transient_length", Element::i32, Rows::one, Exists::always, -1, false},
-    {Output::time_of_max, "time_of_max", Element::f64, Rows::state, Exists::always, -1, false},
+    {Output::time_of_max, "time_of_max", Element::f64, Rows::system, Exists::always, -1, false},
 };
 
 constexpr int output_count = static_cast<int>(sizeof(output_table) / sizeof(output_table[0]));

@@ -25,14 +25,17 @@ struct Tolerances {
   Vec<N> atol;
 };
 
-/// Scaled error in the maximum norm, max_i |err_i| / (atol_i + rtol_i * max(|y_i|, |y_new_i|));
-/// a step is accepted when it is at most 1. Non-finite input gives a non-finite norm.
-template <int N>
+/// Scaled error in the maximum norm, max_i |err_i| / (atol_i + rtol_i * max(|y_i|, |y_new_i|))
+/// over the first Count components (a variational run: the system's own, kernels/
+/// tangent_substeps.hpp); a step is accepted when it is at most 1. Non-finite input gives a
+/// non-finite norm.
+template <int N, int Count = N>
 ODEATLAS_HD double error_norm(const Vec<N>& y, const Vec<N>& y_new, const Vec<N>& err,
                               const Tolerances<N>& tol) {
+  static_assert(Count <= N, "the first Count of N components");
   double norm = 0.0;
   ODEATLAS_UNROLL
-  for (int i = 0; i < N; ++i) {
+  for (int i = 0; i < Count; ++i) {
     const double scale = tol.atol[i] + tol.rtol[i] * max_value(abs_value(y[i]), abs_value(y_new[i]));
     const double r = abs_value(err[i]) / scale;
     norm = (r > norm || !is_finite(r)) ? r : norm;

@@ -1,6 +1,7 @@
 // The backend interface: run a batch of problems, or trace one, on the CPU or a GPU.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -24,7 +25,23 @@ struct SolverOptions {
   EventControl events;
   double fixed_step = 0.0;
   long long max_steps = 100000000;
+  /// The tangent vector's error tolerance relative to |w| (Lyapunov exponents; kernels/
+  /// tangent_substeps.hpp); 0: ten times the smallest of the system's tolerances.
+  double tangent_tolerance = 0.0;
 };
+
+/// The tangent vector's tolerance (SolverOptions::tangent_tolerance): ten times the smallest of
+/// the system's tolerances unless set. Ten: at the system's own tolerance w's test fails on
+/// about half of Lorenz's steps and the substeps double the work, while the exponents move by
+/// 1e-7 (docs/validation.md).
+inline double resolved_tangent_tolerance(const SolverOptions& o, int system_dimension) {
+  if (o.tangent_tolerance > 0) return o.tangent_tolerance;
+  double smallest = HUGE_VAL;
+  for (int i = 0; i < system_dimension; ++i)
+    smallest = std::min(smallest, std::max(o.rtol[static_cast<std::size_t>(i) % o.rtol.size()],
+                                           o.atol[static_cast<std::size_t>(i) % o.atol.size()]));
+  return 10 * smallest;
+}
 
 /// A batch of problems of one model, in structure-of-arrays layout ([row * count + problem]).
 struct BatchRequest {

@@ -20,7 +20,7 @@ class CpuBackend final : public Backend {
     dispatch(rq.model, rq.solver.method, rq.outputs.variational(), [&](auto method_tag, auto model_tag) {
       using Method = typename decltype(method_tag)::type;
       using Model = typename decltype(model_tag)::type;
-      const auto settings = make_settings<Model::dimension>(rq.solver);
+      const auto settings = make_settings<Model>(rq.solver);
       std::vector<double> y0_storage, coefficient_storage;
       const std::vector<double>& y0 = initial_states<Model>(rq, y0_storage);
       std::vector<double> work;
@@ -69,7 +69,7 @@ class CpuBackend final : public Backend {
       std::vector<double> coefficient_storage;
       const std::vector<double>& coefficients = coefficient_rows<Model>(rq.params, 1, coefficient_storage);
       const Status s = trace_problem<Method, Model>(coefficients.data(), rq.y0.data(), rq.protocol,
-                                                    make_settings<N>(rq.solver), rec, counters);
+                                                    make_settings<Model>(rq.solver), rec, counters);
       finish_trace(out, rec.count, N, s, counters);
     });
     return out;

@@ -212,7 +212,7 @@ class CudaBackend final : public Backend {
         if (counters) counters->start();
         check(cudaEventRecord(begin, stream_), "cudaEventRecord");
         kernel<<<static_cast<unsigned>(blocks), threads_per_block, 0, stream_>>>(
-            v, rq.protocol, make_settings<Model::dimension>(rq.solver), queue);
+            v, rq.protocol, make_settings<Model>(rq.solver), queue);
         check(cudaGetLastError(), "batch kernel launch");
         check(cudaEventRecord(end, stream_), "cudaEventRecord");
         check(cudaStreamSynchronize(stream_), "batch kernel");
@@ -255,7 +255,7 @@ class CudaBackend final : public Backend {
       rec.rows = rows.get();
       rec.capacity = rq.max_rows;
       rec.steps = rq.steps;
-      trace_kernel<Method, Model><<<1, 1, 0, stream_>>>(params.get(), y0.get(), rq.protocol, make_settings<N>(rq.solver),
+      trace_kernel<Method, Model><<<1, 1, 0, stream_>>>(params.get(), y0.get(), rq.protocol, make_settings<Model>(rq.solver),
                                             rec, counters.get(), produced.get(), status.get());
       check(cudaGetLastError(), "trace kernel launch");
       check(cudaStreamSynchronize(stream_), "trace kernel");

@@ -82,13 +82,17 @@ const std::vector<double>& coefficient_rows(const std::vector<double>& params, l
   }
 }
 
-/// The compile-time settings of a dimension-N model from the run-time options.
-template <int N>
-SolverSettings<N> make_settings(const SolverOptions& o) {
+/// The compile-time settings of a model from the run-time options. A variational run's w and L
+/// get the tangent tolerance (they take no part in the step-size control: kernels/
+/// tangent_substeps.hpp).
+template <class Model>
+SolverSettings<Model::dimension> make_settings(const SolverOptions& o) {
+  constexpr int N = Model::dimension, own = system_dimension<Model>();
   SolverSettings<N> s;
-  for (int i = 0; i < N; ++i) {  // a variational run repeats the model's tolerances for w (and L)
-    s.tolerances.rtol[i] = o.rtol[static_cast<std::size_t>(i) % o.rtol.size()];
-    s.tolerances.atol[i] = o.atol[static_cast<std::size_t>(i) % o.atol.size()];
+  const double tangent = own < N ? resolved_tangent_tolerance(o, own) : 0.0;
+  for (int i = 0; i < N; ++i) {
+    s.tolerances.rtol[i] = i < own ? o.rtol[static_cast<std::size_t>(i) % o.rtol.size()] : tangent;
+    s.tolerances.atol[i] = i < own ? o.atol[static_cast<std::size_t>(i) % o.atol.size()] : tangent;
   }
   s.control = o.control;
   s.events = o.events;
@@ -97,14 +101,16 @@ SolverSettings<N> make_settings(const SolverOptions& o) {
   return s;
 }
 
-/// Rows of an output per problem, for a dimension-N model with NE events and a section ring
-/// of `slots`; 0: the output does not exist for this batch (output_table's `exists`).
-inline long long output_rows(const OutputSpec& o, int N, int NE, int slots) {
+/// Rows of an output per problem, for a dimension-N model of M own components (N > M: a
+/// variational run) with NE events and a section ring of `slots`; 0: the output does not exist
+/// for this batch (output_table's `exists`).
+inline long long output_rows(const OutputSpec& o, int N, int M, int NE, int slots) {
   if (o.exists == Exists::with_events && NE == 0) return 0;
   if (o.exists == Exists::with_sections && slots == 0) return 0;
   switch (o.rows) {
     case Rows::one: return 1;
     case Rows::state: return N;
+    case Rows::system: return M;
     case Rows::events: return NE;
     case Rows::pair: return 2;
     case Rows::section_ring: return static_cast<long long>(N) * slots;
@@ -131,7 +137,7 @@ BatchView layout_batch(const BatchRequest& rq, BatchResult& r, Alloc&& alloc, Sc
   v.winding_hysteresis = rq.winding_hysteresis;
   const OutputSet outputs = OutputSet(rq.outputs).add(always_recorded);
   for (const OutputSpec& o : output_table) {
-    const long long rows = output_rows(o, N, NE, v.sample_capacity);
+    const long long rows = output_rows(o, N, system_dimension<Model>(), NE, v.sample_capacity);
     if (!outputs.has(o.output) || rows == 0) continue;
     void*& target = v.out.pointers[static_cast<int>(o.output)];
     switch (o.element) {

@@ -125,7 +125,8 @@ Comparison check_against_cpu(const BatchRequest& full, const BatchResult& result
   make_cpu_backend()->run(tighter, tight);
   const long long d = result.dimension;
   picked.get<Output::final_state>() = gather(result.get<Output::final_state>(), d);
-  if (!result.get<Output::maxima>().empty()) picked.get<Output::maxima>() = gather(result.get<Output::maxima>(), d);
+  if (!result.get<Output::maxima>().empty())  // the system's rows alone
+    picked.get<Output::maxima>() = gather(result.get<Output::maxima>(), static_cast<long long>(result.size(Output::maxima)) / n);
   if (!result.get<Output::event_state>().empty()) picked.get<Output::event_state>() = gather(result.get<Output::event_state>(), d);
   const std::vector<double> against_cpu = differences(cpu, picked, m), against_tight = differences(cpu, tight, m);
   Comparison c;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -77,6 +78,8 @@ std::string resolved_settings(const Job& job) {
     << " early_stop_lyapunov_tolerance=" << exact(e.lyapunov_tolerance) << " section_points=" << job.section_points
     << " max_period=" << job.max_period << " period_tolerance=" << exact(job.period_tolerance)
     << " winding_hysteresis=" << exact(job.winding_hysteresis);
+  if (std::find(job.fields.begin(), job.fields.end(), Field::lyapunov) != job.fields.end())  // other jobs do not use it
+    s << " tangent_tolerance=" << exact(resolved_tangent_tolerance(job.solver, static_cast<int>(job.initial_state.size())));
   return s.str();
 }
 

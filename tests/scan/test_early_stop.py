@@ -37,7 +37,7 @@ def run(out, *sets):
 
 class EarlyStopOnTheDemoCampaign(unittest.TestCase):
     """Each check on two pairs of runs: without the Lyapunov exponent, and with it (a variational
-    run: its steps differ, and a transient ends only once the exponent has settled too)."""
+    run: the same steps, and a transient ends only once the exponent has settled too)."""
 
     @classmethod
     def setUpClass(cls):
@@ -47,8 +47,9 @@ class EarlyStopOnTheDemoCampaign(unittest.TestCase):
             fixed = run(os.path.join(cls.tmp.name, name + "_fixed.h5"), fields)
             early = run(os.path.join(cls.tmp.name, name + "_early.h5"), fields, "protocol.early_stop=true")
             cls.pairs[name] = (fixed, early)
-        # the exponents' reference: the fixed protocol recording 1024 periods instead of 16
-        cls.long = run(os.path.join(cls.tmp.name, "long.h5"), VARIATIONAL, "protocol.recorded_periods=1024")
+        # the exponents' reference: the fixed protocol recording 4096 periods instead of 16 (over
+        # 1024 the slope of a few slowly aligning tangents is still off by up to 0.19)
+        cls.long = run(os.path.join(cls.tmp.name, "long.h5"), VARIATIONAL, "protocol.recorded_periods=4096")
 
     def each(self):
         for name, (fixed, early) in self.pairs.items():
@@ -67,10 +68,18 @@ class EarlyStopOnTheDemoCampaign(unittest.TestCase):
             self.assertGreater(converged.mean(), 0.5)
             self.assertTrue(np.all(early["period"][converged] > 0))
         # the Floquet exponent settles with the orbit, complex multipliers included (with the
-        # growth test alone, 59 ended); fewer than without it: the variational run's other steps
-        # repeat its section points to the job's 1e-8 less often at solver tolerance 1e-8
+        # growth test alone, 59 ended); a few fewer than without it: the exponent must settle too
         ended = {name: (early["transient_length"] < 256).sum() for name, (_, early) in self.pairs.items()}
-        self.assertGreater(ended["variational"], 0.7 * ended["plain"])
+        self.assertGreater(ended["variational"], 0.9 * ended["plain"])
+        self.assertLessEqual(ended["variational"], ended["plain"])
+
+    def test_asking_for_the_exponent_changes_no_other_field(self):
+        # the tangent takes no part in the step-size control: the fixed protocol's fields are the
+        # plain run's bit for bit (early stop may end later: the exponent must settle as well)
+        plain, variational = self.pairs["plain"][0], self.pairs["variational"][0]
+        for k in plain:
+            if k not in ("coords", "progress"):
+                self.assertTrue(np.array_equal(plain[k], variational[k], equal_nan=True), k)
 
     def test_unconverged_problems_are_unchanged(self):
         for _, fixed, early, converged in self.each():
@@ -101,13 +110,18 @@ class EarlyStopOnTheDemoCampaign(unittest.TestCase):
         self.assertLess(np.median(d), 1e-4)
         self.assertLess(np.percentile(d, 90), 1e-3)
         self.assertLess(np.median(d) * 20, np.median(short))  # the Floquet exponent beats a 16-period slope
+        # and no early estimate is worse than the fixed protocol's own slope (measured: by at
+        # most 6.4e-5): where a tangent aligns too slowly for any finite-time estimate (one
+        # period-2 orbit, 3.8e-2 off the 4096-period slope in both protocols), early stop is no worse
+        self.assertTrue(np.all(d <= short + 1e-4))
         # both members of a pair that reach the same orbit get the same exponent (the orbit's)
         a, b = early["lyapunov"][..., 0], early["lyapunov"][..., 1]  # the Floquet exponent is the orbit's
         same = (early["transient_length"][..., 0] < 256) & (early["transient_length"][..., 1] < 256)
         same &= np.all(np.abs(early["sections"][..., 0, :, :] - early["sections"][..., 1, :, :]) < 1e-6, axis=(-2, -1))
         self.assertGreater(same.sum(), 10)
-        self.assertLess(np.median(np.abs(a - b)[same]), 1e-7)
-        self.assertLess(np.max(np.abs(a - b)[same]), 1e-3)  # real multipliers: a settled slope, to 1e-3
+        self.assertLess(np.median(np.abs(a - b)[same]), 2e-7)  # measured 9e-8 (docs/validation.md)
+        # real multipliers: a settled slope, to 1e-3 but for that slowly aligning period-2 pair
+        self.assertLessEqual((np.abs(a - b)[same] > 1e-3).sum(), 1)
 
     def test_less_work(self):
         for _, fixed, early, _ in self.each():

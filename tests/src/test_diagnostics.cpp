@@ -137,8 +137,68 @@ TEST(Lyapunov, DampedLinearOscillatorDecaysAtHalfTheDamping) {
   EXPECT_NEAR(largest_lyapunov("duffing", {0.2, 0.0, 0.3, 1.0}, {0.5, 0.0}, 400.0, 2 * pi, 2), -0.1, 2e-3);
 }
 
+TEST(Lyapunov, DecayingStateStillGivesTheExponent) {
+  // Unforced (a = 0): the state decays like exp(-t/10) to far below the tolerances, so the
+  // state's error lets the steps grow to the method's stability limit; the tangent vector, of
+  // unit size, must still be integrated to the tolerance (its own error test, substeps).
+  EXPECT_NEAR(largest_lyapunov("duffing", {0.2, 0.0, 0.0, 1.0}, {0.5, 0.0}, 63 * 2 * pi, 2 * pi, 2), -0.1, 2e-3);
+}
+
 TEST(Lyapunov, HarmonicOscillatorIsNeutral) {
   EXPECT_NEAR(largest_lyapunov("harmonic", {1.3}, {1.0, 0.0}, 500.0, 1.0, 10), 0.0, 1e-2);
+}
+
+TEST(Lyapunov, AskingForItChangesNoOtherResult) {
+  // The tangent vector takes no part in the step-size control: the steps, and so every other
+  // result, are the plain run's bit for bit. Forced Duffing over periodic and chaotic forcing,
+  // and the Lorenz attractor, each with a section, extrema and the collapse pair.
+  struct Case {
+    std::string model;
+    std::vector<double> params, y0;
+    double period;
+  };
+  const std::vector<Case> cases = {{"duffing", {0.1, 1.0, 0.3, 1.0, 0.1, 1.0, 7.5, 1.0}, {0.1, 0.0, 1.0, 0.5}, 2 * pi},
+                                   {"lorenz", {10.0, 28.0, 8.0 / 3.0, 10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0, -3.0, 2.0, 20.0}, 0.5}};
+  for (const Case& c : cases) {
+    const long long n = 2;
+    BatchRequest rq = sectioned_harmonic({0.0, 0.0}, c.period, 30, 40);
+    rq.model = c.model;
+    rq.solver.method = "rkck45";
+    rq.solver.rtol = {1e-9};
+    rq.solver.atol = {1e-9};
+    rq.count = n;
+    // [parameter][problem] and [component][problem] from per-problem lists
+    const std::size_t np = c.params.size() / n, nc = c.y0.size() / n;
+    rq.params.assign(c.params.size(), 0.0);
+    rq.y0.assign(c.y0.size(), 0.0);
+    for (std::size_t p = 0; p < static_cast<std::size_t>(n); ++p) {
+      for (std::size_t k = 0; k < np; ++k) rq.params[k * n + p] = c.params[p * np + k];
+      for (std::size_t k = 0; k < nc; ++k) rq.y0[k * n + p] = c.y0[p * nc + k];
+    }
+    rq.outputs.add(Output::sections).add(Output::period).add(Output::collapse).add(Output::maxima).add(Output::minima);
+    rq.section_points = 8;
+    const BatchResult plain = run_cpu(rq);
+    rq.outputs.add(Output::lyapunov);
+    const BatchResult tangent = run_cpu(rq);
+    ASSERT_EQ(plain.get<Output::status>(), tangent.get<Output::status>()) << c.model;
+    EXPECT_EQ(plain.get<Output::accepted>(), tangent.get<Output::accepted>()) << c.model;
+    EXPECT_EQ(plain.get<Output::rejected>(), tangent.get<Output::rejected>()) << c.model;
+    EXPECT_EQ(plain.get<Output::final_time>(), tangent.get<Output::final_time>()) << c.model;
+    EXPECT_EQ(plain.get<Output::period>(), tangent.get<Output::period>()) << c.model;
+    EXPECT_EQ(plain.get<Output::collapse>(), tangent.get<Output::collapse>()) << c.model;
+    for (std::size_t k = 0; k < nc * n; ++k) {  // the system's rows of y, extrema (tangent rows follow)
+      EXPECT_EQ(plain.get<Output::final_state>()[k], tangent.get<Output::final_state>()[k]) << c.model << " y " << k;
+      EXPECT_EQ(plain.get<Output::maxima>()[k], tangent.get<Output::maxima>()[k]) << c.model << " max " << k;
+      EXPECT_EQ(plain.get<Output::minima>()[k], tangent.get<Output::minima>()[k]) << c.model << " min " << k;
+    }
+    const std::size_t slots = 8;
+    for (std::size_t s = 0; s < slots; ++s)
+      for (std::size_t k = 0; k < nc; ++k)
+        for (std::size_t p = 0; p < static_cast<std::size_t>(n); ++p)
+          EXPECT_EQ(plain.get<Output::sections>()[(s * nc + k) * n + p], tangent.get<Output::sections>()[(s * static_cast<std::size_t>(tangent.dimension) + k) * n + p])
+              << c.model << " sample " << s;
+    EXPECT_TRUE(std::isfinite(tangent.get<Output::lyapunov>()[0]) && std::isfinite(tangent.get<Output::lyapunov>()[1])) << c.model;
+  }
 }
 
 TEST(Lyapunov, ModelsWithEventsAreRefused) {
