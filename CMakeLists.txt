@@ -95,7 +95,12 @@ target_include_directories(odeatlas_kernels INTERFACE ${CMAKE_SOURCE_DIR})
 set(ODEATLAS_WARNINGS -Wall -Wextra -Wpedantic)
 
 # --- Host code ---------------------------------------------------------------------------------
+# Every model's entry points in units of their own (a CPU one, and a CUDA one with CUDA).
+include(models/models.cmake)
+include(cmake/model_units.cmake)
+odeatlas_model_units(ODEATLAS_MODEL_SOURCES ${ODEATLAS_WITH_CUDA})
 add_library(odeatlas_core STATIC
+  ${ODEATLAS_MODEL_SOURCES}
   src/analysis/focal_points.cpp
   src/analysis/focal_refinement.cpp
   src/analysis/jump_lines.cpp
@@ -111,6 +116,7 @@ add_library(odeatlas_core STATIC
   src/atlas/run_log.cpp
   src/backends/backend_factory.cpp
   src/backends/batch_result.cpp
+  src/backends/model_entry.cpp
   src/backends/cpu_backend.cpp
   src/cli/bench_command.cpp
   src/cli/fields_command.cpp
@@ -159,7 +165,9 @@ if(ODEATLAS_WITH_CUDA)
   # of 128 threads per multiprocessor (__launch_bounds__), used for batches larger than the GPU
   # holds at once (docs/performance.md).
   set(ODEATLAS_CUDA_MIN_BLOCKS "4" CACHE STRING "Blocks of 128 threads per SM of the occupancy variant of the batch kernels")
-  set_source_files_properties(src/backends/cuda_backend.cu PROPERTIES
+  set(model_cuda_units ${ODEATLAS_MODEL_SOURCES})
+  list(FILTER model_cuda_units INCLUDE REGEX "\\.cu$")
+  set_source_files_properties(${model_cuda_units} PROPERTIES
                               COMPILE_DEFINITIONS "ODEATLAS_CUDA_MIN_BLOCKS=${ODEATLAS_CUDA_MIN_BLOCKS}")
   target_link_libraries(odeatlas_core PUBLIC CUDA::cudart_static)
   # FP64 hardware counters of `odeatlas bench`; without CUPTI, a stand-in that says so.

@@ -5,7 +5,6 @@
 # odeatlas_source_hashes); configure_file leaves OUTPUT untouched while the text is the same.
 # Variables: SOURCE_DIR, OUTPUT.
 file(GLOB _models RELATIVE ${SOURCE_DIR}/models ${SOURCE_DIR}/models/*.hpp)
-list(REMOVE_ITEM _models registry.hpp)
 list(SORT _models)
 set(ODEATLAS_MODEL_HASHES "")
 foreach(_m IN LISTS _models)

@@ -112,6 +112,21 @@ struct has_normalize<M, std::void_t<decltype(std::declval<const M&>().normalize(
 template <class M>
 constexpr bool has_step_normalization_v = detail::has_normalize<M>::value;
 
+namespace detail {
+template <class M, class = void>
+struct declines_variational : std::false_type {};
+template <class M>
+struct declines_variational<M, std::void_t<decltype(M::variational_equation)>>
+    : std::integral_constant<bool, !M::variational_equation> {};
+}  // namespace detail
+
+/// Whether the model has a variational equation (Lyapunov exponents): every model without events
+/// whose right-hand side is a template over the number type (it is evaluated on dual numbers),
+/// unless it declares `static constexpr bool variational_equation = false` (a right-hand side
+/// that does not compile on dual numbers, or that nobody needs the exponent of).
+template <class M>
+constexpr bool has_variational_equation_v = event_count_v<M> == 0 && !detail::declines_variational<M>::value;
+
 /// Applies the model's normalize (has_step_normalization_v) to an accepted step's end; nothing
 /// for other models.
 template <class M, int N>

@@ -14,6 +14,7 @@ struct Tag {
 
 template <class... T>
 struct TypeList {
+  static constexpr int size = static_cast<int>(sizeof...(T));
   /// Calls f(Tag<T>{}) for every type, in order.
   template <class F>
   static void for_each(F&& f) {

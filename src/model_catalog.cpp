@@ -1,39 +1,15 @@
-// Host-side descriptions of the registered models, built from their static tables.
+// Host-side descriptions of the built-in models, from their entries (src/backends/model_entry.hpp).
 #include "src/model_catalog.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
-#include <type_traits>
 
-#include "models/registry.hpp"
+#include "src/backends/model_entry.hpp"
 #include "src/util/errors.hpp"
 
 namespace odeatlas {
 namespace {
-
-template <class M, class = void>
-struct has_invalid : std::false_type {};
-template <class M>
-struct has_invalid<M, std::void_t<decltype(&M::invalid)>> : std::true_type {};
-template <class M, class = void>
-struct has_second_period : std::false_type {};
-template <class M>
-struct has_second_period<M, std::void_t<decltype(&M::second_period)>> : std::true_type {};
-
-template <class M>
-ModelInfo describe() {
-  ModelInfo info;
-  info.name = M::name;
-  info.description = M::description;
-  info.dimension = M::dimension;
-  for (const ParameterSpec& p : M::parameters) info.parameters.push_back(p);
-  if constexpr (event_count_v<M> > 0)
-    for (const EventSpec& e : M::events) info.events.push_back(e);
-  if constexpr (has_invalid<M>::value) info.invalid = &M::invalid;
-  if constexpr (has_second_period<M>::value) info.second_period = &M::second_period;
-  return info;
-}
 
 template <class Item>
 std::string known_names(const std::vector<Item>& items) {
@@ -82,7 +58,7 @@ std::vector<double> ModelInfo::default_parameters() const {
 const std::vector<ModelInfo>& model_catalog() {
   static const std::vector<ModelInfo> catalog = [] {
     std::vector<ModelInfo> c;
-    AllModels::for_each([&](auto tag) { c.push_back(describe<typename decltype(tag)::type>()); });
+    for (const ModelEntry& e : model_entries()) c.push_back(e.info);
     return c;
   }();
   return catalog;

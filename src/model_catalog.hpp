@@ -1,4 +1,5 @@
-// Host-side descriptions of the registered models: names, parameters, events, for the CLI.
+// Host-side descriptions of the built-in models: names, parameters, events, for the CLI
+// (src/model_description.hpp makes them from a model type; the backends' model entries hold them).
 #pragma once
 
 #include <string>
@@ -18,6 +19,9 @@ struct ModelInfo {
   const char* (*invalid)(const double*) = nullptr;
   /// The second forcing period in units of the first, for a global section (nullptr: none).
   double (*second_period)(const double*) = nullptr;
+  /// Whether it has a variational equation (Lyapunov exponents); why not, when it has none.
+  bool variational = false;
+  std::string no_variational_reason;
 
   /// Index of the named parameter; InputError listing the known ones otherwise.
   int parameter_index(const std::string& parameter) const;

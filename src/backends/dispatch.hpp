@@ -1,45 +1,17 @@
-// From run-time names to template instances, and the batch storage layout both backends share.
+// What a model's batch entry points share on every backend (cpu_model_runs.hpp,
+// cuda_model_runs.cuh): initial states and coefficients in the layout the model runs, the
+// compile-time settings, and the batch storage layout.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
-#include <string>
 
 #include "kernels/batch.hpp"
-#include "kernels/methods/all_methods.hpp"
 #include "kernels/tangent.hpp"
-#include "models/registry.hpp"
 #include "src/backends/backend.hpp"
 #include "src/util/huge_pages.hpp"
 
 namespace odeatlas {
-
-/// Calls f(Tag<Method>{}, Tag<Model>{}) for the named pair — with Tangent<Model> (the model and
-/// its variational equation) when `variational` — and throws std::invalid_argument for unknown
-/// names (the CLI has checked them already) or a variational run of a model with events.
-template <class F>
-void dispatch(const std::string& model, const std::string& method, bool variational, F&& f) {
-  bool method_found = false;
-  const bool model_found = AllModels::visit(model.c_str(), [&](auto model_tag) {
-    using Model = typename decltype(model_tag)::type;
-    method_found = AllMethods::visit(method.c_str(), [&](auto method_tag) {
-      if (!variational) {
-        f(method_tag, model_tag);
-      } else if constexpr (event_count_v<Model> == 0) {
-        f(method_tag, Tag<Tangent<Model>>{});
-      } else {
-        throw std::invalid_argument("Lyapunov exponents of " + model + " (a model with events) are not available");
-      }
-    });
-  });
-  if (!model_found) throw std::invalid_argument("unknown model '" + model + "'");
-  if (!method_found) throw std::invalid_argument("unknown method '" + method + "'");
-}
-
-template <class F>
-void dispatch(const std::string& model, const std::string& method, F&& f) {
-  dispatch(model, method, false, std::forward<F>(f));
-}
 
 /// The initial states in the layout of the model actually run: for Tangent<Model>, each
 /// problem's y, then w = (1, ..., 1)/sqrt(n), then L = 0 (built in `storage`); otherwise the

@@ -6,7 +6,7 @@
 namespace odeatlas {
 namespace {
 
-constexpr unsigned sections = needs_sections, events = needs_events, no_events = needs_no_events, ensemble = needs_ensemble;
+constexpr unsigned sections = needs_sections, events = needs_events, variational = needs_variational, ensemble = needs_ensemble;
 using O = Output;
 constexpr const char* status_codes =
     "-1 not computed, 0 completed, 1 event_limit, 2 max_steps, 3 step_underflow, 4 non_finite, 5 chatter, 6 time_limit";
@@ -40,7 +40,7 @@ std::vector<FieldSpec> make_table() {
        O::period, true, "1", "share of the members on each attractor (a crude basin size; NaN past the count)", nullptr},
       {Field::collapse, "collapse", E::f64, T::collapse_value, 0, {O::collapse}, S::output_rows, O::collapse, false, "state",
        "max of y1 over the recorded part, then the min of y1 after it", nullptr},
-      {Field::lyapunov, "lyapunov", E::f64, T::none, no_events, {O::lyapunov}, S::output, O::lyapunov, false, "1/time",
+      {Field::lyapunov, "lyapunov", E::f64, T::none, variational, {O::lyapunov}, S::output, O::lyapunov, false, "1/time",
        "largest Lyapunov exponent over the recorded part, per unit of model time", nullptr},
       {Field::event_counts, "event_counts", E::i64, T::event, events, {O::event_counts}, S::output_rows, O::event_counts, false,
        "", "occurrences of each event", nullptr},
@@ -97,7 +97,7 @@ std::string requirements(unsigned r) {
   if (r & needs_sections) add("a section period");
   if (r & needs_ensemble) add("`[ensemble]`");
   if (r & needs_events) add("a model with events");
-  if (r & needs_no_events) add("a model without events");
+  if (r & needs_variational) add("a model with a variational equation (no events)");
   return out;
 }
 

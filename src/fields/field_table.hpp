@@ -32,7 +32,7 @@ enum class Trailing {
 enum Requirement : unsigned {
   needs_sections = 1u << 0,   ///< protocol.section_period
   needs_events = 1u << 1,     ///< a model with events
-  needs_no_events = 1u << 2,  ///< a model without events (the variational equation)
+  needs_variational = 1u << 2,  ///< a model with a variational equation (no events)
   needs_ensemble = 1u << 3,   ///< [ensemble], with whole member sets in every tile
 };
 

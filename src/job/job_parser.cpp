@@ -544,9 +544,9 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
           r.fail(item, "output.fields", "'" + name + "' compares ensemble members: it needs [ensemble]");
         if ((spec->requires & needs_sections) && !(job.protocol.section_period > 0))
           r.fail(item, "output.fields", "'" + name + "' needs protocol.section_period");
-        if ((spec->requires & needs_no_events) && !model.events.empty())
+        if ((spec->requires & needs_variational) && !model.variational)
           r.fail(item, "output.fields", "'" + name + "' needs the variational equation, which " + model.name +
-                                             " (a model with events) does not have");
+                                             " does not have (" + model.no_variational_reason + ")");
         if ((spec->requires & needs_events) && model.events.empty())
           r.fail(item, "output.fields", "model " + model.name + " has no events");
       }

@@ -7,7 +7,10 @@
 
 #include "kernels/batch.hpp"
 #include "kernels/methods/all_methods.hpp"
-#include "models/registry.hpp"
+#include "models/bouncing_ball.hpp"
+#include "models/lorenz.hpp"
+#include "src/backends/model_entry.hpp"
+#include "src/model_description.hpp"
 #include "src/backends/backend.hpp"
 #include "tests/kernels/test_support.hpp"
 
@@ -135,6 +138,61 @@ TEST(CpuBackend, TraceRowsAndCut) {
 }
 
 TEST(Backends, UnknownBackendIsRejected) { EXPECT_THROW(make_backend("fpga"), std::invalid_argument); }
+
+// Each model's units provide a batch per method, plain and (only with a variational equation)
+// variational, and a plain trace per method, for each backend of the build.
+TEST(ModelEntries, EveryModelHasItsEntriesAndNoOthers) {
+  ASSERT_EQ(model_entries().size(), 6u);
+  for (const ModelEntry& e : model_entries()) {
+    EXPECT_EQ(e.info.variational, e.info.events.empty()) << e.info.name;  // no built-in model opts out
+    for (int m = 0; m < method_count; ++m) {
+      EXPECT_NE(e.cpu_batch[m][0], nullptr) << e.info.name;
+      EXPECT_EQ(e.cpu_batch[m][1] != nullptr, e.info.variational) << e.info.name;
+      EXPECT_NE(e.cpu_trace[m], nullptr) << e.info.name;
+#ifdef ODEATLAS_HAVE_CUDA
+      EXPECT_NE(e.cuda_batch[m][0], nullptr) << e.info.name;
+      EXPECT_EQ(e.cuda_batch[m][1] != nullptr, e.info.variational) << e.info.name;
+      EXPECT_NE(e.cuda_trace[m], nullptr) << e.info.name;
+#endif
+    }
+  }
+  EXPECT_EQ(model_entry("lorenz").info.dimension, 3);
+  EXPECT_THROW(model_entry("no_such_model"), std::invalid_argument);
+  EXPECT_EQ(method_index("dopri5"), 2);
+  EXPECT_EQ(method_index("euler"), -1);
+}
+
+/// A model without events that has no variational equation (its right-hand side need not
+/// compile on dual numbers).
+struct WithoutTangent {
+  static constexpr const char* name = "without_tangent";
+  static constexpr const char* description = "y' = -y, declining the variational equation";
+  static constexpr int dimension = 1;
+  static constexpr ParameterSpec parameters[] = {{"k", 1.0, "1/time", "rate"}};
+  static constexpr bool variational_equation = false;
+  double k;
+  explicit WithoutTangent(const double* p) : k(p[0]) {}
+  void rhs(double, const Vec<1>& y, Vec<1>& dy) const { dy[0] = -k * y[0]; }
+};
+
+TEST(ModelEntries, AModelMayDeclineTheVariationalEquation) {
+  static_assert(!has_variational_equation_v<WithoutTangent>);
+  static_assert(has_variational_equation_v<models::Lorenz> && !has_variational_equation_v<models::BouncingBall>);
+  const ModelInfo info = describe<WithoutTangent>();
+  EXPECT_FALSE(info.variational);
+  EXPECT_EQ(info.no_variational_reason, "the model says its right-hand side has none");
+  EXPECT_EQ(describe<models::BouncingBall>().no_variational_reason, "a model with events");
+  BatchRequest rq;  // a variational batch of a model without one is refused, naming why
+  rq.model = "bouncing_ball";
+  rq.outputs.add(Output::lyapunov);
+  BatchResult r;
+  try {
+    make_cpu_backend()->run(rq, r);
+    ADD_FAILURE() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("a model with events"), std::string::npos) << e.what();
+  }
+}
 
 }  // namespace
 }  // namespace odeatlas
