@@ -7,8 +7,8 @@
 #include <atomic>
 #include <chrono>
 
-#include "kernels/methods/all_methods.hpp"
 #include "src/backends/dispatch.hpp"
+#include "src/backends/entry_tables.hpp"
 #include "src/backends/model_entry.hpp"
 #include "src/model_description.hpp"
 #include "src/util/clock.hpp"
@@ -66,19 +66,14 @@ void cpu_trace(const TraceRequest& rq, TraceResult& out) {
   finish_trace(out, rec.count, N, s, counters);
 }
 
-/// The model's metadata and CPU entries, for every method; variational ones where the model has
-/// a variational equation.
+/// The model's metadata and CPU entries (entry_tables.hpp).
 template <class Model>
 void add_cpu_entries(ModelEntry& e) {
   e.info = describe<Model>();
-  int m = 0;
-  AllMethods::for_each([&](auto tag) {
-    using Method = typename decltype(tag)::type;
-    e.cpu_batch[m][0] = &cpu_batch<Method, Model>;
-    if constexpr (has_variational_equation_v<Model>) e.cpu_batch[m][1] = &cpu_batch<Method, Tangent<Model>>;
-    e.cpu_trace[m] = &cpu_trace<Method, Model>;
-    ++m;
-  });
+  fill_entries<Model>(
+      e.cpu_batch, e.cpu_trace,
+      [](auto method, auto model) { return &cpu_batch<typename decltype(method)::type, typename decltype(model)::type>; },
+      [](auto method, auto model) { return &cpu_trace<typename decltype(method)::type, typename decltype(model)::type>; });
 }
 
 }  // namespace odeatlas

@@ -8,10 +8,10 @@
 
 #include <optional>
 
-#include "kernels/methods/all_methods.hpp"
 #include "src/backends/cuda_context.hpp"
 #include "src/backends/cuda_memory.hpp"
 #include "src/backends/dispatch.hpp"
+#include "src/backends/entry_tables.hpp"
 #include "src/backends/fp64_counters.hpp"
 #include "src/backends/model_entry.hpp"
 
@@ -162,18 +162,13 @@ void cuda_trace(const TraceRequest& rq, TraceResult& out, CudaContext& ctx) {
   finish_trace(out, n[0], N, static_cast<Status>(st[0]), c.data());
 }
 
-/// The model's CUDA entries, for every method; variational ones where the model has a
-/// variational equation.
+/// The model's CUDA entries (entry_tables.hpp).
 template <class Model>
 void add_cuda_entries(ModelEntry& e) {
-  int m = 0;
-  AllMethods::for_each([&](auto tag) {
-    using Method = typename decltype(tag)::type;
-    e.cuda_batch[m][0] = &cuda_batch<Method, Model>;
-    if constexpr (has_variational_equation_v<Model>) e.cuda_batch[m][1] = &cuda_batch<Method, Tangent<Model>>;
-    e.cuda_trace[m] = &cuda_trace<Method, Model>;
-    ++m;
-  });
+  fill_entries<Model>(
+      e.cuda_batch, e.cuda_trace,
+      [](auto method, auto model) { return &cuda_batch<typename decltype(method)::type, typename decltype(model)::type>; },
+      [](auto method, auto model) { return &cuda_trace<typename decltype(method)::type, typename decltype(model)::type>; });
 }
 
 }  // namespace odeatlas
