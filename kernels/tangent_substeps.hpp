@@ -68,19 +68,16 @@ ODEATLAS_HD double tangent_error(const Vec<Model::dimension>& v, const Vec<Model
   return worst / (tolerance * size);
 }
 
-/// After an accepted step (t, y, f) -> (t + h, y_new, f_new) with error estimate `err`: where
-/// w's error fails its test, replaces w in y_new (and its derivative in f_new) by w integrated
-/// over the step in substeps; the system's part of y_new and f_new is left as it is, bit for bit.
-/// `st` is work space. Returns the right-hand-side evaluations made (0: w was accurate enough).
+/// w alone over the step (t, y, f) -> (t + h, y_new, f_new) in adaptive substeps, starting from
+/// the step's own error ratio e > 1: replaces w in y_new and its derivative in f_new. Out of line
+/// on the GPU: the rarely taken substeps' registers stay out of the time loop's.
 template <class Method, class Model>
-ODEATLAS_HD long long keep_tangent_accurate(const Model& m, double t, double h, const Vec<Model::dimension>& y,
-                                            Vec<Model::dimension>& y_new, const Vec<Model::dimension>& f,
-                                            Vec<Model::dimension>& f_new, const Vec<Model::dimension>& err,
-                                            double tolerance, const StepControl& ctl, Stages<Method, Model::dimension>& st) {
+ODEATLAS_HD_OUT_OF_LINE long long integrate_tangent_in_substeps(const Model& m, double t, double h, const Vec<Model::dimension>& y,
+                                                               Vec<Model::dimension>& y_new, const Vec<Model::dimension>& f,
+                                                               Vec<Model::dimension>& f_new, double e, double tolerance,
+                                                               const StepControl& ctl, Stages<Method, Model::dimension>& st) {
   constexpr int N = Model::inner_dimension, D = Model::dimension;
   constexpr double smallest_substep = 1e-6;  ///< of the step: below it a substep is accepted as it is
-  const double e = tangent_error<Model>(y, y_new, err, tolerance);
-  if (!(e > 1.0)) return 0;
   const TangentAlongStep<Model> along{m, t, h, y, y_new, f, f_new};
   long long evaluations = 0;
   Vec<D> v = y;
@@ -116,6 +113,20 @@ ODEATLAS_HD long long keep_tangent_accurate(const Model& m, double t, double h, 
   ODEATLAS_UNROLL
   for (int i = 0; i < N; ++i) f_new[N + i] = g[N + i];
   return evaluations;
+}
+
+/// After an accepted step (t, y, f) -> (t + h, y_new, f_new) with error estimate `err`: where
+/// w's error fails its test, replaces w in y_new (and its derivative in f_new) by w integrated
+/// over the step in substeps; the system's part of y_new and f_new is left as it is, bit for bit.
+/// `st` is work space. Returns the right-hand-side evaluations made (0: w was accurate enough).
+template <class Method, class Model>
+ODEATLAS_HD long long keep_tangent_accurate(const Model& m, double t, double h, const Vec<Model::dimension>& y,
+                                            Vec<Model::dimension>& y_new, const Vec<Model::dimension>& f,
+                                            Vec<Model::dimension>& f_new, const Vec<Model::dimension>& err,
+                                            double tolerance, const StepControl& ctl, Stages<Method, Model::dimension>& st) {
+  const double e = tangent_error<Model>(y, y_new, err, tolerance);
+  if (!(e > 1.0)) return 0;
+  return integrate_tangent_in_substeps<Method>(m, t, h, y, y_new, f, f_new, e, tolerance, ctl, st);
 }
 
 }  // namespace odeatlas
