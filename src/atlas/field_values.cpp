@@ -58,35 +58,38 @@ void with_element(Element e, F&& f) {
   }
 }
 
-/// A batch output as field values of type T: rows `rows` of it, interleaved, or as it is.
+/// Batch output values U as field values T: rows `rows` of it interleaved, or the output as it
+/// is (pointed at where the types agree, converted where they do not: the status codes).
+template <class T, class U>
+void from_rows(const std::vector<U>& soa, long long n, const std::vector<int>* rows, FieldValues& out) {
+  std::vector<T>& own = storage<T>(out);
+  if constexpr (std::is_same_v<T, U>) {
+    if (!rows) {
+      out.data = soa.data();
+      return;
+    }
+    interleave(soa, n, *rows, own);
+  } else {
+    std::vector<U> picked;
+    if (rows) interleave(soa, n, *rows, picked);
+    const std::vector<U>& from = rows ? picked : soa;
+    own.assign(from.begin(), from.end());
+  }
+  out.data = own.data();
+}
+
+/// A batch output as field values of type T (see from_rows).
 template <class T>
 void from_output(const BatchResult& b, Output o, long long n, const std::vector<int>* rows, FieldValues& out) {
-  with_element(output_spec(o).element, [&](auto tag) {
-    using U = decltype(tag);
-    if constexpr (std::is_same_v<U, signed char>) {
-      throw std::logic_error("batch outputs have no int8 elements");
-    } else {
-    const std::vector<U>& soa = b.buffer<U>(o);
-    if (soa.size() < static_cast<std::size_t>(n) * (rows ? rows->size() : 1))
-      throw std::logic_error(std::string("batch output ") + output_spec(o).name + " was not recorded");
-    if constexpr (std::is_same_v<T, U>) {
-      if (!rows) {
-        out.data = soa.data();
-        return;
-      }
-      interleave(soa, n, *rows, storage<T>(out));
-    } else {
-      std::vector<U> picked;
-      const std::vector<U>* from = &soa;
-      if (rows) {
-        interleave(soa, n, *rows, picked);
-        from = &picked;
-      }
-      storage<T>(out).assign(from->begin(), from->end());
-    }
-    out.data = storage<T>(out).data();
-    }
-  });
+  if (b.size(o) < static_cast<std::size_t>(n) * (rows ? rows->size() : 1))
+    throw std::logic_error(std::string("batch output ") + output_spec(o).name + " was not recorded");
+  switch (output_spec(o).element) {
+    case Element::i32: return from_rows<T>(b.buffer<int>(o), n, rows, out);
+    case Element::i64: return from_rows<T>(b.buffer<long long>(o), n, rows, out);
+    case Element::f64: return from_rows<T>(b.buffer<double>(o), n, rows, out);
+    case Element::i8: break;
+  }
+  throw std::logic_error("batch outputs have no int8 elements");
 }
 
 }  // namespace

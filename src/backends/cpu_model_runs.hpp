@@ -7,7 +7,7 @@
 #include <atomic>
 #include <chrono>
 
-#include "src/backends/dispatch.hpp"
+#include "src/backends/batch_setup.hpp"
 #include "src/backends/entry_tables.hpp"
 #include "src/backends/model_entry.hpp"
 #include "src/model_description.hpp"

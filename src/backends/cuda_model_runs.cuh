@@ -10,7 +10,7 @@
 
 #include "src/backends/cuda_context.hpp"
 #include "src/backends/cuda_memory.hpp"
-#include "src/backends/dispatch.hpp"
+#include "src/backends/batch_setup.hpp"
 #include "src/backends/entry_tables.hpp"
 #include "src/backends/fp64_counters.hpp"
 #include "src/backends/model_entry.hpp"
