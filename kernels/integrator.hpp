@@ -236,7 +236,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     if constexpr (is_tangent<Model>::value)
       if (adaptive)
         s.rhs_evaluations += keep_tangent_accurate<Method>(m, s.t, h, s.y, y_new, s.f, f_new, err,
-                                                           cfg.tangent_tolerance, ctl, st);
+                                                           tangent_tolerance<Model>(cfg.tolerances), ctl, st);
     const bool recording = p.section_period > 0 ? s.samples >= p.transient_periods : true;
 
     if constexpr (NE > 0) {

@@ -32,9 +32,6 @@ struct SolverSettings {
   double fixed_step = 0.0;
   /// Attempted steps (accepted + rejected + event landings) before status max_steps.
   long long max_steps = 100000000;
-  /// A variational run's tangent vector: its error tolerance relative to its size
-  /// (kernels/tangent_substeps.hpp); unused by other runs.
-  double tangent_tolerance = 0.0;
 };
 
 /// The opt-in early end of a section protocol's transient (kernels/early_stop.hpp): once the

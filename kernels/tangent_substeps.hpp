@@ -43,6 +43,17 @@ struct TangentAlongStep {
   }
 };
 
+/// The tolerance of the tangent vector relative to its size: the smallest of the larger of the
+/// relative and absolute tolerances of w's components (make_settings gives them the system's).
+template <class Model>
+ODEATLAS_HD double tangent_tolerance(const Tolerances<Model::dimension>& tol) {
+  constexpr int N = Model::inner_dimension;
+  double out = HUGE_VAL;
+  ODEATLAS_UNROLL
+  for (int i = N; i < 2 * N; ++i) out = min_value(out, max_value(tol.rtol[i], tol.atol[i]));
+  return out;
+}
+
 /// w's estimated error relative to its tolerance times its size, max-norm.
 template <class Model>
 ODEATLAS_HD double tangent_error(const Vec<Model::dimension>& v, const Vec<Model::dimension>& v_new,

@@ -54,18 +54,18 @@ const std::vector<double>& coefficient_rows(const std::vector<double>& params, l
   }
 }
 
-/// The compile-time settings of a model from the run-time options; a variational run's w and L
-/// repeat the system's tolerances (unused: they take no part in the step-size control) and get
-/// the tangent tolerance (kernels/tangent_substeps.hpp).
+/// The compile-time settings of a model from the run-time options. A variational run's w and L
+/// get the tangent tolerance (they take no part in the step-size control: kernels/
+/// tangent_substeps.hpp).
 template <class Model>
 SolverSettings<Model::dimension> make_settings(const SolverOptions& o) {
   constexpr int N = Model::dimension, own = system_dimension<Model>();
   SolverSettings<N> s;
+  const double tangent = own < N ? resolved_tangent_tolerance(o, own) : 0.0;
   for (int i = 0; i < N; ++i) {
-    s.tolerances.rtol[i] = o.rtol[static_cast<std::size_t>(i) % o.rtol.size()];
-    s.tolerances.atol[i] = o.atol[static_cast<std::size_t>(i) % o.atol.size()];
+    s.tolerances.rtol[i] = i < own ? o.rtol[static_cast<std::size_t>(i) % o.rtol.size()] : tangent;
+    s.tolerances.atol[i] = i < own ? o.atol[static_cast<std::size_t>(i) % o.atol.size()] : tangent;
   }
-  if (own < N) s.tangent_tolerance = resolved_tangent_tolerance(o, own);
   s.control = o.control;
   s.events = o.events;
   s.fixed_step = o.fixed_step;
