@@ -107,13 +107,17 @@ add_library(odeatlas_core STATIC
   src/atlas/atlas.cpp
   src/atlas/atlas_budget.cpp
   src/atlas/atlas_check.cpp
+  src/atlas/atlas_coordinates.cpp
   src/atlas/atlas_lock.cpp
+  src/atlas/atlas_upgrade.cpp
+  src/atlas/cf_attributes.cpp
   src/atlas/field_grid.cpp
   src/atlas/field_layout.cpp
   src/atlas/field_values.cpp
   src/atlas/h5.cpp
   src/atlas/rank_load.cpp
   src/atlas/run_log.cpp
+  src/atlas/tile_io.cpp
   src/backends/backend_factory.cpp
   src/backends/batch_result.cpp
   src/backends/model_entry.cpp
@@ -125,6 +129,7 @@ add_library(odeatlas_core STATIC
   src/cli/render_command.cpp
   src/cli/status_command.cpp
   src/cli/trace_command.cpp
+  src/cli/upgrade_command.cpp
   src/fields/field_table.cpp
   src/job/job_difference.cpp
   src/job/job_parser.cpp
@@ -135,6 +140,7 @@ add_library(odeatlas_core STATIC
   src/run/signals.cpp
   src/run/tile_scheduler.cpp
   src/run/tile_writer.cpp
+  src/render/axis_ticks.cpp
   src/render/image.cpp
   src/render/palette.cpp
   src/render/ticks.cpp
@@ -143,6 +149,7 @@ add_library(odeatlas_core STATIC
   src/scan/batch_request.cpp
   src/scan/scan_space.cpp
   src/solver_keys.cpp
+  src/util/command_line.cpp
   src/util/disk_space.cpp
   src/util/huge_pages.cpp
   src/util/logging.cpp

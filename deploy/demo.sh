@@ -22,6 +22,7 @@ cat <<MSG
 demo: the atlas is $out/duffing.h5 (figure: $out/duffing_atlas.png); traces in $out/*.csv ($out/demo.png).
 Look at the atlas with
   $bin status $out/duffing.h5
-  /usr/bin/python3 -c "import h5py; f = h5py.File('$out/duffing.h5'); print(list(f)); m = f['max']; print(m.shape, [d.label for d in m.dims]); print(f['coords/a'][:5], m[0, :5, 0])"
+  /usr/bin/python3 -c "import xarray as xr; ds = xr.open_dataset('$out/duffing.h5'); print(ds); print(ds['max'].sel(component='y1', a=2.0, method='nearest').values[:5])"
+  ncdump -h $out/duffing.h5
 Run it again on more cores with: mpirun -np 4 $bin run jobs/demo_duffing.toml --out $out/duffing.h5 --restart
 MSG

@@ -15,7 +15,8 @@ $sudo apt-get install -y -q --no-install-recommends \
   libopenmpi-dev openmpi-bin libhdf5-openmpi-dev hdf5-tools \
   libspdlog-dev libfmt-dev libgtest-dev libgmock-dev libcli11-dev libtomlplusplus-dev \
   libpng-dev libfreetype-dev fonts-dejavu-core nlohmann-json3-dev \
-  python3 python3-h5py python3-numpy python3-scipy python3-matplotlib
+  python3 python3-h5py python3-numpy python3-scipy python3-matplotlib \
+  python3-xarray python3-h5netcdf python3-netcdf4 netcdf-bin
 if [ "$mode" = test ]; then
   # The deployment tests run a real one-node SLURM and network-namespace "nodes". Keep the
   # packages' scripts from starting daemons (the tests start their own): policy-rc.d says no.

@@ -12,6 +12,7 @@
 #include "src/cli/render_command.hpp"
 #include "src/cli/status_command.hpp"
 #include "src/cli/trace_command.hpp"
+#include "src/cli/upgrade_command.hpp"
 #include "src/run/run_command.hpp"
 #include "src/util/build_info.hpp"
 #include "src/util/errors.hpp"
@@ -42,6 +43,8 @@ int main(int argc, char** argv) {
   CLI::App* bench = add_bench_command(app, bench_args);
   GrazingArguments grazing_args;
   CLI::App* grazing = add_grazing_command(app, grazing_args);
+  UpgradeArguments upgrade_args;
+  CLI::App* upgrade_cmd = add_upgrade_command(app, upgrade_args);
   std::string status_path;
   CLI::App* status = app.add_subcommand("status", "progress and status counts of an atlas");
   status->add_option("atlas", status_path, "atlas file")->required();
@@ -97,6 +100,7 @@ int main(int argc, char** argv) {
       extract_grazing_lines(grazing_args);
       return 0;
     }
+    if (upgrade_cmd->parsed()) return upgrade(upgrade_args);
     if (status->parsed()) {
       print_status(status_path, std::cout, status_per_rank, status_verify);
       return 0;

@@ -21,6 +21,7 @@ gtest_discover_tests(test_kernels TEST_PREFIX "kernels.")
 
 add_executable(test_host
   src/test_atlas_guards.cpp
+  src/test_axis_ticks.cpp
   src/test_backends.cpp
   src/test_diagnostics.cpp
   src/test_early_stop.cpp
@@ -64,6 +65,12 @@ set_tests_properties(scan.hardening PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 add_test(NAME scan.multi_gpu_script
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/gpu/test_multi_gpu_runs_on_cpu.sh $<TARGET_FILE:odeatlas>)
 set_tests_properties(scan.multi_gpu_script PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE LABELS mpi)
+
+# The atlas as a netCDF-4 file: xarray (both engines) and ncdump on four atlases, masks, flags,
+# an unfinished atlas, and `odeatlas upgrade` of a first-layout atlas (tests/data).
+add_test(NAME scan.netcdf
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scan/test_netcdf.py $<TARGET_FILE:odeatlas>)
+set_tests_properties(scan.netcdf PROPERTIES TIMEOUT 600)
 
 # protocol.early_stop against the fixed protocol on the demo campaign.
 add_test(NAME scan.early_stop

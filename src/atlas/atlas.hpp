@@ -18,7 +18,11 @@
 
 namespace odeatlas {
 
-constexpr const char* atlas_format = "odeatlas-atlas-1";
+/// The layout this build writes (docs/atlas.md): a netCDF-4 file with CF attributes.
+constexpr const char* atlas_format = "odeatlas-atlas-2";
+/// The first layout (coordinates in /coords, no fill values), before 2026-12-21: `odeatlas
+/// upgrade` converts it.
+constexpr const char* atlas_format_1 = "odeatlas-atlas-1";
 constexpr int atlas_status_columns = 7;  ///< per-tile counts of status codes 0..6
 
 /// What an existing file at an atlas path is.
@@ -31,7 +35,9 @@ struct AtlasIdentity {
   std::string resolved_problem;   ///< likewise
   std::string solver;             ///< the `solver` attribute
   std::string code_version;
-  std::string problem;  ///< why it is not a usable atlas
+  std::string format;    ///< its odeatlas_format
+  bool outdated = false;  ///< an atlas of the first layout (is_atlas is false: it must be upgraded first)
+  std::string problem;   ///< why it is not a usable atlas
 };
 
 /// Looks at `path` read-only, on one process; never modifies it.
@@ -47,6 +53,20 @@ std::string creating_path(const std::string& path);
 
 /// Files left at `path`.creating-* by creations that did not finish (any process's).
 std::vector<std::string> leftover_creations(const std::string& path);
+
+/// What an atlas says about where it comes from: for a new scan this job, build, time and
+/// command; an upgraded atlas keeps those of the run that began it.
+struct AtlasOrigin {
+  std::string job_source, code_version, resolved_settings, resolved_problem, history;
+  double created = 0;  ///< Unix time
+};
+AtlasOrigin new_atlas_origin(const Job& job);
+
+/// Writes a complete atlas for the job at `tmp` (overwriting it), every dataset allocated and
+/// every field holding its fill value; serial. A set `cancel` stops it between tiles
+/// (CreationStopped; `tmp` is left for the caller to remove).
+void write_empty_atlas(const std::string& tmp, const Job& job, const ScanSpace& space, const AtlasOrigin& origin,
+                       const std::atomic<bool>* cancel);
 
 /// Creates a complete, empty atlas for the job at `path` (replacing any file there only at
 /// the final rename). Serial: call on one rank. A set `cancel` stops it between steps

@@ -7,6 +7,7 @@
 #include "src/atlas/atlas.hpp"
 #include "src/atlas/field_layout.hpp"
 #include "src/atlas/h5.hpp"
+#include "src/atlas/tile_io.hpp"
 #include "src/job/job_parser.hpp"
 #include "src/model_catalog.hpp"
 #include "src/scan/scan_space.hpp"
@@ -27,16 +28,8 @@ std::string shape_text(const std::vector<hsize_t>& dims) { return dims.empty() ?
 
 /// The status values of one tile's box.
 std::vector<signed char> read_tile_status(hid_t status, const Box& box) {
-  std::vector<hsize_t> start, count;
-  for (std::size_t k = 0; k < box.start.size(); ++k) {
-    start.push_back(static_cast<hsize_t>(box.start[k]));
-    count.push_back(static_cast<hsize_t>(box.count[k]));
-  }
-  h5::Handle fspace(H5Dget_space(status), "dataspace");
-  h5::check(H5Sselect_hyperslab(fspace, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select tile");
-  h5::Handle mspace = h5::simple_space(count);
   std::vector<signed char> v(static_cast<std::size_t>(box.size()));
-  h5::check(H5Dread(status, H5T_NATIVE_SCHAR, mspace, fspace, H5P_DEFAULT, v.data()), "read /status");
+  read_box(status, box, {}, H5T_NATIVE_SCHAR, v.data());
   return v;
 }
 

@@ -20,6 +20,7 @@
 #include <sstream>
 #include <thread>
 
+#include "src/util/command_line.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/host_name.hpp"
 
@@ -71,14 +72,6 @@ std::string batch_job_id() {
   for (const char* name : {"SLURM_JOB_ID", "PBS_JOBID", "LSB_JOBID", "FLUX_JOB_ID", "JOB_ID"})
     if (const char* v = std::getenv(name); v && *v) return v;
   return "-";
-}
-
-std::string command_line() {
-  std::ifstream in("/proc/self/cmdline", std::ios::binary);
-  std::string raw((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), out;
-  for (char c : raw) out += c == '\0' ? ' ' : (c == '\n' ? ' ' : c);
-  while (!out.empty() && out.back() == ' ') out.pop_back();
-  return out;
 }
 
 std::string read_file(const std::string& path, bool& ok) {

@@ -10,6 +10,7 @@
 
 #include "src/atlas/atlas.hpp"
 #include "src/atlas/h5.hpp"
+#include "src/fields/field_table.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/parse.hpp"
 
@@ -21,13 +22,30 @@ std::string GridAxis::text(std::size_t i) const {
   return std::to_string(i);
 }
 
-std::string GridAxis::title() const { return unit.empty() ? name : name + " [" + unit + "]"; }
+std::string GridAxis::title() const {
+  const std::string shown = initial_state ? name + "(0)" : name;
+  return unit.empty() ? shown : shown + " [" + unit + "]";
+}
 
 double GridAxis::coordinate(double index) const {
   if (values.size() < 2) return values.empty() ? index : values[0];
   const double clamped = std::clamp(index, 0.0, static_cast<double>(values.size() - 1));
   const std::size_t i = std::min(static_cast<std::size_t>(clamped), values.size() - 2);
   return values[i] + (clamped - static_cast<double>(i)) * (values[i + 1] - values[i]);
+}
+
+double GridAxis::index_of(double value) const {
+  if (values.size() < 2) return NAN;
+  const double sign = values.back() >= values.front() ? 1.0 : -1.0;
+  for (std::size_t i = 0; i + 1 < values.size(); ++i)
+    if (sign * (values[i + 1] - values[i]) <= 0) return NAN;
+  const double span = std::fabs(values.back() - values.front()), slack = 1e-9 * span;
+  for (std::size_t i = 0; i + 1 < values.size(); ++i) {
+    const double a = values[i], b = values[i + 1];
+    if (sign * (value - a) >= -slack && sign * (b - value) >= -slack)
+      return static_cast<double>(i) + std::clamp((value - a) / (b - a), 0.0, 1.0);
+  }
+  return NAN;
 }
 
 double GridAxis::half_spacing(double index) const {
@@ -51,9 +69,11 @@ std::vector<std::string> string_array_attribute(hid_t obj, const char* name) {
   return out;
 }
 
+/// A dimension's coordinates: its coordinate variable at the root (for a zipped axis, whose
+/// coordinate is the point's index, its first name's auxiliary coordinate).
 GridAxis describe_dimension(hid_t file, const std::string& name, hsize_t size) {
-  GridAxis d{name, static_cast<std::size_t>(size), {}, {}, ""};
-  const std::string coord = "/coords/" + name.substr(0, name.find('+'));
+  GridAxis d{name, static_cast<std::size_t>(size), {}, {}, "", false};
+  const std::string coord = "/" + name.substr(0, name.find('+'));
   if (H5Lexists(file, coord.c_str(), H5P_DEFAULT) <= 0) return d;
   h5::Handle ds(H5Dopen2(file, coord.c_str(), H5P_DEFAULT), "open " + coord);
   h5::Handle type(H5Dget_type(ds), "type");
@@ -67,6 +87,7 @@ GridAxis describe_dimension(hid_t file, const std::string& name, hsize_t size) {
   } else {
     d.values = h5::read_all<double>(file, coord, H5T_NATIVE_DOUBLE);
     if (h5::has_attribute(ds, "units")) d.unit = h5::read_string_attribute(ds, "units");
+    d.initial_state = h5::has_attribute(ds, "axis_kind") && h5::read_string_attribute(ds, "axis_kind") == "initial_state";
   }
   return d;
 }
@@ -108,12 +129,18 @@ std::vector<double> read_selection(hid_t file, const std::string& name, const st
   h5::Handle mspace = h5::simple_space({n});
   std::vector<double> v(n);
   h5::check(H5Dread(ds, H5T_NATIVE_DOUBLE, mspace, fspace, H5P_DEFAULT, v.data()), "read " + name);
+  if (h5::has_attribute(ds, "_FillValue")) {  // what has no value reads as NaN
+    h5::Handle a(H5Aopen(ds, "_FillValue", H5P_DEFAULT), "open _FillValue");
+    double fill = NAN;
+    h5::check(H5Aread(a, H5T_NATIVE_DOUBLE, &fill), "read _FillValue");
+    if (!std::isnan(fill))
+      for (double& x : v)
+        if (x == fill) x = NAN;
+  }
   return v;
 }
 
-bool is_trailing_dimension(const std::string& n) {
-  return n == "component" || n == "section_time" || n == "event" || n == "collapse_value" || n == "attractor_index";
-}
+bool is_trailing_dimension(const std::string& n) { return n != "member" && n != "problem" && is_non_axis_dimension(n); }
 
 }  // namespace
 
@@ -123,7 +150,7 @@ FieldGrid read_field_grid(const FieldQuery& q) {
   if (!id.exists) throw InputError(q.atlas + ": no such file");
   if (!id.is_atlas) throw InputError(id.problem);
   h5::Handle file(H5Fopen(q.atlas.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + q.atlas);
-  if (H5Lexists(file, q.field.c_str(), H5P_DEFAULT) <= 0 || q.field == "coords" || q.field == "progress")
+  if (H5Lexists(file, q.field.c_str(), H5P_DEFAULT) <= 0 || q.field == "progress" || !find_field(q.field))
     throw InputError(q.atlas + " has no field '" + q.field + "'");
   h5::Handle ds(H5Dopen2(file, q.field.c_str(), H5P_DEFAULT), "open " + q.field);
   const std::vector<std::string> names = string_array_attribute(ds, "dimensions");
@@ -158,24 +185,19 @@ FieldGrid read_field_grid(const FieldQuery& q) {
                      fmt::format("{}", fmt::join(names, ", ")) + ")");
   std::vector<double> v = read_selection(file, q.field, fixed, sizes);
 
-  // Problems not computed yet (status -1, an unfinished atlas) hold unwritten values: NaN them.
-  std::vector<std::string> wheres = q.wheres;
-  if (q.field != "status") wheres.insert(wheres.begin(), "status!=-1");
+  // Problems not computed yet hold every field's fill value (NaN above), the mask fields too.
   // --where FIELD=VALUE masks problems (the mask field's dimensions are a prefix of this one's).
-  for (const std::string& w : wheres) {
-    const bool unequal = w.find("!=") != std::string::npos;  // only the built-in status!=-1
-    const auto [field, value] = unequal ? std::pair<std::string, std::string>{w.substr(0, w.find("!=")), w.substr(w.find("!=") + 2)}
-                                        : split_assignment(w, "--where");
+  for (const std::string& w : q.wheres) {
+    const auto [field, value] = split_assignment(w, "--where");
     const double want = parse_finite(value, "--where " + field);
-    if (H5Lexists(file, field.c_str(), H5P_DEFAULT) <= 0) throw InputError("--where: no field '" + field + "'");
+    if (H5Lexists(file, field.c_str(), H5P_DEFAULT) <= 0 || !find_field(field)) throw InputError("--where: no field '" + field + "'");
     h5::Handle m(H5Dopen2(file, field.c_str(), H5P_DEFAULT), "open " + field);
     h5::Handle ms(H5Dget_space(m), "space");
     const int nm = H5Sget_simple_extent_ndims(ms);
-    if (unequal && static_cast<std::size_t>(nm) > dims.size()) continue;  // a per-grid-point field: no member dimension
     std::vector<hsize_t> msizes(static_cast<std::size_t>(nm));
     H5Sget_simple_extent_dims(ms, msizes.data(), nullptr);
     for (int k = 0; k < nm; ++k)
-      if (msizes[static_cast<std::size_t>(k)] != sizes[static_cast<std::size_t>(k)])
+      if (static_cast<std::size_t>(k) >= sizes.size() || msizes[static_cast<std::size_t>(k)] != sizes[static_cast<std::size_t>(k)])
         throw InputError("--where " + field + ": its dimensions are not those of " + q.field);
     const std::vector<long long> mfixed(fixed.begin(), fixed.begin() + nm);
     const std::vector<double> mask = read_selection(file, field, mfixed, msizes);
@@ -183,8 +205,8 @@ FieldGrid read_field_grid(const FieldQuery& q) {
     for (std::size_t k = static_cast<std::size_t>(nm); k < dims.size(); ++k)
       if (fixed[k] < 0) inner *= sizes[k];
     for (std::size_t i = 0; i < v.size(); ++i)
-      if ((mask[i / inner] != want) != unequal) v[i] = NAN;
-    if (!unequal) out.selection += fmt::format("{}{} = {}", out.selection.empty() ? "" : ", ", field, value);
+      if (mask[i / inner] != want) v[i] = NAN;
+    out.selection += fmt::format("{}{} = {}", out.selection.empty() ? "" : ", ", field, value);
   }
 
   // Reduce every free dimension except the two shown (members: the highest period, as the paper).

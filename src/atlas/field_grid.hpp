@@ -15,14 +15,18 @@ struct GridAxis {
   std::vector<double> values;       ///< coordinates, when the dimension has numeric ones
   std::vector<std::string> labels;  ///< names (components, zipped axes)
   std::string unit;
+  bool initial_state = false;  ///< an axis of initial values: shown as "y2(0)"
 
   /// The coordinate (or label, or index) of entry i as text.
   std::string text(std::size_t i) const;
-  /// "name [unit]" (just the name without a unit).
+  /// "name [unit]" (just the name without a unit; "y2(0) [state]" for an initial value).
   std::string title() const;
   /// The coordinate at a fractional index (linear between entries; the index itself without
   /// numeric coordinates).
   double coordinate(double index) const;
+  /// The fractional index at which the coordinates reach `value` (the inverse of coordinate()
+  /// on monotonic coordinates); NaN outside them, or where they are not monotonic.
+  double index_of(double value) const;
   /// Half the coordinate spacing around a fractional index: the resolution there.
   double half_spacing(double index) const;
 };

@@ -34,16 +34,13 @@ std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
     const FieldSpec& spec = field_spec(f);
     FieldLayout l{f, 0, 0, {}, {}, spec.description, spec.per_grid_point};
     std::tie(l.file_type, l.mem_type) = hdf5_types(spec.element);
-    switch (spec.trailing) {
-      case Trailing::none: break;
-      case Trailing::component: l.trailing = {nc}, l.trailing_dims = {"component"}; break;
-      case Trailing::section_time_component: l.trailing = {ns, nc}, l.trailing_dims = {"section_time", "component"}; break;
-      case Trailing::event: l.trailing = {ne}, l.trailing_dims = {"event"}; break;
-      case Trailing::collapse_value: l.trailing = {2}, l.trailing_dims = {"collapse_value"}; break;
-      case Trailing::attractor_index:
-        l.trailing = {static_cast<hsize_t>(job.ensemble.count)}, l.trailing_dims = {"attractor_index"};
-        break;
-    }
+    l.trailing_dims = trailing_dimensions(spec.trailing);
+    for (const std::string& d : l.trailing_dims)
+      l.trailing.push_back(d == "component"      ? nc
+                           : d == "section_time" ? ns
+                           : d == "event"        ? ne
+                           : d == "collapse_value" ? hsize_t{2}
+                                                 : static_cast<hsize_t>(job.ensemble.count));  // attractor_index
     out.push_back(l);
   }
   return out;

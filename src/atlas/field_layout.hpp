@@ -19,7 +19,7 @@ struct FieldLayout {
   Field field;
   hid_t file_type, mem_type;
   std::vector<hsize_t> trailing;
-  std::vector<std::string> trailing_dims;  ///< coordinate dataset names under /coords
+  std::vector<std::string> trailing_dims;  ///< their names (and their coordinate variables')
   const char* description;
   bool per_grid_point = false;  ///< one value per grid point: the member dimension is dropped
 };

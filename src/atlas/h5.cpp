@@ -1,6 +1,10 @@
 // Thin RAII over the HDF5 C API.
 #include "src/atlas/h5.hpp"
 
+#include <hdf5_hl.h>
+
+#include <cstdio>
+
 namespace odeatlas::h5 {
 
 void Handle::reset() {
@@ -35,46 +39,79 @@ Handle string_type() {
   return t;
 }
 
-Handle fixed_string_type(int width) {
-  Handle t(H5Tcopy(H5T_C_S1), "string type");
-  check(H5Tset_size(t, static_cast<std::size_t>(width)), "string size");
-  check(H5Tset_strpad(t, H5T_STR_NULLPAD), "string padding");
+Handle char_type() {
+  Handle t(H5Tcopy(H5T_C_S1), "character type");
+  check(H5Tset_size(t, 1), "character size");
+  check(H5Tset_strpad(t, H5T_STR_NULLTERM), "character padding");
   return t;
 }
 
-namespace {
-void write_raw(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& dims,
-               const void* data) {
+Handle netcdf_dimension(hid_t group, const std::string& name, hsize_t size) {
+  Handle space = simple_space({size});
+  Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
+  check(H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY), "early allocation");  // zeros: comparable by h5diff
+  Handle d(H5Dcreate2(group, name.c_str(), H5T_IEEE_F32LE, space, H5P_DEFAULT, dcpl, H5P_DEFAULT), "create dimension " + name);
+  char label[96];
+  std::snprintf(label, sizeof label, "This is a netCDF dimension but not a netCDF variable.%10d", static_cast<int>(size));
+  check(H5DSset_scale(d, label), "make dimension " + name);
+  return d;
+}
+
+void write_raw_attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& dims,
+                         const void* data) {
   if (H5Aexists(obj, name.c_str()) > 0) check(H5Adelete(obj, name.c_str()), "replace attribute " + name);
   Handle space = dims.empty() ? Handle(H5Screate(H5S_SCALAR), "scalar space") : simple_space(dims);
   Handle a(H5Acreate2(obj, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), "create attribute " + name);
   check(H5Awrite(a, mem_type, data), "write attribute " + name);
 }
+
+namespace {
+Handle write_whole(hid_t group, const std::string& name, hid_t file_type, hid_t mem_type, std::size_t n, const void* data) {
+  Handle space = simple_space({n});
+  Handle d(H5Dcreate2(group, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create dataset " + name);
+  if (n > 0) check(H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
+  return d;
+}
 }  // namespace
+
+Handle write_dataset(hid_t group, const std::string& name, const std::vector<double>& values) {
+  return write_whole(group, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, values.size(), values.data());
+}
+
+Handle write_dataset(hid_t group, const std::string& name, const std::vector<long long>& values) {
+  return write_whole(group, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, values.size(), values.data());
+}
+
+Handle write_dataset(hid_t group, const std::string& name, const std::vector<std::string>& values) {
+  Handle t = string_type();
+  std::vector<const char*> p;
+  for (const std::string& s : values) p.push_back(s.c_str());
+  return write_whole(group, name, t, t, values.size(), p.data());
+}
 
 void write_attribute(hid_t obj, const std::string& name, const std::string& value) {
   Handle t = string_type();
   const char* p = value.c_str();
-  write_raw(obj, name, t, t, {}, &p);
+  write_raw_attribute(obj, name, t, t, {}, &p);
 }
 
 void write_attribute(hid_t obj, const std::string& name, double value) {
-  write_raw(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
+  write_raw_attribute(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {}, &value);
 }
 
 void write_attribute(hid_t obj, const std::string& name, long long value) {
-  write_raw(obj, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, &value);
+  write_raw_attribute(obj, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, {}, &value);
 }
 
 void write_attribute(hid_t obj, const std::string& name, const std::vector<double>& values) {
-  write_raw(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {values.size()}, values.data());
+  write_raw_attribute(obj, name, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, {values.size()}, values.data());
 }
 
 void write_attribute(hid_t obj, const std::string& name, const std::vector<std::string>& values) {
   Handle t = string_type();
   std::vector<const char*> p;
   for (const std::string& s : values) p.push_back(s.c_str());
-  write_raw(obj, name, t, t, {values.size()}, p.data());
+  write_raw_attribute(obj, name, t, t, {values.size()}, p.data());
 }
 
 bool has_attribute(hid_t obj, const std::string& name) { return H5Aexists(obj, name.c_str()) > 0; }

@@ -44,14 +44,26 @@ void quiet_errors();
 
 Handle simple_space(const std::vector<hsize_t>& dims);
 Handle string_type();
-/// A fixed-length string of `width` bytes, padded with NULs (parallel writes take no variable-length data).
-Handle fixed_string_type(int width);
+/// One character: the element of a netCDF character array (NC_CHAR), strings of fixed width
+/// along its last dimension (parallel writes take no variable-length data).
+Handle char_type();
+/// A netCDF dimension without a coordinate variable (the netCDF library's own convention: a
+/// dimension scale, never written, whose NAME says so), in `group`.
+Handle netcdf_dimension(hid_t group, const std::string& name, hsize_t size);
 
 void write_attribute(hid_t obj, const std::string& name, const std::string& value);
 void write_attribute(hid_t obj, const std::string& name, double value);
 void write_attribute(hid_t obj, const std::string& name, long long value);
 void write_attribute(hid_t obj, const std::string& name, const std::vector<double>& values);
 void write_attribute(hid_t obj, const std::string& name, const std::vector<std::string>& values);
+/// An attribute of any type: `dims` empty for a scalar (replaces one of that name).
+void write_raw_attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& dims,
+                         const void* data);
+
+/// A 1-D dataset holding `values`, written whole (coordinates).
+Handle write_dataset(hid_t group, const std::string& name, const std::vector<double>& values);
+Handle write_dataset(hid_t group, const std::string& name, const std::vector<long long>& values);
+Handle write_dataset(hid_t group, const std::string& name, const std::vector<std::string>& values);
 
 bool has_attribute(hid_t obj, const std::string& name);
 std::string read_string_attribute(hid_t obj, const std::string& name);

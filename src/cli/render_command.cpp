@@ -9,7 +9,9 @@
 #include <cmath>
 
 #include "src/render/image.hpp"
+#include "src/render/axis_ticks.hpp"
 #include "src/render/palette.hpp"
+#include "src/render/ticks.hpp"
 #include "src/render/trace_plot.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/output_path.hpp"
@@ -102,14 +104,15 @@ void render_field(const FieldGrid& g, const std::string& title, const RenderArgu
   }
   img.frame(left - 1, top - 1, pw + 2, ph + 2, {0, 0, 0});
   bool font = true;
-  for (int t = 0; t < 5; ++t) {
-    const std::size_t ix = static_cast<std::size_t>(std::lround(t * static_cast<double>(nx - 1) / 4.0));
-    const std::size_t iy = static_cast<std::size_t>(std::lround(t * static_cast<double>(ny - 1) / 4.0));
-    const int tx = left + static_cast<int>(ix) * cell + cell / 2, ty = top + ph - static_cast<int>(iy) * cell - cell / 2;
+  for (const AxisTick& t : axis_ticks(g.x)) {
+    const int tx = left + static_cast<int>(std::lround((t.index + 0.5) * cell));
     img.fill(tx, top + ph, 1, 6, {0, 0, 0});
+    font = img.text(tx, top + ph + 20, t.text, 12, 1) && font;
+  }
+  for (const AxisTick& t : axis_ticks(g.y)) {
+    const int ty = top + ph - static_cast<int>(std::lround((t.index + 0.5) * cell));
     img.fill(left - 6, ty, 6, 1, {0, 0, 0});
-    font = img.text(tx, top + ph + 20, g.x.text(ix), 12, 1) && font;
-    img.text(left - 9, ty + 4, g.y.text(iy), 12, 2);
+    img.text(left - 9, ty + 4, t.text, 12, 2);
   }
   img.text(left + pw / 2, top + ph + 48, g.x.title(), 15, 1);
   img.text(22, top + ph / 2, g.y.title(), 15, 1, true);
@@ -124,7 +127,16 @@ void render_field(const FieldGrid& g, const std::string& title, const RenderArgu
   } else {
     for (int j = 0; j < ph; ++j) img.fill(bx, top + j, 20, 1, colour(hi - (hi - lo) * j / std::max(1, ph - 1)));
     img.frame(bx - 1, top - 1, 22, ph + 2, {0, 0, 0});
-    for (int t = 0; t < 5; ++t) img.text(bx + 28, top + ph - t * (ph - 1) / 4 + 5, fmt::format("{:.3g}", lo + (hi - lo) * t / 4), 12);
+    const auto inside = [&](const Ticks& t, double v) { return v >= lo - 1e-9 * t.step && v <= hi + 1e-9 * t.step; };
+    Ticks ticks = nice_ticks(lo, hi, 6);
+    if (std::count_if(ticks.values.begin(), ticks.values.end(), [&](double v) { return inside(ticks, v); }) < 3)
+      ticks = nice_ticks(lo, hi, 11);
+    for (double v : ticks.values) {
+      if (!inside(ticks, v)) continue;
+      const int y = top + ph - 1 - static_cast<int>(std::lround(hi > lo ? (v - lo) / (hi - lo) * (ph - 1) : 0.0));
+      img.fill(bx + 20, y, 5, 1, {0, 0, 0});
+      img.text(bx + 28, y + 5, ticks.text(v), 12);
+    }
   }
   if (!font) spdlog::warn("no font found (install fonts-dejavu-core or set ODEATLAS_FONT): the figure has no labels");
   img.write_png(a.out);

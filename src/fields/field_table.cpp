@@ -35,7 +35,7 @@ std::vector<FieldSpec> make_table() {
       {Field::attractor, "attractor", E::i32, T::none, sections | ensemble, period_outputs, S::attractor, O::period, false, "",
        "index of the member's attractor at its grid point (-1: not periodic)", nullptr},
       {Field::attractor_count, "attractor_count", E::i32, T::none, sections | ensemble, period_outputs, S::attractor_count,
-       O::period, true, "", "distinct periodic attractors among the grid point's members", nullptr},
+       O::period, true, "1", "distinct periodic attractors among the grid point's members", nullptr},
       {Field::basin_share, "basin_share", E::f64, T::attractor_index, sections | ensemble, period_outputs, S::basin_share,
        O::period, true, "1", "share of the members on each attractor (a crude basin size; NaN past the count)", nullptr},
       {Field::collapse, "collapse", E::f64, T::collapse_value, 0, {O::collapse}, S::output_rows, O::collapse, false, "state",
@@ -43,7 +43,7 @@ std::vector<FieldSpec> make_table() {
       {Field::lyapunov, "lyapunov", E::f64, T::none, variational, {O::lyapunov}, S::output, O::lyapunov, false, "1/time",
        "largest Lyapunov exponent over the recorded part, per unit of model time", nullptr},
       {Field::event_counts, "event_counts", E::i64, T::event, events, {O::event_counts}, S::output_rows, O::event_counts, false,
-       "", "occurrences of each event", nullptr},
+       "1", "occurrences of each event", nullptr},
       {Field::event_time, "event_time", E::f64, T::none, events, {O::event_time}, S::output, O::event_time, false, "time",
        "time of the last occurrence of the stopping event (of any event without one); NaN: none", nullptr},
       {Field::event_state, "event_state", E::f64, T::component, events, {O::event_state}, S::output_components, O::event_state,
@@ -56,12 +56,12 @@ std::vector<FieldSpec> make_table() {
       {Field::transient_length, "transient_length", E::i32, T::none, sections, {O::transient_length}, S::output,
        O::transient_length, false, "section periods",
        "section periods of transient run (protocol.early_stop may end it before transient_periods)", nullptr},
-      {Field::accepted_steps, "accepted_steps", E::i64, T::none, 0, {O::accepted}, S::output, O::accepted, false, "",
+      {Field::accepted_steps, "accepted_steps", E::i64, T::none, 0, {O::accepted}, S::output, O::accepted, false, "1",
        "accepted steps", nullptr},
-      {Field::rejected_steps, "rejected_steps", E::i64, T::none, 0, {O::rejected}, S::output, O::rejected, false, "",
+      {Field::rejected_steps, "rejected_steps", E::i64, T::none, 0, {O::rejected}, S::output, O::rejected, false, "1",
        "rejected steps", nullptr},
       {Field::rhs_evaluations, "rhs_evaluations", E::i64, T::none, 0, {O::rhs_evaluations}, S::output, O::rhs_evaluations,
-       false, "", "right-hand-side evaluations", nullptr},
+       false, "1", "right-hand-side evaluations", nullptr},
       {Field::time_of_max, "time_of_max", E::f64, T::component, 0, {O::time_of_max}, S::output_components, O::time_of_max,
        false, "time", "time at which the maximum over the recorded part is reached (accepted steps; the first, if reached again)",
        nullptr},
@@ -121,6 +121,34 @@ const FieldSpec* find_field(const std::string& name) {
   for (const FieldSpec& f : field_table())
     if (name == f.name) return &f;
   return nullptr;
+}
+
+std::vector<std::string> trailing_dimensions(Trailing t) {
+  switch (t) {
+    case Trailing::none: return {};
+    case Trailing::component: return {"component"};
+    case Trailing::section_time_component: return {"section_time", "component"};
+    case Trailing::event: return {"event"};
+    case Trailing::collapse_value: return {"collapse_value"};
+    case Trailing::attractor_index: return {"attractor_index"};
+  }
+  return {};
+}
+
+bool is_non_axis_dimension(const std::string& name) {
+  if (name == "member" || name == "problem") return true;
+  for (Trailing t : {Trailing::component, Trailing::section_time_component, Trailing::event, Trailing::collapse_value,
+                     Trailing::attractor_index})
+    for (const std::string& d : trailing_dimensions(t))
+      if (d == name) return true;
+  return false;
+}
+
+std::string reserved_atlas_name(const std::string& name) {
+  if (find_field(name)) return "it is the name of a field";
+  if (is_non_axis_dimension(name)) return "it is the name of a dimension of the atlas";
+  if (name == "progress") return "it is the name of the atlas's progress group";
+  return "";
 }
 
 std::string field_names() {

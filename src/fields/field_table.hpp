@@ -58,7 +58,7 @@ struct FieldSpec {
   Source source;
   Output output;        ///< read by Source::output*
   bool per_grid_point;  ///< one entry per grid point (the member dimension dropped)
-  const char* units;    ///< in the model's own units: time, state (of each component), ...; "" for codes and counts
+  const char* units;    ///< in the model's own units: time, state (of each component), ...; "1" for counts, "" for codes
   const char* description;
   const char* codes;  ///< what its integer values mean (nullptr: plain numbers)
 };
@@ -68,6 +68,13 @@ const FieldSpec& field_spec(Field f);
 const char* field_name(Field f);
 /// The field of that name; nullptr when there is none.
 const FieldSpec* find_field(const std::string& name);
+/// The names of a field's trailing dimensions (and of their coordinate variables), in order.
+std::vector<std::string> trailing_dimensions(Trailing t);
+/// Whether `name` is a dimension that no scan axis makes (member, problem, component, ...).
+bool is_non_axis_dimension(const std::string& name);
+/// Why a scan axis may not have this name, or "" when it may: an atlas holds its fields, the
+/// coordinate variables of its dimensions and the /progress group side by side at its root.
+std::string reserved_atlas_name(const std::string& name);
 /// Every field's name, comma-separated (for messages).
 std::string field_names();
 /// A field's entry in words (for `odeatlas fields` and docs/jobs.md).

@@ -42,6 +42,7 @@ struct Ensemble {
 
 struct Job {
   std::string source;  ///< the job file's path (for messages)
+  std::string title, description;  ///< the job's own words about itself (the atlas's title)
   std::string model;
   std::vector<double> parameters;     ///< every model parameter (defaults filled in)
   std::vector<double> initial_state;  ///< every component

@@ -269,6 +269,8 @@ Axis parse_axis(const Reader& r, const toml::table& t, const std::string& key, c
   if (names.empty()) r.fail(t, key + ".names", "is empty");
   const toml::node& name_node = one ? *t.get("name") : *t.get("names");
   for (const std::string& n : names) {
+    if (const std::string why = reserved_atlas_name(n); !why.empty())
+      r.fail(name_node, key + (one ? ".name" : ".names"), "'" + n + "' cannot name a scan axis: " + why);
     axis.targets.push_back(r.located(name_node, key + (one ? ".name" : ".names"), [&] { return resolve_target(model, n); }));
     axis.label += (axis.label.empty() ? "" : "+") + n;
   }
@@ -425,8 +427,8 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
   r.only(root, "", {"model", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output", "bench"});
   Job job;
   job.source = source;
-  for (const char* k : {"title", "description"})
-    if (auto* n = root.get(k)) r.string(*n, k);
+  if (auto* n = root.get("title")) job.title = r.string(*n, "title");
+  if (auto* n = root.get("description")) job.description = r.string(*n, "description");
 
   const toml::node* model_node = root.get("model");
   if (!model_node) throw InputError(source + ": model: is required (see `odeatlas models`)");

@@ -254,7 +254,9 @@ AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& spa
   remove_on_forced_stop(held.lock->path());
   remove_leftover_creations(a.out);
   const AtlasIdentity id = inspect_atlas(a.out);
-  if (id.exists && !id.is_atlas) return refuse(id.problem + ": left as it is (choose another --out)");
+  if (id.exists && !id.is_atlas && id.format.empty()) return refuse(id.problem + ": left as it is (choose another --out)");
+  if (id.exists && !id.is_atlas && !a.restart)  // an atlas of another layout
+    return refuse(id.problem + "; --restart replaces it (its results are lost)");
   if (id.is_atlas && id.job_hash != job.hash && !a.restart)
     return refuse(a.out + " belongs to a different job (job hash " + id.job_hash + ", this job " + job.hash + "; " +
                   job_difference(id.job_text, job.text) + "); use --restart to replace it, or another --out");

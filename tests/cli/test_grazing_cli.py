@@ -101,7 +101,7 @@ class Grazing(unittest.TestCase):
         self.assertGreater(len(res["lines"]), 3)
         with h5py.File(self.atlas, "r") as f:
             y2e = np.abs(f["event_state"][:, :, 0])
-            y3, y2 = f["coords/y3"][()], f["coords/y2"][()]
+            y3, y2 = f["y3"][()], f["y2"][()]
         dx, dy = y2[1] - y2[0], y3[1] - y3[0]
         checked = 0
         for line in res["lines"]:
@@ -167,12 +167,12 @@ class UnfinishedAtlas(unittest.TestCase):
         odeatlas("grazing", atlas, "--out", out, "--refine", "0")
         with open(out) as f:
             res = json.load(f)
-        # Unwritten cells read as 0 on disk; none of that may look like a focal point or a line.
+        # Cells not computed yet hold the fill values (NaN); none of them may look like a focal point or a line.
         self.assertTrue(all(fp["map_min_speed"] > 1e-6 for fp in res["focal_points"]), res["focal_points"])
         import h5py
         with h5py.File(atlas, "r") as f:
             status = f["status"][()]
-            y3 = f["coords/y3"][()]
+            y3 = f["y3"][()]
         self.assertTrue((status < 0).any() and (status >= 0).any(), "the run was not cut mid-way")
         for line in res["lines"]:
             for _, y in line["points"]:

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Whether two atlases hold the same datasets, bit for bit (values and attributes of every
-dataset and group; the file-level attribute `created` and the run log beside the file aside).
+dataset and group; the file-level attributes `created` and `history`, which say when and by
+which command it was made, and the run log beside the file aside).
 Usage: atlas_same.py [--across-builds] A.h5 B.h5 -- exit 0 when they are the same, 1 (naming
 the first difference) when not. --across-builds: atlases of two builds of odeatlas, which
 differ only where the atlas names its build (/progress/tile_build and the source hashes in
@@ -27,7 +28,7 @@ def contents(path):
     with h5py.File(path, "r") as f:
         def visit(name, obj):
             attrs = {k: repr(np.asarray(v).tolist()) for k, v in obj.attrs.items()
-                     if k not in ("created", "DIMENSION_LIST", "REFERENCE_LIST")}  # references: file addresses
+                     if k not in ("created", "history", "DIMENSION_LIST", "REFERENCE_LIST")}  # references: file addresses
             if across_builds:
                 attrs = {k: build_free(name, k, v) for k, v in attrs.items()}
                 if name == "progress/tile_build":

@@ -257,7 +257,7 @@ with h5py.File(sys.argv[2], "r") as f:
         print("the resumed atlas has problems not computed")
         sys.exit(1)
 with h5py.File(sys.argv[2], "r") as f:
-    hosts = set(f["progress/tile_host"][()].tolist())
+    hosts = set(b"".join(row) for row in f["progress/tile_host"][()])  # a character array: tiles x width
 if not all(h.decode().startswith(tuple(n.split()[2] for n in open(sys.argv[3]))) for h in hosts):
     print("tile hosts are not the nodes':", hosts)
     sys.exit(1)

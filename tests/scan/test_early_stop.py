@@ -32,7 +32,7 @@ def run(out, *sets):
     if p.returncode != 0:
         raise AssertionError(f"exit {p.returncode}: {p.stderr[-2000:]}")
     with h5py.File(out, "r") as f:
-        return {k: f[k][()] for k in f if isinstance(f[k], h5py.Dataset)}
+        return {k: f[k][()] for k in f if "dimensions" in f[k].attrs}  # the fields (not the coordinates)
 
 
 class EarlyStopOnTheDemoCampaign(unittest.TestCase):
@@ -78,14 +78,14 @@ class EarlyStopOnTheDemoCampaign(unittest.TestCase):
         # plain run's bit for bit (early stop may end later: the exponent must settle as well)
         plain, variational = self.pairs["plain"][0], self.pairs["variational"][0]
         for k in plain:
-            if k not in ("coords", "progress"):
+            if k != "progress":
                 self.assertTrue(np.array_equal(plain[k], variational[k], equal_nan=True), k)
 
     def test_unconverged_problems_are_unchanged(self):
         for _, fixed, early, converged in self.each():
             self.assertTrue((~converged).any())
             for k in fixed:
-                if k in ("transient_length", "coords", "progress"):
+                if k in ("transient_length", "progress"):
                     continue
                 a, b = fixed[k][~converged], early[k][~converged]
                 self.assertTrue(np.array_equal(a, b, equal_nan=True), k)

@@ -390,9 +390,11 @@ class Hardening(unittest.TestCase):
     def test_each_tile_names_its_backend_build_and_host(self):
         version = subprocess.run([BIN, "--version"], capture_output=True, text=True, check=True).stdout.splitlines()[0]
         with h5py.File(self.reference, "r") as f:
-            self.assertTrue((f["progress/tile_backend"][()] == b"cpu").all())
-            self.assertTrue((f["progress/tile_host"][()] == socket.gethostname().encode()).all())
-            self.assertTrue((f["progress/tile_build"][()] == version.encode()).all())
+            def text(name):  # netCDF character arrays: tiles x width
+                return [b"".join(row).decode() for row in f["progress/" + name][()]]
+            self.assertEqual(set(text("tile_backend")), {"cpu"})
+            self.assertEqual(set(text("tile_host")), {socket.gethostname()})
+            self.assertEqual(set(text("tile_build")), {version})
         out = self.path("synced.h5")
         p = subprocess.run([BIN, "run", self.job, "--out", out, "--backend", "cpu", "--progress-interval", "0", "--log-level", "debug"],
                            capture_output=True, text=True, timeout=300)

@@ -355,17 +355,17 @@ class AtlasContent(unittest.TestCase):
         out = os.path.join(d, "h.h5")
         run(2, HARMONIC, out)
         with h5py.File(out, "r") as f:
-            omega = f["coords/omega"][()]
-            y1 = f["coords/y1"][()]
+            omega = f["omega"][()]
+            y1 = f["y1"][()]
             self.assertTrue(np.allclose(omega, 10 ** np.linspace(-1, 1, 17), rtol=1e-15))
-            self.assertEqual(f["coords/omega"].attrs["units"], "rad/time")
+            self.assertEqual(f["omega"].attrs["units"], "rad/time")
             sec = f["sections"]
             self.assertEqual(sec.shape, (17, 5, 4, 2))
-            self.assertEqual(sec.dims[0][0].name, "/coords/omega")   # dimension scales, as h5py sees them
-            self.assertEqual(sec.dims[1][0].name, "/coords/y1")
-            self.assertEqual(sec.dims[2][0].name, "/coords/section_time")
+            self.assertEqual(sec.dims[0][0].name, "/omega")   # dimension scales, as h5py sees them
+            self.assertEqual(sec.dims[1][0].name, "/y1")
+            self.assertEqual(sec.dims[2][0].name, "/section_time")
             self.assertEqual([c.decode() if isinstance(c, bytes) else c for c in sec.dims[3][0][()]], ["y1", "y2"])
-            times = f["coords/section_time"][()]
+            times = f["section_time"][()]
             self.assertTrue(np.array_equal(times, 0.75 * np.arange(3, 7)))
             w = omega[:, None, None]
             x0 = y1[None, :, None]
@@ -479,7 +479,7 @@ tile_size = 8
         out = os.path.join(d, "b.h5")
         run(3, BALL, out)
         with h5py.File(out, "r") as f:
-            r = f["coords/r"][()]
+            r = f["r"][()]
             h = f["y0"][..., 0]
             self.assertEqual(h.shape, (40, 25))
             self.assertTrue(((h >= 0.5) & (h < 2.0)).all())

@@ -8,6 +8,8 @@
 #include <set>
 
 #include "src/backends/backend.hpp"
+#include "src/fields/field_table.hpp"
+#include "src/model_catalog.hpp"
 #include "src/job/job_parser.hpp"
 #include "src/job/resolved_settings.hpp"
 #include "src/scan/batch_request.hpp"
@@ -114,6 +116,18 @@ TEST(Jobs, MalformedJobsNameKeyAndLine) {
   EXPECT_NE(error_of("model = \"harmonic\"\n[protocol]\nt_end = 1\n[ensemble]\ncount = 3\n[ensemble.ranges]\ny1 = [1, 0]\n")
                 .find("ensemble.ranges.y1: expected [low, high]"),
             std::string::npos);
+}
+
+TEST(Jobs, AxisNamesStayClearOfTheAtlasRootNames) {
+  // An atlas holds its fields, the coordinate variables of its dimensions and /progress side by
+  // side at its root (netCDF-4): an axis (a model's parameter or state) may take none of their names.
+  for (const char* taken : {"period", "status", "max", "member", "component", "section_time", "event", "progress"})
+    EXPECT_NE(reserved_atlas_name(taken), "") << taken;
+  for (const char* free : {"omega", "a", "y2", "pa1", "r_e"}) EXPECT_EQ(reserved_atlas_name(free), "") << free;
+  for (const ModelInfo& m : model_catalog()) {  // so no built-in model's parameter or state collides
+    for (const ParameterSpec& p : m.parameters) EXPECT_EQ(reserved_atlas_name(p.name), "") << m.name << "." << p.name;
+    for (int c = 1; c <= m.dimension; ++c) EXPECT_EQ(reserved_atlas_name("y" + std::to_string(c)), "") << m.name;
+  }
 }
 
 TEST(Jobs, OverridesReplaceCreateAndReportThemselves) {

@@ -1,0 +1,22 @@
+// The ticks of a map's axis: at round coordinates, wherever they lie along the axis.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "src/atlas/field_grid.hpp"
+
+namespace odeatlas {
+
+struct AxisTick {
+  double index;  ///< where, as a fractional index along the axis
+  std::string text;
+};
+
+/// Ticks at round coordinates (1, 2 or 5 times a power of ten, as matplotlib's default
+/// locator), each where its coordinate lies along the axis (between entries where the
+/// coordinates are not evenly spaced, as on a logspace axis); an axis of names, or without
+/// coordinates, is ticked at round indices.
+std::vector<AxisTick> axis_ticks(const GridAxis& axis);
+
+}  // namespace odeatlas
