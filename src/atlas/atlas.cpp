@@ -106,38 +106,60 @@ void stop_if_asked(const std::atomic<bool>* cancel) {
   if (cancel && cancel->load()) throw CreationStopped("the creation of the atlas was stopped");
 }
 
-/// Writes every field's fill value (docs/atlas.md: what reads as missing) tile by tile, so that a
-/// problem not computed yet reads as missing in every field and a stop is honoured between
-/// tiles however large the atlas.
+/// Calls `write(box)` for boxes that cover the problem grid in order, each a whole number of
+/// tiles: slabs of the outermost dimension of at most about 32 MB of a field whose problems take
+/// `bytes_per_problem` each, or single tiles where even a slab one tile thick is larger. (Fewer,
+/// larger writes: HDF5's cost per write dominates a pass over the file tile by tile.)
+template <class Write>
+void for_each_fill_box(const ScanSpace& space, double bytes_per_problem, Write&& write) {
+  const std::vector<long long>& dims = space.dims();
+  double per_index = bytes_per_problem;
+  for (std::size_t k = 1; k < dims.size(); ++k) per_index *= static_cast<double>(dims[k]);
+  const long long thick = space.tile_shape()[0];
+  constexpr double budget = 32e6;
+  if (static_cast<double>(thick) * per_index > budget) {
+    for (long long t = 0; t < space.tile_count(); ++t) write(space.tile_box(t));
+    return;
+  }
+  const long long step = thick * std::max(1LL, static_cast<long long>(budget / (static_cast<double>(thick) * per_index)));
+  for (long long s = 0; s < dims[0]; s += step) {
+    Box b{std::vector<long long>(dims.size(), 0), dims};
+    b.start[0] = s;
+    b.count[0] = std::min(step, dims[0] - s);
+    write(b);
+  }
+}
+
+/// Writes every field's fill value (docs/atlas.md: what reads as missing), so that a problem not
+/// computed yet reads as missing in every field; a stop is honoured between writes however large
+/// the atlas.
 void fill_fields(hid_t file, const std::vector<FieldLayout>& layouts, const Job& job, const ScanSpace& space,
                  const std::atomic<bool>* cancel) {
-  struct Target {
-    h5::Handle dataset;
-    const FieldLayout* layout;
-    std::vector<unsigned char> fill;  ///< one tile's values, all the fill value
-  };
-  std::vector<Target> targets;
-  for (const FieldLayout& f : layouts) {
-    const Element e = field_spec(f.field).element;
-    const std::size_t element = H5Tget_size(f.mem_type);
-    double entries = static_cast<double>(job.tile_size);
-    for (hsize_t t : f.trailing) entries *= static_cast<double>(t);
-    Target t{h5::Handle(H5Dopen2(file, field_name(f.field), H5P_DEFAULT), "open a field"), &f, {}};
-    t.fill.resize(static_cast<std::size_t>(entries) * element);
-    for (std::size_t i = 0; i < t.fill.size(); i += element) std::memcpy(t.fill.data() + i, fill_value(e), element);
-    targets.push_back(std::move(t));
-  }
   auto last_note = std::chrono::steady_clock::now();
-  for (long long tile = 0; tile < space.tile_count(); ++tile) {
-    if ((tile & 63) == 0) stop_if_asked(cancel);
-    const Box box = space.tile_box(tile);
-    for (const Target& t : targets)
-      write_box(t.dataset, t.layout->per_grid_point ? grid_points(box, job.ensemble.present) : box, t.layout->trailing,
-                t.layout->mem_type, t.fill.data());
-    if (std::chrono::steady_clock::now() - last_note > std::chrono::seconds(10)) {
-      spdlog::info("creating the atlas: fill values of {} of {} tiles written", tile + 1, space.tile_count());
-      last_note = std::chrono::steady_clock::now();
-    }
+  std::vector<unsigned char> fill;
+  for (std::size_t n = 0; n < layouts.size(); ++n) {
+    const FieldLayout& f = layouts[n];
+    const h5::Handle dataset(H5Dopen2(file, field_name(f.field), H5P_DEFAULT), "open a field");
+    const std::size_t element = H5Tget_size(f.mem_type);
+    const void* value = fill_value(field_spec(f.field).element);
+    const double members = f.per_grid_point ? static_cast<double>(job.ensemble.count) : 1.0;
+    for_each_fill_box(space, field_entry_bytes(f) / members, [&](const Box& problems) {
+      stop_if_asked(cancel);
+      const Box box = f.per_grid_point ? grid_points(problems, job.ensemble.present) : problems;
+      double entries = static_cast<double>(box.size());
+      for (hsize_t t : f.trailing) entries *= static_cast<double>(t);
+      const std::size_t bytes = static_cast<std::size_t>(entries) * element;
+      for (std::size_t i = fill.size() - fill.size() % element; i < bytes; i += element) {
+        fill.resize(std::max(fill.size(), i + element));
+        std::memcpy(fill.data() + i, value, element);
+      }
+      write_box(dataset, box, f.trailing, f.mem_type, fill.data());
+      if (std::chrono::steady_clock::now() - last_note > std::chrono::seconds(10)) {
+        spdlog::info("creating the atlas: writing the fill values of field {} of {}", n + 1, layouts.size());
+        last_note = std::chrono::steady_clock::now();
+      }
+    });
+    fill.clear();  // the next field's element may differ
   }
 }
 
