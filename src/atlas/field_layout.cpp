@@ -32,7 +32,7 @@ std::vector<FieldLayout> field_layouts(const Job& job, const ModelInfo& model) {
   std::vector<FieldLayout> out;
   for (Field f : job.fields) {
     const FieldSpec& spec = field_spec(f);
-    FieldLayout l{f, 0, 0, {}, {}, spec.description, spec.per_grid_point};
+    FieldLayout l{f, 0, 0, {}, {}, spec.per_grid_point};
     std::tie(l.file_type, l.mem_type) = hdf5_types(spec.element);
     l.trailing_dims = trailing_dimensions(spec.trailing);
     for (const std::string& d : l.trailing_dims)

@@ -1,5 +1,5 @@
 // How each field is laid out in the atlas: its HDF5 types, its trailing dimensions and their
-// coordinate names, its description; and the bytes it takes.
+// coordinate names; and the bytes it takes.
 #pragma once
 
 #include <hdf5.h>
@@ -20,7 +20,6 @@ struct FieldLayout {
   hid_t file_type, mem_type;
   std::vector<hsize_t> trailing;
   std::vector<std::string> trailing_dims;  ///< their names (and their coordinate variables')
-  const char* description;
   bool per_grid_point = false;  ///< one value per grid point: the member dimension is dropped
 };
 
