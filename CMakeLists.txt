@@ -103,6 +103,7 @@ add_library(odeatlas_core STATIC
   ${ODEATLAS_MODEL_SOURCES}
   src/analysis/focal_points.cpp
   src/analysis/focal_refinement.cpp
+  src/analysis/focal_search.cpp
   src/analysis/jump_lines.cpp
   src/atlas/atlas.cpp
   src/atlas/atlas_budget.cpp

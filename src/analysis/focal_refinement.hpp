@@ -20,8 +20,10 @@ struct RefinementSettings {
 
 struct RefinedFocalPoint {
   double x = 0, y = 0;                          ///< coordinates of the job's axes
-  double uncertainty_x = 0, uncertainty_y = 0;  ///< the last shift of the estimate, at least one cell of the last window
+  /// The larger of the estimate's last two shifts, plus one cell of the last window.
+  double uncertainty_x = 0, uncertainty_y = 0;
   std::vector<double> min_speeds;               ///< per level: the least min_speed of the window
+  std::vector<double> xs, ys;                   ///< per level: where it is (the estimate after that level)
   bool converges = false;                       ///< it still shrinks with the window at the finest levels (needs >= 3 levels)
 };
 

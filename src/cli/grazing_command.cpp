@@ -31,10 +31,13 @@ CLI::App* add_grazing_command(CLI::App& app, GrazingArguments& a) {
   c->add_option("--jump", a.jumps.jump, "the least jump across a line (default 0.25)");
   c->add_option("--ratio", a.jumps.ratio, "the grazing side is below this fraction of the other (default 0.4)");
   c->add_option("--min-points", a.jumps.min_points, "shortest line kept, in points (default 3)");
-  c->add_option("--focal-radius", a.focal_radius, "least distance between focal points in cells (default: 1/16 of the grid)");
-  c->add_option("--candidates", a.candidates, "minima of min_speed examined (default 6)");
-  c->add_option("--refine", a.refinement.levels, "nested windows integrated per candidate; 0: no refinement (default 8)");
-  c->add_option("--refine-cells", a.refinement.cells, "problems per window side (default 64)");
+  c->add_option("--candidate-threshold", a.search.threshold,
+                 "focal-point candidates: local minima of min_speed below this fraction of the map's median (default 0.05)");
+  c->add_option("--focal-radius", a.search.radius, "least distance between candidates in map cells (default 2)");
+  c->add_option("--candidates", a.search.candidates, "at most this many candidates, the lowest first (default 2000)");
+  c->add_option("--refine", a.search.refine.levels, "nested windows integrated per surviving candidate; 0: no refinement, "
+                "the map's 6 lowest minima reported as they are (default 8)");
+  c->add_option("--refine-cells", a.search.refine.cells, "problems per window side (default 64)");
   c->add_option("--backend", a.backend, "for the refinement: auto, cpu, cuda")->check(CLI::IsMember({"auto", "cpu", "cuda"}));
   return c;
 }
@@ -66,10 +69,12 @@ bool has_field(const std::string& atlas, const std::string& field) {
 void extract_grazing_lines(GrazingArguments a) {
   check(a.jumps.zero > 0 && a.jumps.jump > 0 && a.jumps.ratio > 0 && a.jumps.ratio < 1,
         "--zero and --jump must be > 0 and --ratio in (0, 1)");
-  check(a.focal_radius >= 0, "--focal-radius must be >= 0");
-  check(a.refinement.levels == 0 || a.refinement.levels >= 3,
+  check(a.search.radius >= 0, "--focal-radius must be >= 0");
+  check(a.search.threshold > 0, "--candidate-threshold must be > 0");
+  check(a.search.candidates >= 1, "--candidates must be >= 1");
+  check(a.search.refine.levels == 0 || a.search.refine.levels >= 3,
         "--refine must be 0 (no refinement) or at least 3 levels (convergence is judged over the finer half)");
-  check(a.refinement.cells >= 8, "--refine-cells must be >= 8");
+  check(a.search.refine.cells >= 8, "--refine-cells must be >= 8");
   require_output_folder(a.out, "--out");
   if (!a.png.empty()) require_output_folder(a.png, "--png");  // before the refinement's integrations
   if (a.query.selects.empty() && a.query.field == "event_state") a.query.selects = {"component=y2"};
@@ -79,12 +84,11 @@ void extract_grazing_lines(GrazingArguments a) {
   const long long order = a.order ? *a.order : job.protocol.stop_count - 1;
   check(order >= 0, "--order must be >= 0");
   const std::size_t nx = grid.x.size, ny = grid.y.size;
-  const double radius = a.focal_radius > 0 ? a.focal_radius : static_cast<double>(std::max(nx, ny)) / 16.0;
 
   const std::vector<Polyline> lines = extract_jump_lines(grid.values, nx, ny, a.jumps);
 
   // Focal points: minima of the slowest passage, refined by nested windows of the job's problems.
-  nlohmann::ordered_json jf = nlohmann::ordered_json::array();
+  nlohmann::ordered_json jf = nlohmann::ordered_json::array(), jr = nlohmann::ordered_json::array(), search;
   Overlay overlay{lines, {}};
   if (!has_field(a.query.atlas, "min_speed")) {
     spdlog::warn("{} has no min_speed field: no focal points (add min_speed to the job's fields)", a.query.atlas);
@@ -97,36 +101,60 @@ void extract_grazing_lines(GrazingArguments a) {
     if (speeds.x.name != grid.x.name || speeds.y.name != grid.y.name || speeds.x.size != nx || speeds.y.size != ny)
       throw InputError(fmt::format("min_speed spans {} x {} but {} spans {} x {} after the selections", speeds.y.name, speeds.x.name,
                                    a.query.field, grid.y.name, grid.x.name));
-    const std::vector<GridMinimum> minima = find_minima(speeds.values, nx, ny, radius, a.candidates);
     // Refinement re-integrates the job's problems around a point: jobs of exactly these two axes.
-    bool refine = a.refinement.levels > 0;
+    bool refine = a.search.refine.levels > 0;
     if (refine && !refinable(job)) {
       spdlog::warn("{}: focal points are not refined (that needs a job of exactly two single axes and no ensemble); "
                    "they are the map's minima, to within a cell (as with --refine 0)", a.query.atlas);
       refine = false;
     }
-    std::unique_ptr<Backend> backend = refine ? make_backend(a.backend) : nullptr;
-    for (const GridMinimum& m : minima) {
-      // The map's estimate: the cell of the minimum, the focal point within a cell of it.
-      const double x = grid.x.coordinate(m.x), y = grid.y.coordinate(m.y);
-      const double ux = 2 * grid.x.half_spacing(m.x), uy = 2 * grid.y.half_spacing(m.y);
-      nlohmann::ordered_json f{{grid.x.name, x}, {grid.y.name, y}, {"uncertainty_" + grid.x.name, ux},
-                               {"uncertainty_" + grid.y.name, uy}, {"map_min_speed", m.value}, {"refined", false}};
-      if (backend) {
-        // Start from a window of 4 x 4 map cells, so that a tip between cells is inside.
-        const RefinedFocalPoint r = refine_focal_point(job, axis_named(job, grid.x.name), axis_named(job, grid.y.name), x, y, 2 * ux,
-                                                       2 * uy, a.refinement, *backend);
-        spdlog::info("candidate {} = {:.6f}, {} = {:.6f} (min_speed {:.3g}): refined to {:.10f} +- {:.2g}, {:.10f} +- {:.2g}, "
-                     "min_speed {:.3g}{}",
-                     grid.x.name, x, grid.y.name, y, m.value, r.x, r.uncertainty_x, r.y, r.uncertainty_y, r.min_speeds.back(),
-                     r.converges ? "" : " (levels off: not a focal point)");
-        if (!r.converges) continue;
-        f = {{grid.x.name, r.x}, {grid.y.name, r.y}, {"uncertainty_" + grid.x.name, r.uncertainty_x},
-             {"uncertainty_" + grid.y.name, r.uncertainty_y}, {"map_min_speed", m.value}, {"refined", true},
-             {"map_estimate", {{grid.x.name, x}, {grid.y.name, y}}}, {"min_speeds", r.min_speeds}};
+    const auto estimate = [&](const std::string& x_name, double x, const std::string& y_name, double y) {
+      return nlohmann::ordered_json{{x_name, x}, {y_name, y}};
+    };
+    if (!refine) {
+      // Unrefined: the map's 6 lowest minima, a sixteenth of the grid apart (candidates, not verdicts).
+      for (const GridMinimum& m : find_minima(speeds.values, nx, ny, static_cast<double>(std::max(nx, ny)) / 16.0, 6)) {
+        nlohmann::ordered_json f = estimate(grid.x.name, grid.x.coordinate(m.x), grid.y.name, grid.y.coordinate(m.y));
+        f["uncertainty_" + grid.x.name] = 2 * grid.x.half_spacing(m.x);
+        f["uncertainty_" + grid.y.name] = 2 * grid.y.half_spacing(m.y);
+        f["map_min_speed"] = m.value;
+        f["refined"] = false;
+        jf.push_back(f);
+        overlay.points.push_back({m.x, m.y, 1.5, 1.5});
       }
-      jf.push_back(f);
-      overlay.points.push_back({m.x, m.y, 1.5, 1.5});
+    } else {
+      std::unique_ptr<Backend> backend = make_backend(a.backend);
+      const FocalSearch found =
+          search_focal_points(speeds, job, axis_named(job, grid.x.name), axis_named(job, grid.y.name), a.search, *backend);
+      for (const FocalCandidate& c : found.focal_points) {
+        const RefinedFocalPoint& r = c.refined;
+        nlohmann::ordered_json f = estimate(grid.x.name, r.x, grid.y.name, r.y);
+        f["uncertainty_" + grid.x.name] = r.uncertainty_x;
+        f["uncertainty_" + grid.y.name] = r.uncertainty_y;
+        f["map_min_speed"] = c.map_min_speed;
+        f["refined"] = true;
+        f["map_estimate"] = estimate(grid.x.name, c.x, grid.y.name, c.y);
+        f["min_speeds"] = r.min_speeds;
+        f["estimates"] = {{grid.x.name, r.xs}, {grid.y.name, r.ys}};
+        jf.push_back(f);
+        spdlog::info("focal point {} = {:.10f} +- {:.2g}, {} = {:.10f} +- {:.2g} (min_speed {:.3g}; from the map's {:.6f}, {:.6f})",
+                     grid.x.name, r.x, r.uncertainty_x, grid.y.name, r.y, r.uncertainty_y, r.min_speeds.back(), c.x, c.y);
+        overlay.points.push_back({grid.x.index_of(r.x), grid.y.index_of(r.y), 1.5, 1.5});
+      }
+      for (const FocalCandidate& c : found.rejected) {
+        nlohmann::ordered_json f = estimate(grid.x.name, c.x, grid.y.name, c.y);
+        f["map_min_speed"] = c.map_min_speed;
+        f["why"] = c.verdict;
+        f["screened_min_speeds"] = c.screened.min_speeds;
+        if (!c.refined.min_speeds.empty()) f["refined_min_speeds"] = c.refined.min_speeds;
+        jr.push_back(f);
+      }
+      search = {{"threshold", found.threshold}, {"threshold_of_median", a.search.threshold},
+                {"candidates", found.focal_points.size() + found.rejected.size()}, {"problems_integrated", found.problems},
+                {"problems_per_candidate", {{"screening", static_cast<long long>(a.search.screen.levels) * a.search.screen.cells * a.search.screen.cells},
+                                            {"refinement", static_cast<long long>(a.search.refine.levels) * a.search.refine.cells * a.search.refine.cells}}}};
+      spdlog::info("focal points: {} of {} candidates (local minima of min_speed below {:.3g}); {} problems integrated",
+                   found.focal_points.size(), found.focal_points.size() + found.rejected.size(), found.threshold, found.problems);
     }
   }
 
@@ -155,6 +183,8 @@ void extract_grazing_lines(GrazingArguments a) {
   }
   j["lines"] = jl;
   j["focal_points"] = jf;
+  j["rejected_candidates"] = jr;
+  if (!search.is_null()) j["focal_search"] = search;
   std::ofstream out(a.out);
   if (!out) throw InputError("cannot write " + a.out);
   out << j.dump() << "\n";

@@ -7,7 +7,7 @@
 #include <optional>
 #include <string>
 
-#include "src/analysis/focal_refinement.hpp"
+#include "src/analysis/focal_search.hpp"
 #include "src/analysis/jump_lines.hpp"
 #include "src/atlas/field_grid.hpp"
 
@@ -22,9 +22,7 @@ struct GrazingArguments {
   std::string out;                  ///< JSON
   std::string png;                  ///< optional: the map with lines and focal points drawn
   JumpCriteria jumps;
-  double focal_radius = 0;          ///< cells between candidates; 0: a sixteenth of the larger grid side
-  std::size_t candidates = 6;       ///< minima of min_speed examined
-  RefinementSettings refinement;    ///< levels 0: report the map's candidates unrefined
+  FocalSearchSettings search;       ///< refine.levels 0: report the map's lowest minima unrefined
   std::string backend = "auto";
   std::optional<long long> order;   ///< k; default: the atlas job's stop_count - 1
 };

@@ -84,11 +84,13 @@ class Grazing(unittest.TestCase):
         for y20, y30 in reference:
             p = min(points, key=lambda p: math.hypot(p["y2"] - y20, p["y3"] - y30))
             self.assertTrue(p["refined"])
-            # Within the stated uncertainty (and the reference's own ~1e-8), and that is small.
+            # Within the stated uncertainty (and the reference's own ~1e-8), and that is small: the
+            # estimates wander by up to ~1e-6 over the finest windows, where the tip's min_speed
+            # no longer falls (the integration's accuracy, rtol 1e-10, floors it)
             self.assertLess(abs(p["y2"] - y20), p["uncertainty_y2"] + 2e-8, p)
             self.assertLess(abs(p["y3"] - y30), p["uncertainty_y3"] + 2e-8, p)
-            self.assertLess(p["uncertainty_y2"], 1e-6)
-            self.assertLess(p["uncertainty_y3"], 1e-6)
+            self.assertLess(p["uncertainty_y2"], 5e-6)
+            self.assertLess(p["uncertainty_y3"], 5e-6)
             speeds = p["min_speeds"]
             self.assertLess(speeds[-1], 1e-2 * speeds[0])  # the cusp's tip: |f| -> 0
 
@@ -140,6 +142,39 @@ class Grazing(unittest.TestCase):
         self.assertEqual(p.returncode, 2)
         self.assertIn("no such file", p.stderr)
         self.assertFalse(os.path.exists(out))
+
+
+class AnyGrid(unittest.TestCase):
+    """Both focal points, and nothing else, from the k = 2 map of the whole window at grids where
+    the map's own minima mislead (at 256 x 256 the cell nearest F1 ranks 44th among them, behind
+    a false minimum 10 cells away that used to hide it), square and not."""
+
+    def test_both_focal_points_at_any_grid(self):
+        reference = focal_points_reference()
+        d = tempfile.mkdtemp(prefix="odeatlas-grids-")
+        for ny, nx in ((256, 256), (200, 320)):
+            with self.subTest(grid=f"{nx} x {ny}"):
+                atlas, out = os.path.join(d, f"{nx}x{ny}.h5"), os.path.join(d, f"{nx}x{ny}.json")
+                odeatlas("run", os.path.join(ROOT, "jobs", "prv_grazing_k2.toml"), "--out", atlas, "--progress-interval", "0",
+                         "--set", f"axes.0.linspace=[7.0, 10.0, {ny}]", "--set", f"axes.1.linspace=[0.0, 1.0, {nx}]")
+                odeatlas("grazing", atlas, "--out", out)
+                with open(out) as f:
+                    res = json.load(f)
+                points = res["focal_points"]
+                self.assertEqual(len(points), 2, points)
+                for y20, y30 in reference:
+                    p = min(points, key=lambda p: math.hypot(p["y2"] - y20, p["y3"] - y30))
+                    self.assertLess(abs(p["y2"] - y20), p["uncertainty_y2"] + 2e-8, p)
+                    self.assertLess(abs(p["y3"] - y30), p["uncertainty_y3"] + 2e-8, p)
+                    self.assertLess(max(p["uncertainty_y2"], p["uncertainty_y3"]), 5e-6, p)
+                # what was tried, and why it was not a focal point
+                search, rejected = res["focal_search"], res["rejected_candidates"]
+                self.assertEqual(search["candidates"], len(rejected) + 2)
+                self.assertGreater(len(rejected), 20)
+                self.assertTrue(all(r["why"] and r["screened_min_speeds"] for r in rejected))
+                self.assertTrue(any("levels off" in r["why"] for r in rejected))
+                self.assertLessEqual(search["problems_integrated"], search["candidates"] * (768 + 32768))
+        shutil.rmtree(d)
 
 
 class UnfinishedAtlas(unittest.TestCase):
