@@ -18,7 +18,7 @@ namespace odeatlas {
 struct FocalSearchSettings {
   double threshold = 0.05;        ///< candidates: local minima below this fraction of the map's median min_speed
   double radius = 2;              ///< least distance between candidates, in map cells (neighbouring cells of one minimum)
-  std::size_t candidates = 2000;  ///< at most this many, the lowest first
+  std::size_t candidates = 4000;  ///< at most this many, the lowest first
   RefinementSettings screen{3, 16, 4};  ///< 768 problems a candidate
   RefinementSettings refine;            ///< the survivors' (8 x 64 x 64 = 32,768 problems by default)
 };

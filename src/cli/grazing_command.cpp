@@ -34,7 +34,7 @@ CLI::App* add_grazing_command(CLI::App& app, GrazingArguments& a) {
   c->add_option("--candidate-threshold", a.search.threshold,
                  "focal-point candidates: local minima of min_speed below this fraction of the map's median (default 0.05)");
   c->add_option("--focal-radius", a.search.radius, "least distance between candidates in map cells (default 2)");
-  c->add_option("--candidates", a.search.candidates, "at most this many candidates, the lowest first (default 2000)");
+  c->add_option("--candidates", a.search.candidates, "at most this many candidates, the lowest first (default 4000)");
   c->add_option("--refine", a.search.refine.levels, "nested windows integrated per surviving candidate; 0: no refinement, "
                 "the map's 6 lowest minima reported as they are (default 8)");
   c->add_option("--refine-cells", a.search.refine.cells, "problems per window side (default 64)");
