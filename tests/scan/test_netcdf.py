@@ -192,8 +192,8 @@ class UnfinishedAtlas(unittest.TestCase):
         d = tempfile.mkdtemp(prefix="odeatlas-netcdf-partial-")
         atlas = os.path.join(d, "p.h5")
         p = subprocess.Popen([BIN, "run", os.path.join(JOBS, "prv_grazing_demo.toml"), "--out", atlas, "--backend", "cpu",
-                              "--set", "axes.0.linspace=[7.0, 10.0, 128]", "--set", "axes.1.linspace=[0.0, 1.0, 128]",
-                              "--set", "output.tile_size=128", "--set", 'output.fields=["status", "event_time", "event_state", '
+                              "--set", "axes.0.linspace=[7.0, 10.0, 384]", "--set", "axes.1.linspace=[0.0, 1.0, 384]",
+                              "--set", "output.tile_size=64", "--set", 'output.fields=["status", "event_time", "event_state", '
                               '"event_counts", "min_speed", "accepted_steps"]'],
                              stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         for _ in range(600):
