@@ -35,7 +35,7 @@ RefinedFocalPoint refine_focal_point(const Job& job, std::size_t x_axis, std::si
   window.tile_size = static_cast<long long>(s.cells) * s.cells;
   RefinedFocalPoint out{x, y, half_x, half_y, {}, {}, {}, false};
   const std::size_t n = static_cast<std::size_t>(s.cells);
-  std::vector<double> steps_x, steps_y;  // per level: the window's cell
+  double step_x = 0, step_y = 0;  // the window's cell
   for (int level = 0; level < s.levels; ++level) {
     window.axes[x_axis].values = {linspace(out.x - half_x, out.x + half_x, s.cells)};
     window.axes[y_axis].values = {linspace(out.y - half_y, out.y + half_y, s.cells)};
@@ -53,12 +53,11 @@ RefinedFocalPoint refine_focal_point(const Job& job, std::size_t x_axis, std::si
       for (std::size_t i = 0; i < n; ++i) speeds[j * n + i] = r.get<Output::min_speed>()[y_axis < x_axis ? j * n + i : i * n + j];
     const std::vector<GridMinimum> m = find_minima(speeds, n, n, static_cast<double>(n), 1);
     if (m.empty()) throw InputError("refinement: no problem of a window has a min_speed");
-    const double step_x = 2 * half_x / (s.cells - 1), step_y = 2 * half_y / (s.cells - 1);
+    step_x = 2 * half_x / (s.cells - 1);
+    step_y = 2 * half_y / (s.cells - 1);
     const double nx = out.x - half_x + m[0].x * step_x, ny = out.y - half_y + m[0].y * step_y;
     spdlog::debug("refinement level {}: window {:.3g} x {:.3g}, least min_speed {:.3g} at ({:.10f}, {:.10f})", level, 2 * half_x,
                   2 * half_y, m[0].value, nx, ny);
-    steps_x.push_back(step_x);
-    steps_y.push_back(step_y);
     out.x = nx;
     out.y = ny;
     out.min_speeds.push_back(m[0].value);
@@ -67,21 +66,18 @@ RefinedFocalPoint refine_focal_point(const Job& job, std::size_t x_axis, std::si
     half_x /= s.zoom;
     half_y /= s.zoom;
   }
-  // The uncertainty: the larger of the last two shifts of the estimate, plus one cell of the last
-  // window. (The last shift alone understates it where the tip's min_speed has stopped falling
-  // as a cusp's would, the integration's accuracy flooring it: there the estimates jitter.)
+  // The uncertainty: the larger of the last two shifts of the estimate (from the candidate, for
+  // the first window), plus one cell of the last window. (The last shift alone understates it
+  // where the tip's min_speed has stopped falling as a cusp's would, the integration's accuracy
+  // flooring it: there the estimates jitter.)
   const std::size_t L = out.min_speeds.size(), mid = L / 2;
   double moved_x = 0, moved_y = 0;
-  for (std::size_t l = L >= 3 ? L - 3 : 0; l + 1 < L; ++l) {
-    moved_x = std::fmax(moved_x, std::fabs(out.xs[l + 1] - out.xs[l]));
-    moved_y = std::fmax(moved_y, std::fabs(out.ys[l + 1] - out.ys[l]));
+  for (std::size_t l = L >= 2 ? L - 2 : 0; l < L; ++l) {
+    moved_x = std::fmax(moved_x, std::fabs(out.xs[l] - (l > 0 ? out.xs[l - 1] : x)));
+    moved_y = std::fmax(moved_y, std::fabs(out.ys[l] - (l > 0 ? out.ys[l - 1] : y)));
   }
-  if (L == 1) {  // a single window: the shift from the candidate
-    moved_x = std::fabs(out.xs[0] - x);
-    moved_y = std::fabs(out.ys[0] - y);
-  }
-  out.uncertainty_x = moved_x + steps_x.back();
-  out.uncertainty_y = moved_y + steps_y.back();
+  out.uncertainty_x = moved_x + step_x;
+  out.uncertainty_y = moved_y + step_y;
   // A tip: over the finer half of the levels the least speed keeps falling with the window,
   // by at least zoom^0.25 per level. (Not like the window itself: an orbit passing a saddle at
   // offset d comes within d^(mu / (mu + lambda)) of it, with mu, lambda its stable and unstable

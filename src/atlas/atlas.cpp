@@ -149,9 +149,9 @@ void fill_fields(hid_t file, const std::vector<FieldLayout>& layouts, const Job&
       double entries = static_cast<double>(box.size());
       for (hsize_t t : f.trailing) entries *= static_cast<double>(t);
       const std::size_t bytes = static_cast<std::size_t>(entries) * element;
-      for (std::size_t i = fill.size() - fill.size() % element; i < bytes; i += element) {
-        fill.resize(std::max(fill.size(), i + element));
-        std::memcpy(fill.data() + i, value, element);
+      if (fill.size() < bytes) {  // the largest box so far: the pattern repeated over it
+        fill.resize(bytes);
+        for (std::size_t i = 0; i < bytes; i += element) std::memcpy(fill.data() + i, value, element);
       }
       write_box(dataset, box, f.trailing, f.mem_type, fill.data());
       if (std::chrono::steady_clock::now() - last_note > std::chrono::seconds(10)) {
@@ -218,14 +218,12 @@ void write_empty_atlas(const std::string& tmp, const Job& job, const ScanSpace& 
       h5::check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "chunk");
       h5::check(H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY), "early allocation");
       h5::check(H5Pset_fill_value(dcpl, f.mem_type, fill_value(spec.element)), "fill value");
-      // Written below, tile by tile (fill_fields), interruptibly: not by HDF5 at allocation.
+      // Written below, in slabs (fill_fields), interruptibly: not by HDF5 at allocation.
       h5::check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "fill time");
       h5::Handle fspace = h5::simple_space(dims);
       const char* name = field_name(f.field);
       h5::Handle d(H5Dcreate2(file, name, f.file_type, fspace, H5P_DEFAULT, dcpl, H5P_DEFAULT), std::string("create /") + name);
-      bool zipped = false;
-      for (std::size_t k = 0; k < problem_dims && k < job.axes.size(); ++k) zipped = zipped || job.axes[k].targets.size() > 1;
-      write_field_attributes(d, spec, f.file_type, zipped ? coords.auxiliary : "");
+      write_field_attributes(d, f, coords.auxiliary);  // every field has every axis's dimension
       std::vector<std::string> dim_labels(space.dim_names().begin(), space.dim_names().begin() + static_cast<long>(problem_dims));
       for (const std::string& t : f.trailing_dims) dim_labels.push_back(t);
       h5::write_attribute(d, "dimensions", dim_labels);

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <ctime>
 #include <filesystem>
@@ -40,12 +41,8 @@ AtlasOrigin old_origin(hid_t old) {
     h5::Handle a(H5Aopen(old, "created", H5P_DEFAULT), "open attribute created");
     h5::check(H5Aread(a, H5T_NATIVE_DOUBLE, &o.created), "read attribute created");
   }
-  const std::time_t made = static_cast<std::time_t>(o.created);
-  std::tm utc{};
-  gmtime_r(&made, &utc);
-  char stamp[32];
-  std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  o.history = fmt::format("{}: begun by {} (layout {})\n{}", stamp, build_name(o.code_version), atlas_format_1,
+  o.history = fmt::format("{}: begun by {} (layout {})\n{}", utc_timestamp(static_cast<std::time_t>(o.created)),
+                          build_name(o.code_version), atlas_format_1,
                           history_line(command_line() + ": converted to the layout " + atlas_format));
   return o;
 }
@@ -100,17 +97,14 @@ long long write_converted(const std::string& source, const std::string& tmp, hid
   for (const char* name : {"/progress/tile_backend", "/progress/tile_build", "/progress/tile_host"})
     copy_provenance(old, now, name, space.tile_count());
   const std::vector<unsigned char> done = h5::read_all<unsigned char>(old, "/progress/tile_done", H5T_NATIVE_UCHAR);
-  long long kept = 0;
   std::vector<unsigned char> buffer;
   for (const FieldLayout& f : field_layouts(job, find_model(job.model))) {
     const std::string name = std::string("/") + field_name(f.field);
     h5::Handle a(H5Dopen2(old, name.c_str(), H5P_DEFAULT), "open " + source + name);
     h5::Handle b(H5Dopen2(now, name.c_str(), H5P_DEFAULT), "open " + tmp + name);
-    kept = 0;
     for (long long t = 0; t < space.tile_count(); ++t) {
       if (!done[static_cast<std::size_t>(t)]) continue;
       if (cancel && cancel->load()) throw CreationStopped("the conversion was stopped");
-      ++kept;
       const Box box = f.per_grid_point ? grid_points(space.tile_box(t), job.ensemble.present) : space.tile_box(t);
       buffer.resize(static_cast<std::size_t>(box.size() * field_entry_bytes(f)));
       read_box(a, box, f.trailing, f.mem_type, buffer.data());
@@ -118,7 +112,7 @@ long long write_converted(const std::string& source, const std::string& tmp, hid
     }
   }
   h5::check(H5Fflush(now, H5F_SCOPE_GLOBAL), "flush " + tmp);
-  return kept;
+  return std::count(done.begin(), done.end(), 1);
 }
 
 }  // namespace

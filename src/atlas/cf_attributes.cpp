@@ -19,16 +19,6 @@ constexpr int fill_i32 = -2147483647;
 constexpr long long fill_i64 = -9223372036854775806LL;
 const double fill_f64 = NAN;
 
-hid_t native_type(Element e) {
-  switch (e) {
-    case Element::i8: return H5T_NATIVE_SCHAR;
-    case Element::i32: return H5T_NATIVE_INT;
-    case Element::i64: return H5T_NATIVE_LLONG;
-    case Element::f64: return H5T_NATIVE_DOUBLE;
-  }
-  return H5T_NATIVE_DOUBLE;
-}
-
 /// The codes text of the field table ("-1 not computed, 0 completed, ...") as CF flags: the
 /// values and blank-separated meanings, the fill value's code left out (it reads as missing).
 void write_flags(hid_t dataset, const FieldSpec& spec) {
@@ -62,10 +52,11 @@ const void* fill_value(Element e) {
   return &fill_f64;
 }
 
-void write_field_attributes(hid_t dataset, const FieldSpec& spec, hid_t file_type, const std::string& auxiliary) {
+void write_field_attributes(hid_t dataset, const FieldLayout& layout, const std::string& auxiliary) {
+  const FieldSpec& spec = field_spec(layout.field);
   h5::write_attribute(dataset, "long_name", std::string(spec.description));
   if (*spec.units) h5::write_attribute(dataset, "units", std::string(spec.units));
-  h5::write_raw_attribute(dataset, "_FillValue", file_type, native_type(spec.element), {}, fill_value(spec.element));
+  h5::write_raw_attribute(dataset, "_FillValue", layout.file_type, layout.mem_type, {}, fill_value(spec.element));
   if (spec.codes) {
     if (spec.element != Element::i8) throw std::logic_error(std::string("field ") + spec.name + ": codes need int8 values");
     write_flags(dataset, spec);
@@ -74,13 +65,16 @@ void write_field_attributes(hid_t dataset, const FieldSpec& spec, hid_t file_typ
   if (!auxiliary.empty()) h5::write_attribute(dataset, "coordinates", auxiliary);
 }
 
-std::string history_line(const std::string& what) {
-  const std::time_t now = std::time(nullptr);
+std::string utc_timestamp(std::time_t t) {
   std::tm utc{};
-  gmtime_r(&now, &utc);
+  gmtime_r(&t, &utc);
   char stamp[32];
   std::strftime(stamp, sizeof stamp, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return fmt::format("{}: {} ({})", stamp, what, build_name(build_description()));
+  return stamp;
+}
+
+std::string history_line(const std::string& what) {
+  return fmt::format("{}: {} ({})", utc_timestamp(std::time(nullptr)), what, build_name(build_description()));
 }
 
 void write_file_attributes(hid_t file, const Job& job, const std::string& history) {

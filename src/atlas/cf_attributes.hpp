@@ -6,8 +6,10 @@
 
 #include <hdf5.h>
 
+#include <ctime>
 #include <string>
 
+#include "src/atlas/field_layout.hpp"
 #include "src/fields/field_table.hpp"
 #include "src/job/job.hpp"
 #include "src/model_catalog.hpp"
@@ -25,9 +27,11 @@ const void* fill_value(Element e);
 /// Writes the field's units, long_name, _FillValue and (for fields with codes) flag_values and
 /// flag_meanings; `auxiliary` names the auxiliary coordinates of its zipped dimensions (CF
 /// `coordinates`; "" for none).
-void write_field_attributes(hid_t dataset, const FieldSpec& spec, hid_t file_type, const std::string& auxiliary);
+void write_field_attributes(hid_t dataset, const FieldLayout& layout, const std::string& auxiliary);
 
-/// One line of an atlas's history, "2026-12-21T04:20:12Z: WHAT (odeatlas VERSION)".
+/// A time as the history writes it, "2026-12-21T04:20:12Z".
+std::string utc_timestamp(std::time_t t);
+/// One line of an atlas's history, "2026-12-21T04:20:12Z: WHAT (odeatlas VERSION)", now.
 std::string history_line(const std::string& what);
 
 /// The file's title (the job's, or one naming the model), `history`, `source` (this build) and

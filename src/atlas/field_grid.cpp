@@ -150,7 +150,7 @@ FieldGrid read_field_grid(const FieldQuery& q) {
   if (!id.exists) throw InputError(q.atlas + ": no such file");
   if (!id.is_atlas) throw InputError(id.problem);
   h5::Handle file(H5Fopen(q.atlas.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + q.atlas);
-  if (H5Lexists(file, q.field.c_str(), H5P_DEFAULT) <= 0 || q.field == "progress" || !find_field(q.field))
+  if (!find_field(q.field) || H5Lexists(file, q.field.c_str(), H5P_DEFAULT) <= 0)
     throw InputError(q.atlas + " has no field '" + q.field + "'");
   h5::Handle ds(H5Dopen2(file, q.field.c_str(), H5P_DEFAULT), "open " + q.field);
   const std::vector<std::string> names = string_array_attribute(ds, "dimensions");
@@ -190,7 +190,7 @@ FieldGrid read_field_grid(const FieldQuery& q) {
   for (const std::string& w : q.wheres) {
     const auto [field, value] = split_assignment(w, "--where");
     const double want = parse_finite(value, "--where " + field);
-    if (H5Lexists(file, field.c_str(), H5P_DEFAULT) <= 0 || !find_field(field)) throw InputError("--where: no field '" + field + "'");
+    if (!find_field(field) || H5Lexists(file, field.c_str(), H5P_DEFAULT) <= 0) throw InputError("--where: no field '" + field + "'");
     h5::Handle m(H5Dopen2(file, field.c_str(), H5P_DEFAULT), "open " + field);
     h5::Handle ms(H5Dget_space(m), "space");
     const int nm = H5Sget_simple_extent_ndims(ms);

@@ -127,12 +127,8 @@ void render_field(const FieldGrid& g, const std::string& title, const RenderArgu
   } else {
     for (int j = 0; j < ph; ++j) img.fill(bx, top + j, 20, 1, colour(hi - (hi - lo) * j / std::max(1, ph - 1)));
     img.frame(bx - 1, top - 1, 22, ph + 2, {0, 0, 0});
-    const auto inside = [&](const Ticks& t, double v) { return v >= lo - 1e-9 * t.step && v <= hi + 1e-9 * t.step; };
-    Ticks ticks = nice_ticks(lo, hi, 6);
-    if (std::count_if(ticks.values.begin(), ticks.values.end(), [&](double v) { return inside(ticks, v); }) < 3)
-      ticks = nice_ticks(lo, hi, 11);
+    const Ticks ticks = ticks_within(lo, hi);
     for (double v : ticks.values) {
-      if (!inside(ticks, v)) continue;
       const int y = top + ph - 1 - static_cast<int>(std::lround(hi > lo ? (v - lo) / (hi - lo) * (ph - 1) : 0.0));
       img.fill(bx + 20, y, 5, 1, {0, 0, 0});
       img.text(bx + 28, y + 5, ticks.text(v), 12);

@@ -13,10 +13,9 @@ struct AxisTick {
   std::string text;
 };
 
-/// Ticks at round coordinates (1, 2 or 5 times a power of ten, as matplotlib's default
-/// locator), each where its coordinate lies along the axis (between entries where the
-/// coordinates are not evenly spaced, as on a logspace axis); an axis of names, or without
-/// coordinates, is ticked at round indices.
+/// Ticks at round coordinates (ticks_within), each where its coordinate lies along the axis
+/// (between entries where the coordinates are not evenly spaced, as on a logspace axis); an
+/// axis of names, or without coordinates, is ticked at round indices.
 std::vector<AxisTick> axis_ticks(const GridAxis& axis);
 
 }  // namespace odeatlas

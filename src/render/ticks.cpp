@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace odeatlas {
@@ -22,6 +23,18 @@ Ticks nice_ticks(double low, double high, int count) {
     }
   Ticks t{std::floor(low / step) * step, std::ceil(high / step) * step, {}, step};
   for (double v = t.low; v <= t.high + 0.5 * step; v += step) t.values.push_back(std::fabs(v) < 1e-12 * step ? 0.0 : v);
+  return t;
+}
+
+Ticks ticks_within(double low, double high) {
+  Ticks t{};
+  for (int bins : {5, 10}) {
+    t = nice_ticks(low, high, bins + 1);
+    const double slack = 1e-9 * t.step;
+    t.values.erase(std::remove_if(t.values.begin(), t.values.end(), [&](double v) { return v < low - slack || v > high + slack; }),
+                   t.values.end());
+    if (t.values.size() >= 3) break;
+  }
   return t;
 }
 

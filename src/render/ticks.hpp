@@ -16,4 +16,9 @@ struct Ticks {
 /// About `count` ticks over [low, high] (a degenerate range is widened by 1).
 Ticks nice_ticks(double low, double high, int count = 6);
 
+/// The round ticks inside [low, high]: the least 1-2-5 step that makes at most 5 intervals
+/// (matplotlib's MaxNLocator), at most 10 when that leaves fewer than three inside (0.5 .. 2:
+/// 1.0, 1.5 becomes 0.6, 0.8, .., 1.8). `values` holds only those inside.
+Ticks ticks_within(double low, double high);
+
 }  // namespace odeatlas
