@@ -101,10 +101,13 @@ include(cmake/model_units.cmake)
 odeatlas_model_units(ODEATLAS_MODEL_SOURCES ${ODEATLAS_WITH_CUDA})
 add_library(odeatlas_core STATIC
   ${ODEATLAS_MODEL_SOURCES}
+  src/analysis/edge_sampling.cpp
   src/analysis/focal_points.cpp
   src/analysis/focal_refinement.cpp
   src/analysis/focal_search.cpp
+  src/analysis/job_points.cpp
   src/analysis/jump_lines.cpp
+  src/analysis/line_tracing.cpp
   src/atlas/atlas.cpp
   src/atlas/atlas_budget.cpp
   src/atlas/atlas_check.cpp

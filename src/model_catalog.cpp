@@ -32,6 +32,12 @@ int ModelInfo::event_index(const std::string& event) const {
   throw InputError("model " + name + " has no event '" + event + "' (it has: " + known_names(events) + ")");
 }
 
+int ModelInfo::component_index(const std::string& component) const {
+  for (int i = 0; i < dimension; ++i)
+    if (component == "y" + std::to_string(i + 1)) return i;
+  throw InputError("'" + component + "' is not a state component of " + name + " (y1..y" + std::to_string(dimension) + ")");
+}
+
 void ModelInfo::check_parameter(int index, double value) const {
   const ParameterSpec& p = parameters.at(static_cast<std::size_t>(index));
   const bool low_ok = p.lower_exclusive ? value > p.lower : value >= p.lower;

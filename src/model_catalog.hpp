@@ -27,6 +27,8 @@ struct ModelInfo {
   int parameter_index(const std::string& parameter) const;
   /// Index of the named event; InputError listing the known ones otherwise.
   int event_index(const std::string& event) const;
+  /// Index of the named state component (y1..yN); InputError otherwise.
+  int component_index(const std::string& component) const;
   std::vector<double> default_parameters() const;
   /// InputError naming the parameter when `value` is outside its physical range.
   void check_parameter(int index, double value) const;

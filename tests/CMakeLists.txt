@@ -28,6 +28,7 @@ add_executable(test_host
   src/test_grazing_analysis.cpp
   src/test_huge_pages.cpp
   src/test_jobs.cpp
+  src/test_line_sampling.cpp
   src/test_mpi_start.cpp
   src/test_options.cpp)
 target_link_libraries(test_host PRIVATE odeatlas_core GTest::gtest_main)

@@ -8,10 +8,10 @@ namespace odeatlas {
 
 namespace {
 
-/// Cells a, b are neighbours, and before_a / after_b the next cells beyond them in the same
-/// direction (NaN off the grid). Beside a line the grazing side rises like a square root, so
-/// its first two cells may differ by more than `jump` too: a pair counts only when its jump is
-/// at least the one on the far side of its low cell.
+/// Samples a, b are neighbours, and before_a / after_b the next ones beyond them (NaN: none).
+/// Beside a line the grazing side rises like a square root, so its first two samples may differ
+/// by more than `jump` too: a pair counts only when its jump is at least the one on the far
+/// side of its low sample.
 bool straddles(double before_a, double a, double b, double after_b, const JumpCriteria& c) {
   if (std::isnan(a) || std::isnan(b)) return false;
   a = std::fabs(a);
@@ -27,14 +27,16 @@ bool straddles(double before_a, double a, double b, double after_b, const JumpCr
 struct EdgeGraph {
   std::size_t nx, ny;
   std::vector<char> marked;             // [horizontal edges..., vertical edges...]
+  std::vector<double> offset;           // where along its edge the line crosses
   std::vector<std::array<long long, 2>> links;
   long long horizontal(std::size_t iy, std::size_t ix) const { return static_cast<long long>(iy * nx + ix); }
   long long vertical(std::size_t iy, std::size_t ix) const { return static_cast<long long>(ny * nx + iy * nx + ix); }
-  GridPoint point(long long e) const {
+  long long id(const GridEdge& e) const { return e.vertical ? vertical(e.iy, e.ix) : horizontal(e.iy, e.ix); }
+  GridEdge edge(long long e) const {
     const std::size_t n = static_cast<std::size_t>(e);
-    if (n < ny * nx) return {static_cast<double>(n % nx) + 0.5, static_cast<double>(n / nx)};
+    if (n < ny * nx) return {n / nx, n % nx, false};
     const std::size_t m = n - ny * nx;
-    return {static_cast<double>(m % nx), static_cast<double>(m / nx) + 0.5};
+    return {m / nx, m % nx, true};
   }
   void link(long long a, long long b) {
     for (long long from : {a, b}) {
@@ -44,11 +46,9 @@ struct EdgeGraph {
   }
 };
 
-}  // namespace
-
-std::vector<Polyline> extract_jump_lines(const std::vector<double>& v, std::size_t nx, std::size_t ny,
-                                         const JumpCriteria& c) {
-  EdgeGraph g{nx, ny, std::vector<char>(2 * nx * ny, 0), std::vector<std::array<long long, 2>>(2 * nx * ny, {-1, -1})};
+/// Calls f(edge, before_a, a, b, after_b) for every edge of the grid.
+template <class F>
+void for_each_edge(const std::vector<double>& v, std::size_t nx, std::size_t ny, F f) {
   auto at = [&](long long iy, long long ix) {
     return iy < 0 || ix < 0 || iy >= static_cast<long long>(ny) || ix >= static_cast<long long>(nx)
                ? NAN
@@ -57,11 +57,48 @@ std::vector<Polyline> extract_jump_lines(const std::vector<double>& v, std::size
   for (long long iy = 0; iy < static_cast<long long>(ny); ++iy)
     for (long long ix = 0; ix < static_cast<long long>(nx); ++ix) {
       const std::size_t y = static_cast<std::size_t>(iy), x = static_cast<std::size_t>(ix);
-      if (x + 1 < nx && straddles(at(iy, ix - 1), at(iy, ix), at(iy, ix + 1), at(iy, ix + 2), c))
-        g.marked[static_cast<std::size_t>(g.horizontal(y, x))] = 1;
-      if (y + 1 < ny && straddles(at(iy - 1, ix), at(iy, ix), at(iy + 1, ix), at(iy + 2, ix), c))
-        g.marked[static_cast<std::size_t>(g.vertical(y, x))] = 1;
+      if (x + 1 < nx) f(GridEdge{y, x, false}, at(iy, ix - 1), at(iy, ix), at(iy, ix + 1), at(iy, ix + 2));
+      if (y + 1 < ny) f(GridEdge{y, x, true}, at(iy - 1, ix), at(iy, ix), at(iy + 1, ix), at(iy + 2, ix));
     }
+}
+
+}  // namespace
+
+long long strongest_straddle(const std::vector<double>& p, const JumpCriteria& c) {
+  long long best = -1;
+  double best_jump = 0;
+  for (std::size_t i = 1; i + 2 < p.size(); ++i)
+    if (straddles(p[i - 1], p[i], p[i + 1], p[i + 2], c)) {
+      const double jump = std::fabs(std::fabs(p[i + 1]) - std::fabs(p[i]));
+      if (best < 0 || jump > best_jump) best = static_cast<long long>(i), best_jump = jump;
+    }
+  return best;
+}
+
+std::vector<GridEdge> jump_edges(const std::vector<double>& v, std::size_t nx, std::size_t ny, const JumpCriteria& c) {
+  std::vector<GridEdge> out;
+  for_each_edge(v, nx, ny, [&](GridEdge e, double, double a, double b, double) {
+    if (std::fabs(std::fabs(a) - std::fabs(b)) > c.jump) out.push_back(e);  // false for NaN
+  });
+  return out;
+}
+
+std::vector<EdgeCrossing> map_crossings(const std::vector<double>& v, std::size_t nx, std::size_t ny, const JumpCriteria& c) {
+  std::vector<EdgeCrossing> out;
+  for_each_edge(v, nx, ny, [&](GridEdge e, double before_a, double a, double b, double after_b) {
+    if (strongest_straddle({before_a, a, b, after_b}, c) >= 0) out.push_back({e, 0.5});
+  });
+  return out;
+}
+
+std::vector<CrossingChain> chain_crossings(const std::vector<EdgeCrossing>& crossings, std::size_t nx, std::size_t ny) {
+  EdgeGraph g{nx, ny, std::vector<char>(2 * nx * ny, 0), std::vector<double>(2 * nx * ny, 0.5),
+              std::vector<std::array<long long, 2>>(2 * nx * ny, {-1, -1})};
+  for (const EdgeCrossing& c : crossings) {
+    const std::size_t e = static_cast<std::size_t>(g.id(c.edge));
+    g.marked[e] = 1;
+    g.offset[e] = c.offset;
+  }
   // Each 2 x 2 block links its marked edges in pairs: bottom, right, top, left around it.
   for (std::size_t iy = 0; iy + 1 < ny; ++iy)
     for (std::size_t ix = 0; ix + 1 < nx; ++ix) {
@@ -80,26 +117,47 @@ std::vector<Polyline> extract_jump_lines(const std::vector<double>& v, std::size
     }
   // Walk the paths from their ends, then the closed loops that are left.
   std::vector<char> used(g.marked.size(), 0);
-  std::vector<Polyline> lines;
+  std::vector<CrossingChain> chains;
   auto walk = [&](long long start) {
-    Polyline line;
+    CrossingChain chain;
     long long previous = -1, at = start;
     while (at >= 0 && !used[static_cast<std::size_t>(at)]) {
       used[static_cast<std::size_t>(at)] = 1;
-      line.push_back(g.point(at));
+      chain.crossings.push_back({g.edge(at), g.offset[static_cast<std::size_t>(at)]});
       const auto& l = g.links[static_cast<std::size_t>(at)];
       const long long next = l[0] != previous && l[0] >= 0 && !used[static_cast<std::size_t>(l[0])] ? l[0] : l[1];
       previous = at;
       at = next >= 0 && !used[static_cast<std::size_t>(next)] ? next : -1;
     }
-    if (line.size() > 2 && g.links[static_cast<std::size_t>(start)][1] >= 0) line.push_back(line.front());  // closed
-    if (line.size() >= c.min_points) lines.push_back(std::move(line));
+    chain.closed = chain.crossings.size() > 2 && g.links[static_cast<std::size_t>(start)][1] >= 0;
+    chains.push_back(std::move(chain));
   };
   for (std::size_t e = 0; e < g.marked.size(); ++e)
     if (g.marked[e] && !used[e] && g.links[e][1] < 0) walk(static_cast<long long>(e));
   for (std::size_t e = 0; e < g.marked.size(); ++e)
     if (g.marked[e] && !used[e]) walk(static_cast<long long>(e));
+  return chains;
+}
+
+GridPoint crossing_point(const EdgeCrossing& c) {
+  const double x = static_cast<double>(c.edge.ix), y = static_cast<double>(c.edge.iy);
+  return c.edge.vertical ? GridPoint{x, y + c.offset} : GridPoint{x + c.offset, y};
+}
+
+std::vector<Polyline> link_crossings(const std::vector<EdgeCrossing>& crossings, std::size_t nx, std::size_t ny,
+                                     std::size_t min_points) {
+  std::vector<Polyline> lines;
+  for (const CrossingChain& c : chain_crossings(crossings, nx, ny)) {
+    Polyline line;
+    for (const EdgeCrossing& e : c.crossings) line.push_back(crossing_point(e));
+    if (c.closed) line.push_back(line.front());
+    if (line.size() >= min_points) lines.push_back(std::move(line));
+  }
   return lines;
+}
+
+std::vector<Polyline> extract_jump_lines(const std::vector<double>& v, std::size_t nx, std::size_t ny, const JumpCriteria& c) {
+  return link_crossings(map_crossings(v, nx, ny, c), nx, ny, c.min_points);
 }
 
 }  // namespace odeatlas

@@ -8,12 +8,16 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <memory>
+#include <optional>
 #include <nlohmann/json.hpp>
 
 #include "src/analysis/focal_points.hpp"
+#include "src/analysis/job_points.hpp"
 #include "src/atlas/h5.hpp"
 #include "src/cli/render_command.hpp"
 #include "src/job/job_parser.hpp"
+#include "src/model_catalog.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/output_path.hpp"
 
@@ -31,6 +35,15 @@ CLI::App* add_grazing_command(CLI::App& app, GrazingArguments& a) {
   c->add_option("--jump", a.jumps.jump, "the least jump across a line (default 0.25)");
   c->add_option("--ratio", a.jumps.ratio, "the grazing side is below this fraction of the other (default 0.4)");
   c->add_option("--min-points", a.jumps.min_points, "shortest line kept, in points (default 3)");
+  c->add_option("--line-depth", a.lines.depth, "bisection levels along each edge where the map jumps, to find and place the lines "
+                "between its cells; 0: the lines from the map alone, to half a cell (default 6: 1/64 of a cell)");
+  c->add_option("--line-budget", a.line_budget,
+                "at most this many problems for the line sampling and tracing together (default: 8 a map cell, at least 2^21)");
+  c->add_option("--trace-waves", a.tracing.waves, "blocks of cells followed past each open end of a line on a finer lattice; "
+                "0: ends not followed (default 4096)");
+  c->add_option("--trace-lattice", a.tracing.lattice, "intervals per region side of the tracing lattice (default 8)");
+  c->add_option("--trace-levels", a.tracing.levels, "lattices within lattices where a traced line ends: followed to "
+                "1 / lattice^levels of a map cell (default 3)");
   c->add_option("--candidate-threshold", a.search.threshold,
                  "focal-point candidates: local minima of min_speed below this fraction of the map's median (default 0.05)");
   c->add_option("--focal-radius", a.search.radius, "least distance between candidates in map cells (default 2)");
@@ -64,6 +77,18 @@ bool has_field(const std::string& atlas, const std::string& field) {
   return H5Lexists(file, field.c_str(), H5P_DEFAULT) > 0;
 }
 
+/// The state component of the map when the job's problems can be sampled between its cells
+/// (event_state of one component, of a refinable job, unmasked); why not otherwise.
+std::optional<int> sampled_component(const Job& job, const FieldQuery& q, std::string& why_not) {
+  why_not.clear();
+  if (!refinable(job)) why_not = "that needs a job of exactly two single axes and no ensemble";
+  else if (q.field != "event_state") why_not = "that needs the map of event_state";
+  else if (!q.wheres.empty()) why_not = "the map is masked (--where)";
+  else if (q.selects.size() != 1 || q.selects[0].rfind("component=", 0) != 0) why_not = "that needs --select component=NAME alone";
+  if (!why_not.empty()) return std::nullopt;
+  return find_model(job.model).component_index(q.selects[0].substr(std::string("component=").size()));
+}
+
 }  // namespace
 
 void extract_grazing_lines(GrazingArguments a) {
@@ -75,6 +100,11 @@ void extract_grazing_lines(GrazingArguments a) {
   check(a.search.refine.levels == 0 || a.search.refine.levels >= 3,
         "--refine must be 0 (no refinement) or at least 3 levels (convergence is judged over the finer half)");
   check(a.search.refine.cells >= 8, "--refine-cells must be >= 8");
+  check(a.lines.depth >= 0 && a.lines.depth <= 20, "--line-depth must be in 0..20");
+  check(!a.line_budget || *a.line_budget > 0, "--line-budget must be > 0");
+  check(a.tracing.waves >= 0, "--trace-waves must be >= 0");
+  check(a.tracing.lattice >= 2 && a.tracing.lattice <= 64, "--trace-lattice must be in 2..64");
+  check(a.tracing.levels >= 1 && a.tracing.levels <= 6, "--trace-levels must be in 1..6");
   require_output_folder(a.out, "--out");
   if (!a.png.empty()) require_output_folder(a.png, "--png");  // before the refinement's integrations
   if (a.query.selects.empty() && a.query.field == "event_state") a.query.selects = {"component=y2"};
@@ -84,8 +114,54 @@ void extract_grazing_lines(GrazingArguments a) {
   const long long order = a.order ? *a.order : job.protocol.stop_count - 1;
   check(order >= 0, "--order must be >= 0");
   const std::size_t nx = grid.x.size, ny = grid.y.size;
+  a.lines.budget = a.line_budget ? *a.line_budget : std::max(8 * static_cast<long long>(nx * ny), 1LL << 21);
 
-  const std::vector<Polyline> lines = extract_jump_lines(grid.values, nx, ny, a.jumps);
+  std::unique_ptr<Backend> backend;  // made when something is integrated: the line sampling, the focal search
+  const auto integrating = [&]() -> Backend& {
+    if (!backend) backend = make_backend(a.backend);
+    return *backend;
+  };
+
+  // The lines: where the map's cells straddle them, or, sampled along the edges where it jumps,
+  // also where they pass between its cells.
+  std::vector<EdgeCrossing> crossings;
+  nlohmann::ordered_json sampling, tracing;
+  std::vector<Polyline> traced;
+  std::string why_not;
+  const std::optional<int> component = a.lines.depth > 0 ? sampled_component(job, a.query, why_not) : std::nullopt;
+  if (component) {
+    const PointSampler sampler =
+        event_state_sampler(job, axis_named(job, grid.x.name), axis_named(job, grid.y.name), *component, integrating());
+    const SampledCrossings s = sample_crossings(grid, a.jumps, a.lines, sampler);
+    crossings = s.crossings;
+    sampling = {{"depth", s.depth}, {"requested_depth", a.lines.depth}, {"budget", a.lines.budget},
+                {"edges_sampled", s.edges}, {"crossings", s.crossings.size()}, {"hidden_on_map", s.hidden},
+                {"dismissed", s.dismissed}, {"problems_integrated", s.problems}};
+    spdlog::info("line sampling: {} edges where the map jumps, bisected {} times ({} problems): {} crossings, {} of them between cells "
+                 "that straddle no line, {} straddles of the map dismissed",
+                 s.edges, s.depth, s.problems, s.crossings.size(), s.hidden, s.dismissed);
+    if (a.tracing.waves > 0) {
+      const long long left = a.lines.budget - s.problems;
+      TracedLines t = trace_line_ends(grid, crossings, a.jumps, a.tracing, left, sampler);
+      if (t.budget_spent)
+        spdlog::warn("line tracing stopped at the budget ({} problems with the sampling, --line-budget): some ends not followed "
+                     "to the finest lattice", a.lines.budget);
+      tracing = {{"lattice", a.tracing.lattice}, {"levels", a.tracing.levels}, {"waves", t.waves}, {"max_waves", a.tracing.waves}, {"ends", t.ends}, {"specks", t.specks},
+                 {"regions_sampled", t.blocks}, {"pieces", t.lines.size()}, {"budget_spent", t.budget_spent},
+                 {"problems_integrated", t.problems}};
+      spdlog::info("line tracing: {} open ends followed through {} regions on {}-lattices in {} waves ({} problems): {} pieces", t.ends,
+                   t.blocks, a.tracing.lattice, t.waves, t.problems, t.lines.size());
+      traced = std::move(t.lines);
+    }
+  } else {
+    if (a.lines.depth > 0)
+      spdlog::warn("{}: the lines are not sampled between the map's cells ({}); they are the map's own, to half a cell (as with "
+                   "--line-depth 0)", a.query.atlas, why_not);
+    crossings = map_crossings(grid.values, nx, ny, a.jumps);
+  }
+  std::vector<Polyline> lines = link_crossings(crossings, nx, ny, a.jumps.min_points);
+  const std::size_t from_map = lines.size();
+  lines.insert(lines.end(), traced.begin(), traced.end());
 
   // Focal points: minima of the slowest passage, refined by nested windows of the job's problems.
   nlohmann::ordered_json jf = nlohmann::ordered_json::array(), jr = nlohmann::ordered_json::array(), search;
@@ -123,9 +199,8 @@ void extract_grazing_lines(GrazingArguments a) {
         overlay.points.push_back({m.x, m.y, 1.5, 1.5});
       }
     } else {
-      std::unique_ptr<Backend> backend = make_backend(a.backend);
       const FocalSearch found =
-          search_focal_points(speeds, job, axis_named(job, grid.x.name), axis_named(job, grid.y.name), a.search, *backend);
+          search_focal_points(speeds, job, axis_named(job, grid.x.name), axis_named(job, grid.y.name), a.search, integrating());
       for (const FocalCandidate& c : found.focal_points) {
         const RefinedFocalPoint& r = c.refined;
         nlohmann::ordered_json f = estimate(grid.x.name, r.x, grid.y.name, r.y);
@@ -166,10 +241,16 @@ void extract_grazing_lines(GrazingArguments a) {
   j["x"] = {{"name", grid.x.name}, {"unit", grid.x.unit}, {"size", nx}};
   j["y"] = {{"name", grid.y.name}, {"unit", grid.y.unit}, {"size", ny}};
   j["criteria"] = {{"zero", a.jumps.zero}, {"jump", a.jumps.jump}, {"ratio", a.jumps.ratio}, {"min_points", a.jumps.min_points}};
-  j["point_uncertainty"] = "half a cell along each axis: a point lies between the two cells it separates";
+  j["point_uncertainty"] =
+      sampling.is_null() ? "half a cell along each axis: a point lies between the two cells it separates"
+                         : fmt::format("a point lies on the edge between two cells, within {:g} of a cell of where the line crosses it "
+                                       "(half the last bisection interval)", std::ldexp(1.0, -(sampling["depth"].get<int>() + 1)));
+  if (!sampling.is_null()) j["line_sampling"] = sampling;
+  if (!tracing.is_null()) j["line_tracing"] = tracing;
   nlohmann::ordered_json jl = nlohmann::ordered_json::array();
   double total_length = 0;
-  for (const Polyline& l : lines) {
+  for (std::size_t n = 0; n < lines.size(); ++n) {
+    const Polyline& l = lines[n];
     nlohmann::ordered_json pts = nlohmann::ordered_json::array();
     double length = 0;
     for (std::size_t i = 0; i < l.size(); ++i) {
@@ -179,7 +260,7 @@ void extract_grazing_lines(GrazingArguments a) {
     }
     total_length += length;
     jl.push_back({{"order", order}, {"closed", l.size() > 2 && l.front().x == l.back().x && l.front().y == l.back().y},
-                  {"length", length}, {"points", pts}});
+                  {"length", length}, {"traced", n >= from_map}, {"points", pts}});
   }
   j["lines"] = jl;
   j["focal_points"] = jf;

@@ -7,8 +7,10 @@
 #include <optional>
 #include <string>
 
+#include "src/analysis/edge_sampling.hpp"
 #include "src/analysis/focal_search.hpp"
 #include "src/analysis/jump_lines.hpp"
+#include "src/analysis/line_tracing.hpp"
 #include "src/atlas/field_grid.hpp"
 
 namespace CLI {
@@ -22,6 +24,9 @@ struct GrazingArguments {
   std::string out;                  ///< JSON
   std::string png;                  ///< optional: the map with lines and focal points drawn
   JumpCriteria jumps;
+  EdgeSamplingSettings lines;       ///< depth 0: the lines from the map alone
+  std::optional<long long> line_budget;  ///< problems for sampling and tracing; default: 8 a map cell, at least 2^21
+  LineTracingSettings tracing;      ///< waves 0: open ends not followed
   FocalSearchSettings search;       ///< refine.levels 0: report the map's lowest minima unrefined
   std::string backend = "auto";
   std::optional<long long> order;   ///< k; default: the atlas job's stop_count - 1

@@ -228,12 +228,6 @@ AxisTarget resolve_target(const ModelInfo& model, const std::string& name) {
                    std::to_string(model.dimension) + ")");
 }
 
-int component_index(const ModelInfo& model, const std::string& name) {
-  for (int i = 0; i < model.dimension; ++i)
-    if (name == "y" + std::to_string(i + 1)) return i;
-  throw InputError("'" + name + "' is not a state component of " + model.name + " (y1..y" + std::to_string(model.dimension) + ")");
-}
-
 std::vector<double> spaced(const Reader& r, const toml::node& n, const std::string& key, bool logarithmic) {
   const std::vector<double> v = r.numbers(n, key);
   if (v.size() != 3) r.fail(n, key, "expected [start, stop, count]");
@@ -448,7 +442,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
   if (auto* n = root.get("initial_state")) {
     for (const auto& [k, v] : r.table(*n, "initial_state")) {
       const std::string key = "initial_state." + std::string(k.str());
-      const int i = r.located(v, key, [&] { return component_index(model, std::string(k.str())); });
+      const int i = r.located(v, key, [&] { return model.component_index(std::string(k.str())); });
       job.initial_state[static_cast<std::size_t>(i)] = r.number(v, key);
     }
   }
@@ -474,7 +468,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
     if (auto* rg = t.get("ranges")) {
       for (const auto& [k, v] : r.table(*rg, "ensemble.ranges")) {
         const std::string key = "ensemble.ranges." + std::string(k.str());
-        const int comp = r.located(v, key, [&] { return component_index(model, std::string(k.str())); });
+        const int comp = r.located(v, key, [&] { return model.component_index(std::string(k.str())); });
         if (varied.count(std::string(k.str()))) r.fail(v, key, "is already varied by an axis");
         const std::vector<double> lh = r.numbers(v, key);
         if (lh.size() != 2 || !(lh[0] <= lh[1])) r.fail(v, key, "expected [low, high] with low <= high");
@@ -558,7 +552,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
       job.components.clear();
       for (const auto& item : r.array(*c, "output.components")) {
         const std::string name = r.string(item, "output.components");
-        job.components.push_back(r.located(item, "output.components", [&] { return component_index(model, name); }));
+        job.components.push_back(r.located(item, "output.components", [&] { return model.component_index(name); }));
       }
       if (job.components.empty()) r.fail(*c, "output.components", "is empty");
     }

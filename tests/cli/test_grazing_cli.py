@@ -71,6 +71,10 @@ class Grazing(unittest.TestCase):
         odeatlas("grazing", cls.atlas, "--out", cls.json, "--png", cls.png)
         with open(cls.json) as f:
             cls.result = json.load(f)
+        cls.map_json = os.path.join(cls.dir, "k2_map.json")  # the lines of the map alone
+        odeatlas("grazing", cls.atlas, "--out", cls.map_json, "--line-depth", "0", "--refine", "0")
+        with open(cls.map_json) as f:
+            cls.map_result = json.load(f)
 
     @classmethod
     def tearDownClass(cls):
@@ -94,10 +98,11 @@ class Grazing(unittest.TestCase):
             speeds = p["min_speeds"]
             self.assertLess(speeds[-1], 1e-2 * speeds[0])  # the cusp's tip: |f| -> 0
 
-    def test_lines_are_where_y2e_jumps_from_zero(self):
+    def test_lines_of_the_map_alone_are_where_y2e_jumps_from_zero(self):
         import h5py
         import numpy as np
-        res = self.result
+        res = self.map_result
+        self.assertNotIn("line_sampling", res)
         self.assertEqual(res["order"], 2)
         self.assertEqual((res["x"]["name"], res["y"]["name"]), ("y2", "y3"))
         self.assertGreater(len(res["lines"]), 3)
@@ -117,6 +122,73 @@ class Grazing(unittest.TestCase):
                 checked += 1
         self.assertGreater(checked, 100)
 
+    def straddles_near(self, y3_range, y2_range, point, within):
+        """Whether a fresh atlas of the job over the given ranges ([low, high, count]) has two
+        neighbouring cells that straddle a line (as `grazing` judges them) within `within` (in
+        (y2, y3)) of the point: an independent look at a line found between the map's cells."""
+        import h5py
+        import numpy as np
+        atlas = os.path.join(self.dir, "check.h5")
+        odeatlas("run", os.path.join(ROOT, "jobs", "prv_grazing_k2.toml"), "--out", atlas, "--restart", "--progress-interval", "0",
+                 "--set", f"axes.0.linspace={list(y3_range)}", "--set", f"axes.1.linspace={list(y2_range)}")
+        with h5py.File(atlas, "r") as f:
+            v = np.abs(f["event_state"][:, :, 0])
+            y3, y2 = f["y3"][()], f["y2"][()]
+        for axis in (0, 1):
+            if v.shape[axis] < 2:
+                continue
+            a, b = (v[:-1, :], v[1:, :]) if axis == 0 else (v[:, :-1], v[:, 1:])
+            lo, hi = np.minimum(a, b), np.maximum(a, b)
+            hit = (lo < 0.35) & (hi - lo > 0.25) & (lo < 0.4 * hi)
+            for j, i in zip(*np.nonzero(hit)):
+                x = (y2[i] + y2[i + 1]) / 2 if axis == 1 else y2[i]
+                y = (y3[j] + y3[j + 1]) / 2 if axis == 0 else y3[j]
+                if abs(x - point[0]) <= within[0] and abs(y - point[1]) <= within[1]:
+                    return True
+        return False
+
+    def test_lines_between_the_cells_are_sampled_and_traced(self):
+        import h5py
+        import numpy as np
+        res = self.result
+        s, t = res["line_sampling"], res["line_tracing"]
+        self.assertEqual(s["depth"], 6)
+        self.assertLessEqual(s["problems_integrated"] + t["problems_integrated"], s["budget"])
+        self.assertGreater(s["hidden_on_map"], 0)
+        self.assertGreater(t["pieces"], 0)
+        self.assertGreaterEqual(len(res["lines"]), len(self.map_result["lines"]))
+        with h5py.File(self.atlas, "r") as f:
+            y2e = np.abs(f["event_state"][:, :, 0])
+            y3, y2 = f["y3"][()], f["y2"][()]
+        dx, dy = y2[1] - y2[0], y3[1] - y3[0]
+        hidden, traced = [], []
+        for line in res["lines"]:
+            if line["traced"]:
+                traced.append(line)
+                continue
+            for x, y in line["points"]:
+                # On an edge between two cells whose |y2E| jumps (sampled there), within 2^-7 of a cell of the line.
+                fx, fy = (x - y2[0]) / dx, (y - y3[0]) / dy
+                on_row = abs(fy - round(fy)) < 1e-6
+                i, j = (math.floor(fx), round(fy)) if on_row else (round(fx), math.floor(fy))
+                a, b = (y2e[j, i], y2e[j, i + 1]) if on_row else (y2e[j, i], y2e[j + 1, i])
+                self.assertGreater(abs(a - b), 0.25, (x, y))
+                if not (min(a, b) < 0.35 and min(a, b) < 0.4 * max(a, b)):
+                    hidden.append((x, y, on_row))
+        self.assertTrue(hidden)
+        # Crossings the map's cells do not show, confirmed by atlases across them at 1/64 of a cell.
+        for x, y, on_row in hidden[:: max(1, len(hidden) // 3)][:3]:
+            if on_row:
+                ok = self.straddles_near([y, y, 1], [x - dx / 8, x + dx / 8, 17], (x, y), (dx / 32, 0))
+            else:
+                ok = self.straddles_near([y - dy / 8, y + dy / 8, 17], [x, x, 1], (x, y), (0, dy / 32))
+            self.assertTrue(ok, f"no line across ({x}, {y}) at 1/64 of a cell")
+        # Traced lines: a line within an eighth of a cell of the middle of the three longest.
+        for line in sorted(traced, key=lambda l: -l["length"])[:3]:
+            x, y = line["points"][len(line["points"]) // 2]
+            ok = self.straddles_near([y - dy / 8, y + dy / 8, 33], [x - dx / 8, x + dx / 8, 33], (x, y), (dx / 8, dy / 8))
+            self.assertTrue(ok, f"no line near the traced point ({x}, {y})")
+
     def test_png_marks_lines(self):
         import matplotlib.image
         img = matplotlib.image.imread(self.png)
@@ -126,7 +198,9 @@ class Grazing(unittest.TestCase):
     def test_bad_requests_are_one_line_errors(self):
         out = os.path.join(self.dir, "x.json")
         for args, needle in ((["--ratio", "1.5"], "--ratio"), (["--field", "nope"], "no field"), (["--refine", "2"], "--refine"),
-                             (["--refine", "-1"], "--refine"), (["--select", "component=y9"], "labels")):
+                             (["--refine", "-1"], "--refine"), (["--select", "component=y9"], "labels"),
+                             (["--line-depth", "-1"], "--line-depth"), (["--line-budget", "0"], "--line-budget"),
+                             (["--trace-lattice", "1"], "--trace-lattice"), (["--trace-levels", "0"], "--trace-levels")):
             p = odeatlas("grazing", self.atlas, "--out", out, *args, check=False)
             self.assertEqual(p.returncode, 2, p.stderr)
             self.assertIn(needle, p.stderr)
@@ -174,6 +248,60 @@ class AnyGrid(unittest.TestCase):
                 self.assertTrue(all(r["why"] and r["screened_min_speeds"] for r in rejected))
                 self.assertTrue(any("levels off" in r["why"] for r in rejected))
                 self.assertLessEqual(search["problems_integrated"], search["candidates"] * (768 + 32768))
+        shutil.rmtree(d)
+
+
+def line_points(result, n):
+    """The points of every line, every 0.1 cell along it, in cells of an n x n grid of the window."""
+    import numpy as np
+    out = []
+    for line in result["lines"]:
+        p = np.array(line["points"])
+        p = np.c_[p[:, 0] * (n - 1), (p[:, 1] - 7.0) / 3.0 * (n - 1)]
+        for a, b in zip(p[:-1], p[1:]):
+            m = max(1, int(np.ceil(np.hypot(*(b - a)) / 0.1)))
+            out.append(a + (b - a) * np.linspace(0, 1, m, endpoint=False)[:, None])
+        out.append(p[-1:])
+    return np.vstack(out)
+
+
+class LinesAcrossGrids(unittest.TestCase):
+    """The lines of order k from a 256^2 map of the whole window against those from the 512^2
+    map, in cells of the 256^2 grid. Every line of the coarse map lies within one of its cells of
+    a line of the fine map (nothing false), for k = 1 and 2. For k = 1 also the other way round (the
+    symmetric Hausdorff distance): the strip along y20 = 0 that narrows to nothing at y30 = 10,
+    thinner than either grid's cells over most of its length, is traced from both. For k = 2 the
+    fine map has lines that no sample of the coarse one touches (the spirals' windings within two
+    cells of the focal points, an isolated strip 0.06 long; docs/validation.md): 98 % of its
+    points are within one cell."""
+
+    def test_lines_agree_within_a_cell(self):
+        from scipy.spatial import cKDTree
+        import numpy as np
+        d = tempfile.mkdtemp(prefix="odeatlas-lines-")
+        for k in (1, 2):
+            results = {}
+            for n in (256, 512):
+                atlas, out = os.path.join(d, f"k{k}_{n}.h5"), os.path.join(d, f"k{k}_{n}.json")
+                odeatlas("run", os.path.join(ROOT, "jobs", f"prv_grazing_k{k}.toml"), "--out", atlas, "--progress-interval", "0",
+                         "--set", f"axes.0.linspace=[7.0, 10.0, {n}]", "--set", f"axes.1.linspace=[0.0, 1.0, {n}]")
+                odeatlas("grazing", atlas, "--out", out, "--refine", "0")
+                with open(out) as f:
+                    results[n] = json.load(f)
+            coarse, fine = line_points(results[256], 256), line_points(results[512], 256)
+            to_fine, _ = cKDTree(fine).query(coarse)
+            to_coarse, _ = cKDTree(coarse).query(fine)
+            with self.subTest(k=k):
+                self.assertTrue(all(r["line_tracing"]["budget_spent"] is False for r in results.values()))
+                self.assertLess(to_fine.max(), 1.0)
+                if k == 1:
+                    self.assertLess(to_coarse.max(), 1.0)
+                    # the strip along y20 = 0, traced to within 0.02 of its tip at y30 = 10 from both grids
+                    for r in results.values():
+                        top = max(y for l in r["lines"] for x, y in l["points"] if x < 0.002)
+                        self.assertGreater(top, 9.98)
+                else:
+                    self.assertGreater(np.mean(to_coarse <= 1.0), 0.98)
         shutil.rmtree(d)
 
 
