@@ -83,6 +83,10 @@ string(TOUPPER "${CMAKE_BUILD_TYPE}" _odeatlas_build_type)
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_odeatlas_build_type}}" _odeatlas_flags)
 string(REGEX REPLACE " +" "_" _odeatlas_flags "${_odeatlas_flags}")
 set(ODEATLAS_FP_BUILD "${CMAKE_CXX_COMPILER_ID}-${CMAKE_CXX_COMPILER_VERSION}:${_odeatlas_flags}")
+# Models compiled at run time get the same compiler and flags as the built-in ones
+# (src/runtime/toolchain.hpp), and OpenMP's.
+string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_odeatlas_build_type}} ${OpenMP_CXX_FLAGS}" ODEATLAS_RUNTIME_FLAGS)
+configure_file(src/runtime/toolchain.cpp.in ${CMAKE_BINARY_DIR}/generated/runtime_toolchain.cpp @ONLY)
 add_custom_target(odeatlas_source_hashes
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/source_hashes.cpp
           -DODEATLAS_FP_BUILD=${ODEATLAS_FP_BUILD} -P ${CMAKE_SOURCE_DIR}/cmake/source_hashes.cmake
@@ -144,6 +148,11 @@ add_library(odeatlas_core STATIC
   src/run/signals.cpp
   src/run/tile_scheduler.cpp
   src/run/tile_writer.cpp
+  src/runtime/model_compiler.cpp
+  src/runtime/model_source.cpp
+  src/runtime/object_cache.cpp
+  src/runtime/runtime_models.cpp
+  ${CMAKE_BINARY_DIR}/generated/runtime_toolchain.cpp
   src/render/axis_ticks.cpp
   src/render/image.cpp
   src/render/palette.cpp
@@ -166,7 +175,8 @@ add_library(odeatlas_core STATIC
 add_dependencies(odeatlas_core odeatlas_version odeatlas_source_hashes)
 target_link_libraries(odeatlas_core PUBLIC odeatlas_kernels MPI::MPI_CXX HDF5::HDF5 ${HDF5_HL_LIBRARIES}
                                            spdlog::spdlog fmt::fmt CLI11::CLI11 OpenMP::OpenMP_CXX
-                                           tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG Freetype::Freetype)
+                                           tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json Threads::Threads PNG::PNG Freetype::Freetype
+                                           ${CMAKE_DL_LIBS})
 target_compile_options(odeatlas_core PRIVATE $<$<COMPILE_LANGUAGE:CXX>:${ODEATLAS_WARNINGS}>)
 if(ODEATLAS_WITH_CUDA)
   target_sources(odeatlas_core PRIVATE src/backends/cuda_backend.cu)
@@ -193,6 +203,8 @@ endif()
 
 add_executable(odeatlas src/main.cpp)
 target_link_libraries(odeatlas PRIVATE odeatlas_core)
+# Models compiled at run time call back into odeatlas (src/runtime/runtime_models.hpp).
+set_target_properties(odeatlas PROPERTIES ENABLE_EXPORTS ON)
 target_compile_options(odeatlas PRIVATE ${ODEATLAS_WARNINGS})
 
 include(GNUInstallDirs)
@@ -203,6 +215,9 @@ install(DIRECTORY jobs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/jobs)
 install(PROGRAMS deploy/slurm/odeatlas-scan.sbatch deploy/slurm/odeatlas-chain.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/deploy/slurm)
 install(PROGRAMS deploy/workstation/odeatlas-local.sh DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/deploy/workstation)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The headers a model compiled at run time needs (src/runtime/toolchain.hpp finds them here).
+install(DIRECTORY kernels models DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/include FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY src DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/include FILES_MATCHING PATTERN "*.hpp")
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # --- Tests -------------------------------------------------------------------------------------

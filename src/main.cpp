@@ -30,6 +30,8 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   CLI::App* models = app.add_subcommand("models", "list the models, their parameters and events");
+  std::string models_file;
+  models->add_option("--model-file", models_file, "a model header (docs/models.md): describe its model (compiled at run time)");
   CLI::App* fields = app.add_subcommand("fields", "list the fields a job may record (output.fields)");
   bool fields_markdown = false;
   fields->add_flag("--markdown", fields_markdown, "as the Markdown table of docs/jobs.md");
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
   try {
     init_logging(launcher_rank(), log_level);
     if (models->parsed()) {
-      print_models(std::cout);
+      print_models(std::cout, models_file);
       return 0;
     }
     if (fields->parsed()) {

@@ -73,6 +73,8 @@ const std::vector<ModelInfo>& model_catalog() {
 const ModelInfo& find_model(const std::string& name) {
   for (const ModelInfo& m : model_catalog())
     if (m.name == name) return m;
+  for (const ModelEntry& e : runtime_model_entries())  // models compiled at run time, by their key
+    if (e.info.name == name) return e.info;
   throw InputError("unknown model '" + name + "' (known: " + known_names(model_catalog()) + ")");
 }
 

@@ -36,9 +36,10 @@ struct ModelInfo {
   void check_parameters(const std::vector<double>& values) const;
 };
 
+/// The built-in models (a run-time model is not among them: src/runtime/runtime_models.hpp).
 const std::vector<ModelInfo>& model_catalog();
 
-/// The named model; InputError listing the known ones otherwise.
+/// The named model, built-in or run-time (by its key); InputError listing the built-in ones otherwise.
 const ModelInfo& find_model(const std::string& name);
 
 }  // namespace odeatlas

@@ -29,6 +29,7 @@ add_executable(test_host
   src/test_huge_pages.cpp
   src/test_jobs.cpp
   src/test_line_sampling.cpp
+  src/test_model_source.cpp
   src/test_mpi_start.cpp
   src/test_options.cpp)
 target_link_libraries(test_host PRIVATE odeatlas_core GTest::gtest_main)
@@ -79,6 +80,10 @@ add_test(NAME scan.early_stop
 set_tests_properties(scan.early_stop PROPERTIES TIMEOUT 900)
 
 # Grazing lines and focal points (against a scipy stable-manifold reference), trace figures.
+# Models compiled at run time from model files (the configure-time compiler, a cache per test).
+add_test(NAME cli.model_file
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_model_file.py $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
+set_tests_properties(cli.model_file PROPERTIES TIMEOUT 900)
 add_test(NAME cli.grazing
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_grazing_cli.py $<TARGET_FILE:odeatlas>)
 set_tests_properties(cli.grazing PROPERTIES TIMEOUT 600)

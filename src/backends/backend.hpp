@@ -141,6 +141,9 @@ std::unique_ptr<Backend> make_cpu_backend(int threads = 0);
 std::unique_ptr<Backend> make_cuda_backend(int device = 0);
 /// GPUs visible to this process (0 without CUDA).
 int cuda_device_count();
+/// The backend that `wanted` (auto, cpu, cuda) means for `model`: auto is the CPU for a model
+/// without CUDA entries (one compiled at run time, for now); InputError for cuda then.
+std::string backend_for_model(const std::string& wanted, const std::string& model);
 /// "cpu", "cuda" or "auto" (CUDA when a GPU is usable, else the CPU).
 std::unique_ptr<Backend> make_backend(const std::string& name);
 /// Whether make_cuda_backend() would succeed; `why` says why not.

@@ -1,7 +1,10 @@
 // Chooses a backend by name.
+#include <spdlog/spdlog.h>
+
 #include <stdexcept>
 
 #include "src/backends/backend.hpp"
+#include "src/backends/model_entry.hpp"
 #include "src/util/errors.hpp"
 
 namespace odeatlas {
@@ -19,6 +22,18 @@ std::unique_ptr<Backend> make_backend(const std::string& name) {
   }
   if (name == "auto") return cuda_usable() ? make_cuda_backend() : make_cpu_backend();
   throw std::invalid_argument("unknown backend '" + name + "' (known: auto, cpu, cuda)");
+}
+
+std::string backend_for_model(const std::string& wanted, const std::string& model) {
+  const ModelEntry& e = model_entry(model);
+  bool cuda = false;
+  for (const auto& kinds : e.cuda_batch) cuda = cuda || kinds[0] != nullptr;
+  if (cuda || wanted == "cpu") return wanted;
+  if (wanted == "cuda")
+    throw InputError("model " + e.info.name.substr(0, e.info.name.find('@')) +
+                     " was compiled at run time for the CPU; it has no CUDA kernels yet (choose --backend cpu or auto)");
+  spdlog::info("model {} runs on the CPU (compiled at run time for the CPU alone)", e.info.name.substr(0, e.info.name.find('@')));
+  return "cpu";
 }
 
 void finish_trace(TraceResult& out, long long rows_produced, int dimension, Status status,

@@ -18,8 +18,24 @@ int method_index(const std::string& method) {
   return index;
 }
 
+namespace {
+std::deque<ModelEntry>& runtime_entries() {
+  static std::deque<ModelEntry> entries;  // a deque: registering keeps the others where they are
+  return entries;
+}
+}  // namespace
+
+const std::deque<ModelEntry>& runtime_model_entries() { return runtime_entries(); }
+
+const ModelEntry& register_model_entry(ModelEntry entry) {
+  runtime_entries().push_back(std::move(entry));
+  return runtime_entries().back();
+}
+
 const ModelEntry& model_entry(const std::string& name) {
   for (const ModelEntry& e : model_entries())
+    if (e.info.name == name) return e;
+  for (const ModelEntry& e : runtime_entries())
     if (e.info.name == name) return e;
   throw std::invalid_argument("unknown model '" + name + "'");
 }

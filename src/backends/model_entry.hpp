@@ -6,6 +6,7 @@
 // variational equation, no variational traces.
 #pragma once
 
+#include <deque>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -37,7 +38,12 @@ struct ModelEntry {
 
 /// Every built-in model (generated: build/generated/model_entries.cpp).
 const std::vector<ModelEntry>& model_entries();
-/// The named model's entry; std::invalid_argument for an unknown name (the CLI checked it).
+/// The models compiled at run time so far (src/runtime/runtime_models.hpp), in load order.
+const std::deque<ModelEntry>& runtime_model_entries();
+/// Keeps a run-time model's entry for the life of the process (its name must be new).
+const ModelEntry& register_model_entry(ModelEntry entry);
+/// The named model's entry, built-in or run-time; std::invalid_argument for an unknown name
+/// (the CLI checked it).
 const ModelEntry& model_entry(const std::string& name);
 
 /// The entry point of a batch for the request's model, method and kind, from `table`

@@ -118,7 +118,7 @@ void extract_grazing_lines(GrazingArguments a) {
 
   std::unique_ptr<Backend> backend;  // made when something is integrated: the line sampling, the focal search
   const auto integrating = [&]() -> Backend& {
-    if (!backend) backend = make_backend(a.backend);
+    if (!backend) backend = make_backend(backend_for_model(a.backend, job.model));
     return *backend;
   };
 

@@ -4,12 +4,17 @@
 #include <fmt/format.h>
 
 #include "src/model_catalog.hpp"
+#include "src/runtime/runtime_models.hpp"
 
 namespace odeatlas {
 
-void print_models(std::ostream& out) {
-  for (const ModelInfo& m : model_catalog()) {
-    out << fmt::format("{}  (dimension {}, state y1..y{})\n  {}\n", m.name, m.dimension, m.dimension, m.description);
+void print_models(std::ostream& out, const std::string& model_file) {
+  std::vector<ModelInfo> models = model_catalog();
+  if (!model_file.empty()) models = {load_runtime_model(read_model_file(model_file))};
+  for (const ModelInfo& m : models) {
+    const std::string name = model_display_name(m.name);
+    out << fmt::format("{}  (dimension {}, state y1..y{}){}\n  {}\n", name, m.dimension, m.dimension,
+                       model_file.empty() ? "" : ", from " + model_file + ", compiled at run time", m.description);
     out << "  parameters:\n";
     for (const ParameterSpec& p : m.parameters)
       out << fmt::format("    {:<10} default {:<12.10g} [{}]  {}\n", p.name, p.default_value, p.unit, p.description);

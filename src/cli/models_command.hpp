@@ -2,9 +2,11 @@
 #pragma once
 
 #include <ostream>
+#include <string>
 
 namespace odeatlas {
 
-void print_models(std::ostream& out);
+/// Every built-in model; with `model_file`, that file's model alone (compiled at run time).
+void print_models(std::ostream& out, const std::string& model_file = "");
 
 }  // namespace odeatlas

@@ -2,6 +2,7 @@
 #include "src/cli/status_command.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -17,12 +18,31 @@
 #include "src/atlas/atlas_lock.hpp"
 #include "src/atlas/rank_load.hpp"
 #include "src/atlas/run_log.hpp"
+#include "src/runtime/runtime_models.hpp"
 #include "src/util/build_info.hpp"
 #include "src/util/clock.hpp"
 #include "src/util/disk_space.hpp"
 #include "src/util/errors.hpp"
 
 namespace odeatlas {
+
+namespace {
+
+/// The atlas's model as a person reads it: a built-in's name, or a run-time model's with the
+/// model file it came from (the job keeps its source: src/job/job_parser.cpp).
+std::string model_provenance(const std::string& model, const std::string& job_text) {
+  if (model.find('@') == std::string::npos) return model;
+  std::string origin = "a model file";
+  try {
+    const toml::table job = toml::parse(job_text);
+    if (auto o = job["model_origin"].value<std::string>()) origin = "the model file " + *o;
+  } catch (const std::exception&) {
+  }
+  return fmt::format("{} (from {}, compiled at run time; its source is in the atlas's job_text, key {})", model_display_name(model),
+                     origin, model.substr(model.find('@') + 1));
+}
+
+}  // namespace
 
 namespace {
 
@@ -106,7 +126,7 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank, boo
     for (hsize_t d : dims) shape += (shape.empty() ? "" : " x ") + std::to_string(d);
     out << fmt::format("atlas:      {}\n", path);
     out << fmt::format("job:        {} (hash {}), model {}\n", h5::read_string_attribute(file, "job_source"), id.job_hash,
-                       h5::read_string_attribute(file, "model"));
+                       model_provenance(h5::read_string_attribute(file, "model"), id.job_text));
     if (!id.code_version.empty())
       out << fmt::format("begun by:   {}\n", build_name(id.code_version));
     out << fmt::format("problems:   {} of {} done ({})\n", problems_done, problems, shape);

@@ -11,6 +11,7 @@
 #include "kernels/status.hpp"
 #include "src/backends/backend.hpp"
 #include "src/model_catalog.hpp"
+#include "src/runtime/runtime_models.hpp"
 #include "src/solver_keys.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/parse.hpp"
@@ -19,7 +20,8 @@ namespace odeatlas {
 
 CLI::App* add_trace_command(CLI::App& app, TraceArguments& a) {
   CLI::App* c = app.add_subcommand("trace", "integrate one trajectory and print CSV rows (kind,t,y1,...,yn)");
-  c->add_option("model", a.model, "model name (see `odeatlas models`)")->required();
+  c->add_option("model", a.model, "model name (see `odeatlas models`); with --model-file, the file's model's (or nothing)");
+  c->add_option("--model-file", a.model_file, "a model header (docs/models.md), compiled at run time");
   c->add_option("--y0", a.y0, "initial state v1,...,vn")->required();
   c->add_option("--set", a.sets, "parameter override name=value (repeatable)");
   c->add_option("--t-end", a.t_end, "end time (default: the end of the section protocol; none with --max-events)");
@@ -39,6 +41,18 @@ CLI::App* add_trace_command(CLI::App& app, TraceArguments& a) {
 }
 
 namespace {
+
+/// The named built-in model, or the model file's.
+const ModelInfo& trace_model(const TraceArguments& a) {
+  if (a.model_file.empty()) {
+    if (a.model.empty()) throw InputError("trace: give a model (see `odeatlas models`) or --model-file");
+    return find_model(a.model);
+  }
+  const ModelInfo& m = load_runtime_model(read_model_file(a.model_file));
+  if (!a.model.empty() && a.model != model_display_name(m.name))
+    throw InputError("trace: the model of " + a.model_file + " is '" + model_display_name(m.name) + "', not '" + a.model + "'");
+  return m;
+}
 
 TraceRequest build_request(const TraceArguments& a, const ModelInfo& model) {
   TraceRequest rq;
@@ -109,9 +123,9 @@ TraceRequest build_request(const TraceArguments& a, const ModelInfo& model) {
 }  // namespace
 
 int run_trace(const TraceArguments& a, std::ostream& out, std::ostream& err) {
-  const ModelInfo& model = find_model(a.model);
+  const ModelInfo& model = trace_model(a);
   const TraceRequest rq = build_request(a, model);
-  auto backend = make_backend(a.backend);
+  auto backend = make_backend(backend_for_model(a.backend, model.name));
   spdlog::debug("trace {} with {} on the {} backend", model.name, rq.solver.method, backend->name());
   const TraceResult r = backend->trace(rq);
 

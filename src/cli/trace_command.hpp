@@ -15,6 +15,7 @@ namespace odeatlas {
 /// The command line of `odeatlas trace`, as given (checked by run_trace).
 struct TraceArguments {
   std::string model;
+  std::string model_file;  ///< a model header compiled at run time
   std::string y0;
   std::vector<std::string> sets;
   std::vector<std::string> solver_settings;

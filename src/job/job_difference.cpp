@@ -19,6 +19,7 @@ std::string value_text(const toml::node& n) {
     return s + "]";
   }
   if (n.is_floating_point()) return fmt::format("{}", n.as_floating_point()->get());
+  if (n.is_string() && n.as_string()->get().find('\n') != std::string::npos) return n.as_string()->get();  // a model's source
   std::ostringstream s;
   n.visit([&](const auto& v) { s << v; });
   return s.str();
@@ -31,6 +32,22 @@ void flatten(const toml::node& n, const std::string& key, std::map<std::string, 
     for (std::size_t i = 0; i < a->size(); ++i) flatten((*a)[i], key + "[" + std::to_string(i) + "]", out);
   } else {
     out[key] = value_text(n);
+  }
+}
+
+/// Two texts of many lines (a model's source): where they first differ, line by line.
+std::string lines_difference(const std::string& a, const std::string& b) {
+  std::istringstream ia(a), ib(b);
+  std::string la, lb;
+  for (int line = 1;; ++line) {
+    const bool more_a = static_cast<bool>(std::getline(ia, la)), more_b = static_cast<bool>(std::getline(ib, lb));
+    if (!more_a && !more_b) return "they differ";
+    if (!more_a || !more_b || la != lb) {
+      const auto shown = [](bool more, const std::string& l) {
+        return more ? "'" + (l.size() > 80 ? l.substr(0, 77) + "..." : l) + "'" : std::string("(its end)");
+      };
+      return fmt::format("from line {}: atlas {}, this job {}", line, shown(more_a, la), shown(more_b, lb));
+    }
   }
 }
 
@@ -53,7 +70,9 @@ std::string job_difference(const std::string& atlas_job, const std::string& this
     const auto ia = a.find(k), ib = b.find(k);
     const std::string va = ia == a.end() ? "(none)" : ia->second, vb = ib == b.end() ? "(none)" : ib->second;
     if (va == vb) continue;
-    if (shown++ < 4) out += (out.empty() ? "" : "; ") + k + ": atlas " + va + ", this job " + vb;
+    const bool long_text = va.find('\n') != std::string::npos || vb.find('\n') != std::string::npos;
+    const std::string what = long_text ? lines_difference(va, vb) : "atlas " + va + ", this job " + vb;
+    if (shown++ < 4) out += (out.empty() ? "" : "; ") + k + ": " + what;
     else ++more;
   }
   if (more) out += "; " + std::to_string(more) + " more";

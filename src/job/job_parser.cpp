@@ -15,6 +15,7 @@
 
 #include "src/job/job_limits.hpp"
 #include "src/model_catalog.hpp"
+#include "src/runtime/runtime_models.hpp"
 #include "src/solver_keys.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/hash.hpp"
@@ -400,6 +401,51 @@ void parse_protocol(const Reader& r, const toml::table& t, Job& job, const Model
 
 }  // namespace
 
+namespace {
+
+/// The job's model: a built-in one by name (`model`), or one compiled at run time from a model
+/// header, `model_file` (relative to the job file). The canonical text keeps a model file's
+/// text as `model_source` and its path as `model_origin`, so that an atlas holds the model it
+/// was made with, and a job whose model file changed is another job.
+const ModelInfo& job_model(toml::table& root, const Reader& r, const std::string& source, Job& job) {
+  const toml::node* model_node = root.get("model");
+  const toml::node* file_node = root.get("model_file");
+  const toml::node* source_node = root.get("model_source");
+  if (!file_node && !source_node) {
+    if (!model_node) throw InputError(source + ": model: is required (see `odeatlas models`), or model_file");
+    job.model = r.string(*model_node, "model");
+    return *r.located(*model_node, "model", [&] { return &find_model(job.model); });
+  }
+  if (file_node && source_node) r.fail(*source_node, "model_source", "and model_file both given; a job has one model");
+  ModelSource text;
+  const toml::node& given = file_node ? *file_node : *source_node;
+  const std::string key = file_node ? "model_file" : "model_source";
+  if (file_node) {
+    std::filesystem::path path = r.string(*file_node, "model_file");
+    if (path.is_relative()) path = std::filesystem::path(source).parent_path() / path;
+    text = r.located(*file_node, key, [&] { return read_model_file(path.lexically_normal().string()); });
+  } else {
+    text.text = r.string(*source_node, "model_source");
+    const toml::node* origin = root.get("model_origin");
+    text.origin = origin ? r.string(*origin, "model_origin") + " (kept in " + source + ")" : source + " (model_source)";
+  }
+  const ModelInfo& model = *r.located(given, key, [&] { return &load_runtime_model(text); });
+  const std::string name = model_display_name(model.name);
+  if (model_node && r.string(*model_node, "model") != name)
+    r.fail(*model_node, "model", "is '" + r.string(*model_node, "model") + "' but the model of " + text.origin + " is '" + name + "'");
+  if (file_node) {
+    const std::string origin = text.origin;
+    root.erase("model_file");
+    root.insert_or_assign("model_source", text.text);
+    root.insert_or_assign("model_origin", origin);
+  }
+  root.insert_or_assign("model", name);
+  job.model = model.name;
+  return model;
+}
+
+}  // namespace
+
 Job parse_job(const std::string& text, const std::string& source, const std::vector<std::string>& overrides) {
   toml::table root;
   try {
@@ -418,16 +464,14 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
     }
   }
   const Reader r(source, origins);
-  r.only(root, "", {"model", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output", "bench"});
+  r.only(root, "", {"model", "model_file", "model_source", "model_origin", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output", "bench"});
   Job job;
   job.source = source;
   if (auto* n = root.get("title")) job.title = r.string(*n, "title");
   if (auto* n = root.get("description")) job.description = r.string(*n, "description");
 
+  const ModelInfo& model = job_model(root, r, source, job);
   const toml::node* model_node = root.get("model");
-  if (!model_node) throw InputError(source + ": model: is required (see `odeatlas models`)");
-  job.model = r.string(*model_node, "model");
-  const ModelInfo& model = r.located(*model_node, "model", [&]() -> const ModelInfo& { return find_model(job.model); });
   job.parameters = model.default_parameters();
   job.initial_state.assign(static_cast<std::size_t>(model.dimension), 0.0);
 

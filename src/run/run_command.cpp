@@ -350,7 +350,7 @@ int scan(const RunArguments& a, const Ranks& r) {
   if (action == static_cast<int>(AtlasAction::refuse)) throw InputError(decision.refusal);
 
   phase = std::chrono::steady_clock::now();
-  auto backends = choose_backends(a.backend, a.workers, r);
+  auto backends = choose_backends(backend_for_model(a.backend, job.model), a.workers, r);
   spdlog::debug("backend ready in {:.3f} s", seconds_since(phase));
 
   if (action == static_cast<int>(AtlasAction::create)) {

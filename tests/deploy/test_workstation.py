@@ -100,6 +100,14 @@ class Install(unittest.TestCase):
             import h5py
             with h5py.File(os.path.join(elsewhere, "h.h5"), "r") as f:
                 self.assertEqual(f.attrs["code_version"].strip(), version.strip())  # the build, in every atlas
+            # A model file compiles against the installed headers, wherever the job is.
+            self.assertTrue(os.path.exists(os.path.join(prefix, "share/odeatlas/include/kernels/model_traits.hpp")))
+            example = os.path.join(prefix, "share/odeatlas/jobs/examples/rossler.toml")
+            p = subprocess.run([odeatlas, "run", example, "--out", "r.h5", "--set", "axes.0.linspace=[5.7, 5.7, 1]",
+                                "--set", "axes.1.linspace=[0.2, 0.2, 1]"], cwd=elsewhere, capture_output=True, text=True,
+                               env=dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(elsewhere, "cache")))
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn("headers of " + os.path.realpath(os.path.join(prefix, "share/odeatlas/include")), p.stdout + p.stderr)
             # The installed workstation script finds the installed binary by itself.
             env = {k: v for k, v in os.environ.items() if k != "ODEATLAS"}
             env["PATH"] = "/usr/bin:/bin"
