@@ -30,8 +30,10 @@ int main(int argc, char** argv) {
   std::string log_level = "info";
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   CLI::App* models = app.add_subcommand("models", "list the models, their parameters and events");
-  std::string models_file;
-  models->add_option("--model-file", models_file, "a model header (docs/models.md): describe its model (compiled at run time)");
+  ModelsArguments models_args;
+  models->add_option("--model-file", models_args.model_file, "a model header (docs/models.md): describe its model (compiled at run time)");
+  models->add_option("--job", models_args.job, "a job file: describe its model");
+  models->add_flag("--source", models_args.source, "print the model's source (with --job or --model-file)");
   CLI::App* fields = app.add_subcommand("fields", "list the fields a job may record (output.fields)");
   bool fields_markdown = false;
   fields->add_flag("--markdown", fields_markdown, "as the Markdown table of docs/jobs.md");
@@ -85,7 +87,7 @@ int main(int argc, char** argv) {
   try {
     init_logging(launcher_rank(), log_level);
     if (models->parsed()) {
-      print_models(std::cout, models_file);
+      print_models(std::cout, models_args);
       return 0;
     }
     if (fields->parsed()) {

@@ -2,19 +2,62 @@
 #include "src/cli/models_command.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
+#include <fstream>
+#include <sstream>
+
+#include "src/job/job_parser.hpp"
 #include "src/model_catalog.hpp"
 #include "src/runtime/runtime_models.hpp"
+#include "src/runtime/toolchain.hpp"
+#include "src/util/errors.hpp"
 
 namespace odeatlas {
 
-void print_models(std::ostream& out, const std::string& model_file) {
+namespace {
+
+/// The source of the job's model: a run-time model's as the job keeps it, a built-in's header.
+std::string model_source_of(const Job& job) {
+  if (job.model.find('@') != std::string::npos) {
+    if (auto text = toml::parse(job.text)["model_source"].value<std::string>()) return *text;
+  }
+  const std::string header = runtime_toolchain().include_dir + "/models/" + job.model + ".hpp";
+  std::ifstream in(header);
+  if (!in) throw InputError(job.source + ": its model " + job.model + " is built in; no header at " + header);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+}  // namespace
+
+void print_models(std::ostream& out, const ModelsArguments& a) {
+  if (!a.model_file.empty() && !a.job.empty()) throw InputError("models: --model-file or --job, not both");
+  if (a.source && a.model_file.empty() && a.job.empty()) throw InputError("models: --source needs --job or --model-file");
   std::vector<ModelInfo> models = model_catalog();
-  if (!model_file.empty()) models = {load_runtime_model(read_model_file(model_file))};
+  std::string from;
+  if (!a.model_file.empty()) {
+    const ModelSource src = read_model_file(a.model_file);
+    if (a.source) {
+      out << src.text;
+      return;
+    }
+    models = {load_runtime_model(src)};
+    from = ", from " + a.model_file + ", compiled at run time";
+  }
+  if (!a.job.empty()) {
+    const Job job = load_job(a.job);
+    if (a.source) {
+      out << model_source_of(job);
+      return;
+    }
+    models = {find_model(job.model)};
+    if (job.model.find('@') != std::string::npos) from = ", the model file of " + a.job + ", compiled at run time";
+  }
   for (const ModelInfo& m : models) {
     const std::string name = model_display_name(m.name);
-    out << fmt::format("{}  (dimension {}, state y1..y{}){}\n  {}\n", name, m.dimension, m.dimension,
-                       model_file.empty() ? "" : ", from " + model_file + ", compiled at run time", m.description);
+    out << fmt::format("{}  (dimension {}, state y1..y{}){}\n  {}\n", name, m.dimension, m.dimension, from, m.description);
     out << "  parameters:\n";
     for (const ParameterSpec& p : m.parameters)
       out << fmt::format("    {:<10} default {:<12.10g} [{}]  {}\n", p.name, p.default_value, p.unit, p.description);

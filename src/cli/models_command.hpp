@@ -6,7 +6,13 @@
 
 namespace odeatlas {
 
-/// Every built-in model; with `model_file`, that file's model alone (compiled at run time).
-void print_models(std::ostream& out, const std::string& model_file = "");
+struct ModelsArguments {
+  std::string model_file;  ///< describe this model file's model alone (compiled at run time)
+  std::string job;         ///< describe the model of this job alone
+  bool source = false;     ///< print the model's source (with --job or --model-file) instead
+};
+
+/// Every built-in model, or the one of a model file or a job; or that model's source text.
+void print_models(std::ostream& out, const ModelsArguments& args);
 
 }  // namespace odeatlas

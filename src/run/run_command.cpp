@@ -330,6 +330,7 @@ int create_on_rank0(const RunArguments& a, const Job& job, const ScanSpace& spac
 int scan(const RunArguments& a, const Ranks& r) {
   auto phase = std::chrono::steady_clock::now();
   const Job job = load_job(a.job, a.sets);
+  const std::string backend = backend_for_model(a.backend, job.model);  // before anything is written
   const ScanSpace space(job);
   spdlog::debug("job read in {:.3f} s", seconds_since(phase));
 
@@ -350,7 +351,7 @@ int scan(const RunArguments& a, const Ranks& r) {
   if (action == static_cast<int>(AtlasAction::refuse)) throw InputError(decision.refusal);
 
   phase = std::chrono::steady_clock::now();
-  auto backends = choose_backends(backend_for_model(a.backend, job.model), a.workers, r);
+  auto backends = choose_backends(backend, a.workers, r);
   spdlog::debug("backend ready in {:.3f} s", seconds_since(phase));
 
   if (action == static_cast<int>(AtlasAction::create)) {

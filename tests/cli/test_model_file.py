@@ -110,6 +110,7 @@ class ModelFile(unittest.TestCase):
                      "--backend", "cuda", env=self.env, check=False)
         self.assertEqual(p.returncode, 2, p.stderr)
         self.assertIn("no CUDA kernels yet", p.stderr)
+        self.assertFalse(os.path.exists(os.path.join(self.dir, "r2.h5")))
 
     def test_events_too(self):
         # The valve: impacts with affects, the stop event, event fields.
@@ -129,6 +130,18 @@ class ModelFile(unittest.TestCase):
         self.assertIn("lorenz  (dimension 3", m)
         self.assertIn("compiled at run time", m)
         self.assertIn("Prandtl", m)
+        # A job's model and its source: the model file's as the job keeps it, or a built-in's header.
+        job_file = os.path.join(self.dir, "models_job.toml")
+        with_model_file(os.path.join(ROOT, "jobs", "demo_lorenz.toml"), "my_lorenz.hpp", job_file)
+        with open(path) as f:
+            self.assertEqual(odeatlas("models", "--job", job_file, "--source", env=self.env).stdout, f.read())
+        with open(os.path.join(ROOT, "models", "lorenz.hpp")) as f:
+            built_in_job = os.path.join(ROOT, "jobs", "demo_lorenz.toml")
+            self.assertEqual(odeatlas("models", "--job", built_in_job, "--source", env=self.env).stdout, f.read())
+        self.assertIn("the model file of", odeatlas("models", "--job", job_file, env=self.env).stdout)
+        p = odeatlas("models", "--source", env=self.env, check=False)
+        self.assertEqual(p.returncode, 2)
+        self.assertIn("--source needs", p.stderr)
 
     def test_a_model_that_does_not_compile_names_its_file_and_line(self):
         broken = os.path.join(self.dir, "broken.hpp")
