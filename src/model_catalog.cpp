@@ -70,6 +70,8 @@ const std::vector<ModelInfo>& model_catalog() {
   return catalog;
 }
 
+std::string model_display_name(const std::string& name) { return name.substr(0, name.find('@')); }
+
 const ModelInfo& find_model(const std::string& name) {
   for (const ModelInfo& m : model_catalog())
     if (m.name == name) return m;

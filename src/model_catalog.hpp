@@ -19,6 +19,8 @@ struct ModelInfo {
   const char* (*invalid)(const double*) = nullptr;
   /// The second forcing period in units of the first, for a global section (nullptr: none).
   double (*second_period)(const double*) = nullptr;
+  /// Where a model compiled at run time came from (its model file); empty for a built-in one.
+  std::string origin;
   /// Whether it has a variational equation (Lyapunov exponents); why not, when it has none.
   bool variational = false;
   std::string no_variational_reason;
@@ -38,6 +40,10 @@ struct ModelInfo {
 
 /// The built-in models (a run-time model is not among them: src/runtime/runtime_models.hpp).
 const std::vector<ModelInfo>& model_catalog();
+
+/// The name a model gave itself: a built-in's name, or a run-time model's key ("NAME@HASH",
+/// src/runtime/runtime_models.hpp) without its hash.
+std::string model_display_name(const std::string& name);
 
 /// The named model, built-in or run-time (by its key); InputError listing the built-in ones otherwise.
 const ModelInfo& find_model(const std::string& name);

@@ -16,29 +16,15 @@ struct EdgeProfile {
   std::vector<double> t, v;
 };
 
-bool jumps(double a, double b, const JumpCriteria& c) { return std::fabs(std::fabs(a) - std::fabs(b)) > c.jump; }
-
-double value_at(const FieldGrid& g, long long iy, long long ix) {
-  return iy < 0 || ix < 0 || iy >= static_cast<long long>(g.y.size) || ix >= static_cast<long long>(g.x.size)
-             ? NAN
-             : g.at(static_cast<std::size_t>(iy), static_cast<std::size_t>(ix));
-}
-
 }  // namespace
 
 SampledCrossings sample_crossings(const FieldGrid& grid, const JumpCriteria& c, const EdgeSamplingSettings& s,
                                   const PointSampler& sample) {
   SampledCrossings out;
   std::vector<EdgeProfile> profiles;
-  for (const GridEdge& e : jump_edges(grid.values, grid.x.size, grid.y.size, c)) {
-    const long long iy = static_cast<long long>(e.iy), ix = static_cast<long long>(e.ix);
-    const long long dy = e.vertical ? 1 : 0, dx = e.vertical ? 0 : 1;
-    profiles.push_back({e, {-1, 0, 1, 2},
-                        {value_at(grid, iy - dy, ix - dx), value_at(grid, iy, ix), value_at(grid, iy + dy, ix + dx),
-                         value_at(grid, iy + 2 * dy, ix + 2 * dx)}});
-  }
+  for (const EdgeCells& e : jump_edges(grid.values, grid.x.size, grid.y.size, c))
+    profiles.push_back({e.edge, {-1, 0, 1, 2}, {e.before_a, e.a, e.b, e.after_b}});
   out.edges = profiles.size();
-  const long long budget = s.budget;
   for (int level = 1; level <= s.depth; ++level) {
     // The midpoints of the intervals that still jump, every edge's in one batch.
     std::vector<double> xs, ys;
@@ -54,9 +40,9 @@ SampledCrossings sample_crossings(const FieldGrid& grid, const JumpCriteria& c, 
         }
     }
     if (xs.empty()) break;
-    if (out.problems + static_cast<long long>(xs.size()) > budget) {
+    if (out.problems + static_cast<long long>(xs.size()) > s.budget) {
       spdlog::warn("line sampling stops after {} of {} levels: level {} needs {} problems, past the budget of {}", level - 1, s.depth,
-                   level, xs.size(), budget);
+                   level, xs.size(), s.budget);
       break;
     }
     const std::vector<double> values = sample(xs, ys);

@@ -75,10 +75,12 @@ long long strongest_straddle(const std::vector<double>& p, const JumpCriteria& c
   return best;
 }
 
-std::vector<GridEdge> jump_edges(const std::vector<double>& v, std::size_t nx, std::size_t ny, const JumpCriteria& c) {
-  std::vector<GridEdge> out;
-  for_each_edge(v, nx, ny, [&](GridEdge e, double, double a, double b, double) {
-    if (std::fabs(std::fabs(a) - std::fabs(b)) > c.jump) out.push_back(e);  // false for NaN
+bool jumps(double a, double b, const JumpCriteria& c) { return std::fabs(std::fabs(a) - std::fabs(b)) > c.jump; }
+
+std::vector<EdgeCells> jump_edges(const std::vector<double>& v, std::size_t nx, std::size_t ny, const JumpCriteria& c) {
+  std::vector<EdgeCells> out;
+  for_each_edge(v, nx, ny, [&](GridEdge e, double before_a, double a, double b, double after_b) {
+    if (jumps(a, b, c)) out.push_back({e, before_a, a, b, after_b});
   });
   return out;
 }

@@ -46,9 +46,18 @@ struct EdgeCrossing {
   double offset = 0.5;
 };
 
-/// The edges across which |value| changes by more than `jump` between two non-NaN cells: where a
-/// line may cross, seen or not on the map.
-std::vector<GridEdge> jump_edges(const std::vector<double>& values, std::size_t nx, std::size_t ny, const JumpCriteria& criteria);
+/// Whether |value| changes by more than `jump` from a to b (false where either is NaN).
+bool jumps(double a, double b, const JumpCriteria& criteria);
+
+/// An edge with its two cells and the cells beyond them (NaN off the grid), in order along it.
+struct EdgeCells {
+  GridEdge edge;
+  double before_a, a, b, after_b;
+};
+
+/// The edges across which |value| jumps between two non-NaN cells: where a line may cross, seen
+/// or not on the map.
+std::vector<EdgeCells> jump_edges(const std::vector<double>& values, std::size_t nx, std::size_t ny, const JumpCriteria& criteria);
 
 /// The edges whose two cells straddle a line (with the cells beyond them as context), each
 /// crossed half-way: the map's own crossings, within half a cell of the line.

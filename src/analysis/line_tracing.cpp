@@ -169,7 +169,7 @@ TracedLines trace_line_ends(const FieldGrid& grid, const std::vector<EdgeCrossin
     }
     const std::vector<double> values = sample(xs, ys);
     out.problems += static_cast<long long>(xs.size());
-    out.blocks += regions.size();
+    out.regions += regions.size();
     out.waves = wave + 1;
     std::vector<Region> next;
     for (std::size_t k = 0; k < regions.size(); ++k) {

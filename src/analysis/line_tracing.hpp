@@ -25,7 +25,7 @@ struct TracedLines {
   std::vector<Polyline> lines;  ///< in the map's index coordinates
   std::size_t ends = 0;         ///< open ends followed
   std::size_t specks = 0;       ///< pieces too short to be lines (or loops around a cell or two), followed all around
-  std::size_t blocks = 0;       ///< regions sampled
+  std::size_t regions = 0;      ///< regions sampled
   int waves = 0;                ///< done (fewer than allowed: every trace ended)
   bool budget_spent = false;
   long long problems = 0;

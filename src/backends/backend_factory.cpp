@@ -28,12 +28,12 @@ std::string backend_for_model(const std::string& wanted, const std::string& mode
   const ModelEntry& e = model_entry(model);
   bool cuda = false;
   for (const auto& kinds : e.cuda_batch) cuda = cuda || kinds[0] != nullptr;
-  const bool runtime = e.info.name.find('@') != std::string::npos;  // a built-in's kernels are the build's business
+  const bool runtime = !e.info.origin.empty();  // a built-in's kernels are the build's business
   if (cuda || !runtime || wanted == "cpu") return wanted;
   if (wanted == "cuda")
-    throw InputError("model " + e.info.name.substr(0, e.info.name.find('@')) +
+    throw InputError("model " + model_display_name(e.info.name) +
                      " was compiled at run time for the CPU; it has no CUDA kernels yet (choose --backend cpu or auto)");
-  spdlog::info("model {} runs on the CPU (compiled at run time for the CPU alone)", e.info.name.substr(0, e.info.name.find('@')));
+  spdlog::info("model {} runs on the CPU (compiled at run time for the CPU alone)", model_display_name(e.info.name));
   return "cpu";
 }
 

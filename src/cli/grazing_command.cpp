@@ -147,10 +147,10 @@ void extract_grazing_lines(GrazingArguments a) {
         spdlog::warn("line tracing stopped at the budget ({} problems with the sampling, --line-budget): some ends not followed "
                      "to the finest lattice", a.lines.budget);
       tracing = {{"lattice", a.tracing.lattice}, {"levels", a.tracing.levels}, {"waves", t.waves}, {"max_waves", a.tracing.waves}, {"ends", t.ends}, {"specks", t.specks},
-                 {"regions_sampled", t.blocks}, {"pieces", t.lines.size()}, {"budget_spent", t.budget_spent},
+                 {"regions_sampled", t.regions}, {"pieces", t.lines.size()}, {"budget_spent", t.budget_spent},
                  {"problems_integrated", t.problems}};
       spdlog::info("line tracing: {} open ends followed through {} regions on {}-lattices in {} waves ({} problems): {} pieces", t.ends,
-                   t.blocks, a.tracing.lattice, t.waves, t.problems, t.lines.size());
+                   t.regions, a.tracing.lattice, t.waves, t.problems, t.lines.size());
       traced = std::move(t.lines);
     }
   } else {

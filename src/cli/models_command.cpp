@@ -2,7 +2,6 @@
 #include "src/cli/models_command.hpp"
 
 #include <fmt/format.h>
-#include <toml++/toml.h>
 
 #include <fstream>
 #include <sstream>
@@ -19,9 +18,7 @@ namespace {
 
 /// The source of the job's model: a run-time model's as the job keeps it, a built-in's header.
 std::string model_source_of(const Job& job) {
-  if (job.model.find('@') != std::string::npos) {
-    if (auto text = toml::parse(job.text)["model_source"].value<std::string>()) return *text;
-  }
+  if (!job.model_source.empty()) return job.model_source;
   const std::string header = runtime_toolchain().include_dir + "/models/" + job.model + ".hpp";
   std::ifstream in(header);
   if (!in) throw InputError(job.source + ": its model " + job.model + " is built in; no header at " + header);
@@ -53,7 +50,7 @@ void print_models(std::ostream& out, const ModelsArguments& a) {
       return;
     }
     models = {find_model(job.model)};
-    if (job.model.find('@') != std::string::npos) from = ", the model file of " + a.job + ", compiled at run time";
+    if (!job.model_source.empty()) from = ", the model file of " + a.job + ", compiled at run time";
   }
   for (const ModelInfo& m : models) {
     const std::string name = model_display_name(m.name);

@@ -18,7 +18,7 @@
 #include "src/atlas/atlas_lock.hpp"
 #include "src/atlas/rank_load.hpp"
 #include "src/atlas/run_log.hpp"
-#include "src/runtime/runtime_models.hpp"
+#include "src/model_catalog.hpp"
 #include "src/util/build_info.hpp"
 #include "src/util/clock.hpp"
 #include "src/util/disk_space.hpp"
@@ -31,7 +31,7 @@ namespace {
 /// The atlas's model as a person reads it: a built-in's name, or a run-time model's with the
 /// model file it came from (the job keeps its source: src/job/job_parser.cpp).
 std::string model_provenance(const std::string& model, const std::string& job_text) {
-  if (model.find('@') == std::string::npos) return model;
+  if (model_display_name(model) == model) return model;  // a built-in
   std::string origin = "a model file";
   try {
     const toml::table job = toml::parse(job_text);
@@ -39,7 +39,7 @@ std::string model_provenance(const std::string& model, const std::string& job_te
   } catch (const std::exception&) {
   }
   return fmt::format("{} (from {}, compiled at run time; its source is in the atlas's job_text, key {})", model_display_name(model),
-                     origin, model.substr(model.find('@') + 1));
+                     origin, model.substr(model_display_name(model).size() + 1));
 }
 
 }  // namespace

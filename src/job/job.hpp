@@ -44,6 +44,7 @@ struct Job {
   std::string source;  ///< the job file's path (for messages)
   std::string title, description;  ///< the job's own words about itself (the atlas's title)
   std::string model;
+  std::string model_source;  ///< a model compiled at run time: its text (empty for a built-in model)
   std::vector<double> parameters;     ///< every model parameter (defaults filled in)
   std::vector<double> initial_state;  ///< every component
   std::vector<Axis> axes;             ///< outermost first

@@ -441,6 +441,7 @@ const ModelInfo& job_model(toml::table& root, const Reader& r, const std::string
   }
   root.insert_or_assign("model", name);
   job.model = model.name;
+  job.model_source = text.text;
   return model;
 }
 

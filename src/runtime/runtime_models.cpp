@@ -39,13 +39,12 @@ const ModelInfo& load_runtime_model(const ModelSource& src) {
   fill(&e);
   const std::string name = e.info.name;
   e.info.name += "@" + key;
+  e.info.origin = src.origin;
   if (built)
     spdlog::info("model {} ({}) compiled in {:.1f} s into {} (headers of {})", name, src.origin, seconds, object, t.include_dir);
   else
     spdlog::info("model {} ({}) from the cache, {}", name, src.origin, object);
   return register_model_entry(std::move(e)).info;
 }
-
-std::string model_display_name(const std::string& key) { return key.substr(0, key.find('@')); }
 
 }  // namespace odeatlas

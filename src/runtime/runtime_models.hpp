@@ -12,7 +12,4 @@ namespace odeatlas {
 /// by its key. InputError for a model that does not compile or load, naming its origin.
 const ModelInfo& load_runtime_model(const ModelSource& source);
 
-/// The name the model file gave its model (the key without "@HASH").
-std::string model_display_name(const std::string& key);
-
 }  // namespace odeatlas
