@@ -138,7 +138,13 @@ add_library(odeatlas_core STATIC
   src/cli/status_command.cpp
   src/cli/trace_command.cpp
   src/cli/upgrade_command.cpp
+  src/equations/equation_info.cpp
+  src/equations/equation_model.cpp
+  src/equations/expression.cpp
+  src/equations/math_functions.cpp
+  src/equations/model_header.cpp
   src/fields/field_table.cpp
+  src/job/equation_table.cpp
   src/job/job_difference.cpp
   src/job/job_parser.cpp
   src/job/resolved_settings.cpp

@@ -34,8 +34,22 @@ int ModelInfo::event_index(const std::string& event) const {
 
 int ModelInfo::component_index(const std::string& component) const {
   for (int i = 0; i < dimension; ++i)
-    if (component == "y" + std::to_string(i + 1)) return i;
-  throw InputError("'" + component + "' is not a state component of " + name + " (y1..y" + std::to_string(dimension) + ")");
+    if (component == "y" + std::to_string(i + 1) || component == state_name(i)) return i;
+  throw InputError("'" + component + "' is not a state component of " + model_display_name(name) + ": it has " +
+                   std::to_string(dimension) + " (" + component_names() + ")");
+}
+
+std::string ModelInfo::state_name(int i) const {
+  return i >= 0 && static_cast<std::size_t>(i) < states.size() ? states[static_cast<std::size_t>(i)] : std::string();
+}
+
+std::string ModelInfo::component_names() const {
+  std::string out = dimension == 1 ? "y1" : "y1..y" + std::to_string(dimension);
+  if (!states.empty()) {
+    out += ", or ";
+    for (std::size_t i = 0; i < states.size(); ++i) out += (i ? ", " : "") + states[i];
+  }
+  return out;
 }
 
 void ModelInfo::check_parameter(int index, double value) const {

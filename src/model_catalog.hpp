@@ -13,6 +13,8 @@ struct ModelInfo {
   std::string name;
   std::string description;
   int dimension = 0;
+  /// The components' own names, when the model gives them (`states`); y1..yN name them always.
+  std::vector<std::string> states;
   std::vector<ParameterSpec> parameters;
   std::vector<EventSpec> events;
   /// The model's own check of parameter relations (nullptr: none); a message when invalid.
@@ -29,8 +31,12 @@ struct ModelInfo {
   int parameter_index(const std::string& parameter) const;
   /// Index of the named event; InputError listing the known ones otherwise.
   int event_index(const std::string& event) const;
-  /// Index of the named state component (y1..yN); InputError otherwise.
+  /// Index of the named state component (y1..yN, or the model's name for it); InputError otherwise.
   int component_index(const std::string& component) const;
+  /// The model's name for component i; empty when it gives none.
+  std::string state_name(int i) const;
+  /// "y1..y3" or "y1..y2, or x, v", for messages.
+  std::string component_names() const;
   std::vector<double> default_parameters() const;
   /// InputError naming the parameter when `value` is outside its physical range.
   void check_parameter(int index, double value) const;

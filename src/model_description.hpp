@@ -15,6 +15,10 @@ struct has_invalid : std::false_type {};
 template <class M>
 struct has_invalid<M, std::void_t<decltype(&M::invalid)>> : std::true_type {};
 template <class M, class = void>
+struct has_states : std::false_type {};
+template <class M>
+struct has_states<M, std::void_t<decltype(M::states)>> : std::true_type {};
+template <class M, class = void>
 struct has_second_period : std::false_type {};
 template <class M>
 struct has_second_period<M, std::void_t<decltype(&M::second_period)>> : std::true_type {};
@@ -27,6 +31,10 @@ ModelInfo describe() {
   info.name = M::name;
   info.description = M::description;
   info.dimension = M::dimension;
+  if constexpr (detail::has_states<M>::value) {
+    static_assert(sizeof(M::states) / sizeof(M::states[0]) == M::dimension, "a model's states name each component once");
+    for (const char* s : M::states) info.states.push_back(s);
+  }
   for (const ParameterSpec& p : M::parameters) info.parameters.push_back(p);
   if constexpr (event_count_v<M> > 0)
     for (const EventSpec& e : M::events) info.events.push_back(e);

@@ -27,6 +27,7 @@ add_executable(test_host
   src/test_early_stop.cpp
   src/test_grazing_analysis.cpp
   src/test_huge_pages.cpp
+  src/test_equations.cpp
   src/test_jobs.cpp
   src/test_line_sampling.cpp
   src/test_model_source.cpp
@@ -81,6 +82,9 @@ set_tests_properties(scan.early_stop PROPERTIES TIMEOUT 900)
 
 # Grazing lines and focal points (against a scipy stable-manifold reference), trace figures.
 # Models compiled at run time from model files (the configure-time compiler, a cache per test).
+add_test(NAME cli.model_equations
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_model_equations.py $<TARGET_FILE:odeatlas>)
+set_tests_properties(cli.model_equations PROPERTIES TIMEOUT 900)
 add_test(NAME cli.model_file
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_model_file.py $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(cli.model_file PROPERTIES TIMEOUT 900)

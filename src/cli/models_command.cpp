@@ -32,6 +32,7 @@ std::string model_source_of(const Job& job) {
 void print_models(std::ostream& out, const ModelsArguments& a) {
   if (!a.model_file.empty() && !a.job.empty()) throw InputError("models: --model-file or --job, not both");
   if (a.source && a.model_file.empty() && a.job.empty()) throw InputError("models: --source needs --job or --model-file");
+  if (!a.sets.empty() && a.job.empty()) throw InputError("models: --set needs --job");
   std::vector<ModelInfo> models = model_catalog();
   std::string from;
   if (!a.model_file.empty()) {
@@ -44,17 +45,19 @@ void print_models(std::ostream& out, const ModelsArguments& a) {
     from = ", from " + a.model_file + ", compiled at run time";
   }
   if (!a.job.empty()) {
-    const Job job = load_job(a.job);
+    const Job job = load_job(a.job, a.sets);
     if (a.source) {
       out << model_source_of(job);
       return;
     }
     models = {find_model(job.model)};
-    if (!job.model_source.empty()) from = ", the model file of " + a.job + ", compiled at run time";
+    const std::string& origin = models.front().origin;
+    const bool equations = origin.size() > 8 && origin.compare(origin.size() - 8, 8, " [model]") == 0;
+    if (!job.model_source.empty()) from = (equations ? ", the [model] of " : ", the model file of ") + a.job + ", compiled at run time";
   }
   for (const ModelInfo& m : models) {
     const std::string name = model_display_name(m.name);
-    out << fmt::format("{}  (dimension {}, state y1..y{}){}\n  {}\n", name, m.dimension, m.dimension, from, m.description);
+    out << fmt::format("{}  (dimension {}, state {}){}\n  {}\n", name, m.dimension, m.component_names(), from, m.description);
     out << "  parameters:\n";
     for (const ParameterSpec& p : m.parameters)
       out << fmt::format("    {:<10} default {:<12.10g} [{}]  {}\n", p.name, p.default_value, p.unit, p.description);

@@ -3,6 +3,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace odeatlas {
 
@@ -10,6 +11,7 @@ struct ModelsArguments {
   std::string model_file;  ///< describe this model file's model alone (compiled at run time)
   std::string job;         ///< describe the model of this job alone
   bool source = false;     ///< print the model's source (with --job or --model-file) instead
+  std::vector<std::string> sets;  ///< KEY=VALUE overrides of the job (as `run --set`)
 };
 
 /// Every built-in model, or the one of a model file or a job; or that model's source text.

@@ -13,7 +13,11 @@
 #include <set>
 #include <sstream>
 
+#include "src/equations/equation_info.hpp"
+#include "src/equations/model_header.hpp"
+#include "src/job/equation_table.hpp"
 #include "src/job/job_limits.hpp"
+#include "src/job/toml_reader.hpp"
 #include "src/model_catalog.hpp"
 #include "src/runtime/runtime_models.hpp"
 #include "src/solver_keys.hpp"
@@ -24,129 +28,6 @@
 namespace odeatlas {
 
 namespace {
-
-/// Nodes put in by `--set`, with the override that did it (copies lose their source).
-using OverrideOrigins = std::map<const toml::node*, std::string>;
-
-/// Where a node came from: "job.toml:12" or "--set solver.rtol=1e-8 (on job.toml)".
-std::string origin(const toml::node& n, const std::string& source, const OverrideOrigins& overrides) {
-  const auto it = overrides.find(&n);
-  if (it != overrides.end()) return it->second;
-  if (!n.source().path) return "--set";
-  return source + ":" + std::to_string(n.source().begin.line);
-}
-
-/// Typed, checked access to the job's TOML tree with messages naming key and line.
-class Reader {
- public:
-  Reader(std::string source, const OverrideOrigins& overrides) : source_(std::move(source)), overrides_(overrides) {}
-
-  [[noreturn]] void fail(const toml::node& n, const std::string& key, const std::string& what) const {
-    throw InputError(origin(n, source_, overrides_) + ": " + key + ": " + what);
-  }
-
-  /// A number: an integer, a float, or a string "p/q" (an exact ratio such as "4/3").
-  double number(const toml::node& n, const std::string& key) const {
-    std::optional<double> v;
-    if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
-    else if (n.is_floating_point()) v = n.as_floating_point()->get();
-    else if (n.is_string()) v = ratio(n.as_string()->get());
-    if (!v) fail(n, key, std::string("expected a number, got ") + type_name(n));
-    if (!std::isfinite(*v)) fail(n, key, "must be finite");
-    return *v;
-  }
-
-  long long integer(const toml::node& n, const std::string& key, long long lowest, long long highest) const {
-    if (!n.is_integer()) fail(n, key, std::string("expected an integer, got ") + type_name(n));
-    const long long v = n.as_integer()->get();
-    if (v < lowest || v > highest)
-      fail(n, key, std::to_string(v) + " is out of range [" + std::to_string(lowest) + ", " + std::to_string(highest) + "]");
-    return v;
-  }
-
-  bool boolean(const toml::node& n, const std::string& key) const {
-    if (!n.is_boolean()) fail(n, key, std::string("expected true or false, got ") + type_name(n));
-    return n.as_boolean()->get();
-  }
-
-  std::string string(const toml::node& n, const std::string& key) const {
-    if (!n.is_string()) fail(n, key, std::string("expected a string, got ") + type_name(n));
-    return n.as_string()->get();
-  }
-
-  const toml::table& table(const toml::node& n, const std::string& key) const {
-    if (!n.is_table()) fail(n, key, std::string("expected a table, got ") + type_name(n));
-    return *n.as_table();
-  }
-
-  const toml::array& array(const toml::node& n, const std::string& key) const {
-    if (!n.is_array()) fail(n, key, std::string("expected an array, got ") + type_name(n));
-    return *n.as_array();
-  }
-
-  std::vector<double> numbers(const toml::node& n, const std::string& key) const {
-    std::vector<double> v;
-    const toml::array& a = array(n, key);
-    for (std::size_t i = 0; i < a.size(); ++i) v.push_back(number(a[i], key + "[" + std::to_string(i) + "]"));
-    return v;
-  }
-
-  /// A number or an array of numbers.
-  std::vector<double> number_or_numbers(const toml::node& n, const std::string& key) const {
-    if (n.is_array()) return numbers(n, key);
-    return {number(n, key)};
-  }
-
-  void only(const toml::table& t, const std::string& prefix, std::initializer_list<const char*> allowed) const {
-    for (const auto& [k, v] : t) {
-      bool ok = false;
-      for (const char* a : allowed) ok = ok || k.str() == a;
-      if (!ok) {
-        std::string list;
-        for (const char* a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
-        fail(v, prefix + std::string(k.str()), "unknown key (allowed here: " + list + ")");
-      }
-    }
-  }
-
-  /// Runs f, prefixing an InputError it throws with the node's origin and key.
-  template <class F>
-  auto located(const toml::node& n, const std::string& key, F&& f) const {
-    try {
-      return f();
-    } catch (const InputError& e) {
-      fail(n, key, e.what());
-    }
-  }
-
-  static std::optional<double> ratio(const std::string& s) {
-    const std::size_t slash = s.find('/');
-    if (slash == std::string::npos) return std::nullopt;
-    char* end = nullptr;
-    const std::string a = s.substr(0, slash), b = s.substr(slash + 1);
-    const double num = std::strtod(a.c_str(), &end);
-    if (a.empty() || *end != '\0') return std::nullopt;
-    const double den = std::strtod(b.c_str(), &end);
-    if (b.empty() || *end != '\0' || den == 0) return std::nullopt;
-    return num / den;
-  }
-
-  static const char* type_name(const toml::node& n) {
-    switch (n.type()) {
-      case toml::node_type::table: return "a table";
-      case toml::node_type::array: return "an array";
-      case toml::node_type::string: return "a string";
-      case toml::node_type::integer: return "an integer";
-      case toml::node_type::floating_point: return "a float";
-      case toml::node_type::boolean: return "a boolean";
-      default: return "a date or time";
-    }
-  }
-
- private:
-  std::string source_;
-  const OverrideOrigins& overrides_;
-};
 
 /// Records `origin_name` as where `n` and everything inside it came from.
 void mark_origin(const toml::node& n, const std::string& origin_name, OverrideOrigins& origins) {
@@ -220,13 +101,13 @@ void apply_override(toml::table& root, const std::string& assignment, const std:
 
 AxisTarget resolve_target(const ModelInfo& model, const std::string& name) {
   for (int i = 0; i < model.dimension; ++i)
-    if (name == "y" + std::to_string(i + 1)) return {AxisTarget::state, i, name};
+    if (name == "y" + std::to_string(i + 1) || name == model.state_name(i)) return {AxisTarget::state, i, name};
   for (std::size_t i = 0; i < model.parameters.size(); ++i)
     if (name == model.parameters[i].name) return {AxisTarget::parameter, static_cast<int>(i), name};
   std::string known;
   for (const ParameterSpec& p : model.parameters) known += std::string(known.empty() ? "" : ", ") + p.name;
-  throw InputError("'" + name + "' is neither a parameter of " + model.name + " (" + known + ") nor a state component (y1..y" +
-                   std::to_string(model.dimension) + ")");
+  throw InputError("'" + name + "' is neither a parameter of " + model_display_name(model.name) + " (" + known +
+                   ") nor a state component (" + model.component_names() + ")");
 }
 
 std::vector<double> spaced(const Reader& r, const toml::node& n, const std::string& key, bool logarithmic) {
@@ -407,8 +288,41 @@ namespace {
 /// header, `model_file` (relative to the job file). The canonical text keeps a model file's
 /// text as `model_source` and its path as `model_origin`, so that an atlas holds the model it
 /// was made with, and a job whose model file changed is another job.
-const ModelInfo& job_model(toml::table& root, const Reader& r, const std::string& source, Job& job) {
+/// A [model] table: its description, for checking the rest of the job against; the job
+/// compiles it once all of it is checked (compile_equations). The canonical text keeps the
+/// table itself.
+const ModelInfo& equation_model(const toml::table& root, const Reader& r, std::optional<equations::EquationModel>& equations) {
+  for (const char* k : {"model_file", "model_source"})
+    if (const toml::node* n = root.get(k)) r.fail(*n, k, "and a [model] table both given; a job has one model");
+  equations = read_equation_table(r, *root.get("model")->as_table());
+  if (const toml::node* n = root.get("specialize")) r.boolean(*n, "specialize");
+  return equations::describe_equations(*equations);
+}
+
+/// The checked job's [model], written as a model header (its fixed parameters compiled in with
+/// `specialize = true`) and compiled, or loaded from the cache.
+void compile_equations(const toml::table& root, const Reader& r, const std::string& source,
+                       const equations::EquationModel& m, Job& job) {
+  equations::Specialization special;
+  if (const toml::node* n = root.get("specialize"); n && n->value_or(false)) {
+    for (std::size_t i = 0; i < m.parameters.size(); ++i) special.fixed.push_back(job.parameters[i]);
+    for (const Axis& a : job.axes)
+      for (const AxisTarget& t : a.targets)
+        if (t.kind == AxisTarget::parameter) special.fixed[static_cast<std::size_t>(t.index)].reset();
+  }
+  const ModelSource text{equations::model_header(m, special), source + " [model]"};
+  const ModelInfo& model = *r.located(*root.get("model"), "model", [&] { return &load_runtime_model(text); });
+  job.model = model.name;
+  job.model_source = text.text;
+}
+
+const ModelInfo& job_model(toml::table& root, const Reader& r, const std::string& source, Job& job,
+                           std::optional<equations::EquationModel>& equations) {
   const toml::node* model_node = root.get("model");
+  if (model_node && model_node->is_table()) return equation_model(root, r, equations);
+  if (const toml::node* n = root.get("specialize"))
+    r.fail(*n, "specialize", "needs a [model] table (the parameters of a model header are its members; odeatlas compiles in "
+                             "only those of equations it wrote)");
   const toml::node* file_node = root.get("model_file");
   const toml::node* source_node = root.get("model_source");
   if (!file_node && !source_node) {
@@ -452,7 +366,13 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
   try {
     root = toml::parse(text, source);
   } catch (const toml::parse_error& e) {
-    throw InputError(source + ":" + std::to_string(e.source().begin.line) + ": not valid TOML: " + std::string(e.description()));
+    const std::string what(e.description()), where = source + ":" + std::to_string(e.source().begin.line) + ": ";
+    // A key given twice (a parameter of a [model] named twice, say) is common enough to say so plainly.
+    const std::size_t redefine = what.find("cannot redefine existing");
+    const std::size_t open = what.find('\'', redefine), close = what.rfind('\'');
+    if (redefine != std::string::npos && open != std::string::npos && close > open)
+      throw InputError(where + what.substr(open + 1, close - open - 1) + ": is given twice (a key names one thing once)");
+    throw InputError(where + "not valid TOML: " + what);
   }
   OverrideOrigins origins;
   for (const std::string& o : overrides) {
@@ -465,13 +385,14 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
     }
   }
   const Reader r(source, origins);
-  r.only(root, "", {"model", "model_file", "model_source", "model_origin", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output", "bench"});
+  r.only(root, "", {"model", "model_file", "model_source", "model_origin", "specialize", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output", "bench"});
   Job job;
   job.source = source;
   if (auto* n = root.get("title")) job.title = r.string(*n, "title");
   if (auto* n = root.get("description")) job.description = r.string(*n, "description");
 
-  const ModelInfo& model = job_model(root, r, source, job);
+  std::optional<equations::EquationModel> equations;
+  const ModelInfo& model = job_model(root, r, source, job, equations);
   const toml::node* model_node = root.get("model");
   job.parameters = model.default_parameters();
   job.initial_state.assign(static_cast<std::size_t>(model.dimension), 0.0);
@@ -616,6 +537,8 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
   if (total > static_cast<long double>(max_problems))
     throw InputError(fmt::format("{}: the axes and ensemble make {:.4g} problems (their product); one atlas holds at most {:.0e}",
                                  source, static_cast<double>(total), max_problems));
+
+  if (equations) compile_equations(root, r, source, *equations, job);
 
   std::ostringstream canonical;
   canonical << root;
