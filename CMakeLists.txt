@@ -30,6 +30,9 @@ if(ODEATLAS_WITH_CUDA)
   if(NOT DEFINED CMAKE_CUDA_ARCHITECTURES)
     set(CMAKE_CUDA_ARCHITECTURES 90)  # must precede enable_language; Hopper (H100/H200)
   endif()
+  # The shared runtime: models compiled at run time (src/runtime) call it from their shared
+  # objects, which must reach the same one (a static runtime's symbols are not exported).
+  set(CMAKE_CUDA_RUNTIME_LIBRARY Shared)
   enable_language(CUDA)
   set(CMAKE_CUDA_STANDARD 17)
   set(CMAKE_CUDA_STANDARD_REQUIRED ON)
@@ -86,6 +89,11 @@ set(ODEATLAS_FP_BUILD "${CMAKE_CXX_COMPILER_ID}-${CMAKE_CXX_COMPILER_VERSION}:${
 # Models compiled at run time get the same compiler and flags as the built-in ones
 # (src/runtime/toolchain.hpp), and OpenMP's.
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_odeatlas_build_type}} ${OpenMP_CXX_FLAGS}" ODEATLAS_RUNTIME_FLAGS)
+# With CUDA, their CUDA entries too, against the toolkit's headers, and their kernels with NVRTC.
+set(ODEATLAS_CUDA_INCLUDE_DIR "")
+if(ODEATLAS_WITH_CUDA)
+  list(GET CUDAToolkit_INCLUDE_DIRS 0 ODEATLAS_CUDA_INCLUDE_DIR)
+endif()
 configure_file(src/runtime/toolchain.cpp.in ${CMAKE_BINARY_DIR}/generated/runtime_toolchain.cpp @ONLY)
 add_custom_target(odeatlas_source_hashes
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUTPUT=${CMAKE_BINARY_DIR}/generated/source_hashes.cpp
@@ -196,7 +204,13 @@ if(ODEATLAS_WITH_CUDA)
   list(FILTER model_cuda_units INCLUDE REGEX "\\.cu$")
   set_source_files_properties(${model_cuda_units} PROPERTIES
                               COMPILE_DEFINITIONS "ODEATLAS_CUDA_MIN_BLOCKS=${ODEATLAS_CUDA_MIN_BLOCKS}")
-  target_link_libraries(odeatlas_core PUBLIC CUDA::cudart_static)
+  target_link_libraries(odeatlas_core PUBLIC CUDA::cudart)
+  # Models compiled at run time: their kernels through NVRTC (loaded when needed, so odeatlas
+  # starts where it is not installed) and the runtime API's libraries.
+  target_sources(odeatlas_core PRIVATE src/runtime/cuda_kernel_compiler.cpp src/runtime/cuda_kernel_library.cpp
+                                       src/runtime/nvrtc_compiler.cpp)
+  set_property(SOURCE src/runtime/nvrtc_compiler.cpp APPEND PROPERTY COMPILE_DEFINITIONS
+               ODEATLAS_NVRTC_LIBRARY="${CUDAToolkit_LIBRARY_DIR}/libnvrtc.so")
   # FP64 hardware counters of `odeatlas bench`; without CUPTI, a stand-in that says so.
   target_sources(odeatlas_core PRIVATE src/backends/fp64_counters.cpp)
   if(ODEATLAS_WITH_CUPTI)
@@ -223,7 +237,8 @@ install(PROGRAMS deploy/workstation/odeatlas-local.sh DESTINATION ${CMAKE_INSTAL
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # The headers a model compiled at run time needs (src/runtime/toolchain.hpp finds them here).
 install(DIRECTORY kernels models DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/include FILES_MATCHING PATTERN "*.hpp")
-install(DIRECTORY src DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/include FILES_MATCHING PATTERN "*.hpp")
+install(DIRECTORY src DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/include FILES_MATCHING PATTERN "*.hpp" PATTERN "*.cuh")
+install(DIRECTORY src/runtime/nvrtc_std DESTINATION ${CMAKE_INSTALL_DATADIR}/odeatlas/include/src/runtime)
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 # --- Tests -------------------------------------------------------------------------------------

@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   models->add_option("--model-file", models_args.model_file, "a model header (docs/models.md): describe its model (compiled at run time)");
   models->add_option("--job", models_args.job, "a job file: describe its model");
   models->add_flag("--source", models_args.source, "print the model's source (with --job or --model-file)");
+  models->add_option("--cuda-arch", models_args.cuda_arch,
+                     "compile the model's CUDA kernels for sm_N with NVRTC (no GPU needed) and report their registers and spills")
+      ->check(CLI::Range(50, 200));
   models->add_option("--set", models_args.sets, "KEY=VALUE override of the job, as for run (repeatable; with --job)");
   CLI::App* fields = app.add_subcommand("fields", "list the fields a job may record (output.fields)");
   bool fields_markdown = false;

@@ -8,6 +8,7 @@ namespace odeatlas {
 /// Propagates the fifth-order solution; the embedded fourth-order one gives the error estimate.
 struct CashKarp45 {
   static constexpr const char* name = "rkck45";
+  static constexpr const char* cxx_type = "odeatlas::CashKarp45";  // for kernels named at run time (NVRTC)
   static constexpr int stages = 6;
   static constexpr int order = 5;
   static constexpr int error_order = 4;  // the step-size exponent is 1/(error_order+1)

@@ -8,6 +8,7 @@ namespace odeatlas {
 
 struct DormandPrince54 {
   static constexpr const char* name = "dopri5";
+  static constexpr const char* cxx_type = "odeatlas::DormandPrince54";  // for kernels named at run time (NVRTC)
   static constexpr int stages = 7;
   static constexpr int order = 5;
   static constexpr int error_order = 4;

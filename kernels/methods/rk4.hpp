@@ -7,6 +7,7 @@ namespace odeatlas {
 
 struct Rk4 {
   static constexpr const char* name = "rk4";
+  static constexpr const char* cxx_type = "odeatlas::Rk4";  // for kernels named at run time (NVRTC)
   static constexpr int stages = 4;
   static constexpr int order = 4;
   static constexpr bool adaptive = false;  // no embedded estimate: steps are fixed

@@ -7,10 +7,9 @@
 
 #include <unordered_map>
 
-namespace odeatlas {
+#include "src/backends/cuda_block.hpp"
 
-/// Threads of a block of every batch kernel.
-constexpr int threads_per_block = 128;
+namespace odeatlas {
 
 /// Throws std::runtime_error naming `what` when e is an error.
 void check_cuda(cudaError_t e, const char* what);

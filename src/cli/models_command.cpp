@@ -9,6 +9,10 @@
 #include "src/job/job_parser.hpp"
 #include "src/model_catalog.hpp"
 #include "src/runtime/runtime_models.hpp"
+#if defined(ODEATLAS_HAVE_CUDA)
+#include "src/runtime/cuda_kernel_compiler.hpp"
+#include "src/runtime/nvrtc_compiler.hpp"
+#endif
 #include "src/runtime/toolchain.hpp"
 #include "src/util/errors.hpp"
 
@@ -27,12 +31,36 @@ std::string model_source_of(const Job& job) {
   return text.str();
 }
 
+/// `--cuda-arch N`: every CUDA kernel of a model compiled at run time, compiled for sm_N with
+/// NVRTC (or from the cache), and what ptxas says each uses.
+void print_cuda_kernels(std::ostream& out, const ModelSource& src, const ModelInfo& m, int arch) {
+#if defined(ODEATLAS_HAVE_CUDA)
+  const std::string type = model_type(src);
+  const std::vector<std::string> expressions = all_kernel_expressions(type, m.variational);
+  const CudaKernelObject k = cuda_kernels(src, runtime_model_key(src), arch, expressions);
+  out << fmt::format("CUDA kernels of {} for sm_{} (NVRTC {}), {}:\n", model_display_name(m.name), arch, nvrtc_version(),
+                     k.built ? fmt::format("compiled in {:.1f} s", k.seconds) : std::string("from the cache"));
+  const std::vector<std::string> resources = kernel_resources(k);
+  for (std::size_t i = 0; i < expressions.size(); ++i) {
+    std::string name = expressions[i].substr(expressions[i].find('<'));
+    for (const std::string& drop : {std::string("odeatlas::"), type + ", ", ", " + type})
+      for (std::size_t at; (at = name.find(drop)) != std::string::npos;) name.erase(at, drop.size());
+    out << fmt::format("  {:<72} {}\n", (expressions[i].find("trace_kernel") != std::string::npos ? "trace" : "batch") + name,
+                       resources[i]);
+  }
+#else
+  (void)out, (void)src, (void)m, (void)arch;
+  throw InputError("models: --cuda-arch: this odeatlas was built without CUDA");
+#endif
+}
+
 }  // namespace
 
 void print_models(std::ostream& out, const ModelsArguments& a) {
   if (!a.model_file.empty() && !a.job.empty()) throw InputError("models: --model-file or --job, not both");
   if (a.source && a.model_file.empty() && a.job.empty()) throw InputError("models: --source needs --job or --model-file");
   if (!a.sets.empty() && a.job.empty()) throw InputError("models: --set needs --job");
+  if (a.cuda_arch && a.model_file.empty() && a.job.empty()) throw InputError("models: --cuda-arch needs --job or --model-file");
   std::vector<ModelInfo> models = model_catalog();
   std::string from;
   if (!a.model_file.empty()) {
@@ -43,6 +71,7 @@ void print_models(std::ostream& out, const ModelsArguments& a) {
     }
     models = {load_runtime_model(src)};
     from = ", from " + a.model_file + ", compiled at run time";
+    if (a.cuda_arch) return print_cuda_kernels(out, src, models.front(), a.cuda_arch);
   }
   if (!a.job.empty()) {
     const Job job = load_job(a.job, a.sets);
@@ -51,6 +80,11 @@ void print_models(std::ostream& out, const ModelsArguments& a) {
       return;
     }
     models = {find_model(job.model)};
+    if (a.cuda_arch) {
+      if (job.model_source.empty())
+        throw InputError("models: --cuda-arch: " + job.model + " is built in; its kernels are compiled into odeatlas");
+      return print_cuda_kernels(out, {job.model_source, models.front().origin}, models.front(), a.cuda_arch);
+    }
     const std::string& origin = models.front().origin;
     const bool equations = origin.size() > 8 && origin.compare(origin.size() - 8, 8, " [model]") == 0;
     if (!job.model_source.empty()) from = (equations ? ", the [model] of " : ", the model file of ") + a.job + ", compiled at run time";

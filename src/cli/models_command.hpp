@@ -12,6 +12,7 @@ struct ModelsArguments {
   std::string job;         ///< describe the model of this job alone
   bool source = false;     ///< print the model's source (with --job or --model-file) instead
   std::vector<std::string> sets;  ///< KEY=VALUE overrides of the job (as `run --set`)
+  int cuda_arch = 0;  ///< compile the model's CUDA kernels for sm_N (NVRTC) and report their resources
 };
 
 /// Every built-in model, or the one of a model file or a job; or that model's source text.

@@ -70,11 +70,17 @@ void compile_model(const ModelSource& src, const std::string& type, const Toolch
          << "#include \"src/backends/cpu_model_runs.hpp\"\n\n"
          << "extern \"C\" void " << runtime_model_symbol << "(odeatlas::ModelEntry* e) { odeatlas::add_cpu_entries<::" << type
          << ">(*e); }\n";
+    if (t.cuda)  // the CUDA entries: the host code, its kernels from NVRTC (src/runtime/cuda_runtime_entries.hpp)
+      unit << "\n#include \"src/runtime/cuda_runtime_entries.hpp\"\n\n"
+           << "extern \"C\" void " << runtime_cuda_symbol << "(odeatlas::ModelEntry* e, odeatlas::CudaKernelSource* s) {\n"
+           << "  odeatlas::add_runtime_cuda_entries<::" << type << ">(*e, \"" << type << "\", s);\n}\n";
     if (!model || !unit) throw InputError("cannot write the model's sources in " + work.string());
   }
   std::vector<std::string> command{t.compiler};
   command.insert(command.end(), t.flags.begin(), t.flags.end());
-  command.insert(command.end(), {"-I", t.include_dir, (work / "unit.cpp").string(), "-o", out});
+  command.insert(command.end(), {"-I", t.include_dir});
+  if (t.cuda) command.insert(command.end(), {"-I", t.cuda_include_dir});
+  command.insert(command.end(), {(work / "unit.cpp").string(), "-o", out});
   const std::string log = (work / "compiler.log").string();
   const int status = run(command, log);
   if (status != 0) {

@@ -11,6 +11,8 @@ namespace odeatlas {
 
 /// The C function a compiled model exports: fills a ModelEntry (src/backends/model_entry.hpp).
 constexpr const char* runtime_model_symbol = "odeatlas_runtime_model_v1";
+/// And, in a build with CUDA, its CUDA entries: fills them, the kernels from a CudaKernelSource.
+constexpr const char* runtime_cuda_symbol = "odeatlas_runtime_cuda_v1";
 
 /// Compiles the model of type `type` into the shared object `out`; InputError with the
 /// compiler's messages (which name the model's origin and its lines) when it does not compile.

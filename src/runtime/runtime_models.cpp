@@ -8,6 +8,9 @@
 
 #include "src/backends/model_entry.hpp"
 #include "src/runtime/model_compiler.hpp"
+#if defined(ODEATLAS_HAVE_CUDA)
+#include "src/runtime/cuda_kernel_library.hpp"
+#endif
 #include "src/runtime/object_cache.hpp"
 #include "src/runtime/toolchain.hpp"
 #include "src/util/build_info.hpp"
@@ -16,13 +19,31 @@
 
 namespace odeatlas {
 
-const ModelInfo& load_runtime_model(const ModelSource& src) {
-  const std::string type = model_type(src);
+namespace {
+
+/// In a build with CUDA, the model's CUDA entries, its kernels compiled by NVRTC when first used.
+void add_cuda_entries(void* handle, const ModelSource& src, const std::string& key, ModelEntry& e) {
+#if defined(ODEATLAS_HAVE_CUDA)
+  using Fill = void (*)(ModelEntry*, CudaKernelSource*);
+  if (const Fill fill = reinterpret_cast<Fill>(dlsym(handle, runtime_cuda_symbol))) fill(&e, cuda_kernel_source(src, key));
+#else
+  (void)handle, (void)src, (void)key, (void)e;
+#endif
+}
+
+}  // namespace
+
+std::string runtime_model_key(const ModelSource& src) {
   const Toolchain t = runtime_toolchain();
   // Everything that decides the object: the source, its type, the compiler and flags, the
   // headers, and this odeatlas.
-  const std::string key =
-      fnv1a_hex(src.text + "\n" + type + "\n" + t.description() + "\n" + t.include_dir + "\n" + version_string());
+  return fnv1a_hex(src.text + "\n" + model_type(src) + "\n" + t.description() + "\n" + t.include_dir + "\n" + version_string());
+}
+
+const ModelInfo& load_runtime_model(const ModelSource& src) {
+  const std::string type = model_type(src);
+  const Toolchain t = runtime_toolchain();
+  const std::string key = runtime_model_key(src);
   for (const ModelEntry& e : runtime_model_entries())
     if (e.info.name.size() > key.size() && e.info.name.compare(e.info.name.size() - key.size(), key.size(), key) == 0)
       return e.info;
@@ -37,6 +58,7 @@ const ModelInfo& load_runtime_model(const ModelSource& src) {
   if (!fill) throw InputError(object + ": not a compiled odeatlas model (no " + runtime_model_symbol + ")");
   ModelEntry e;
   fill(&e);
+  add_cuda_entries(handle, src, key, e);
   const std::string name = e.info.name;
   e.info.name += "@" + key;
   e.info.origin = src.origin;

@@ -12,4 +12,8 @@ namespace odeatlas {
 /// by its key. InputError for a model that does not compile or load, naming its origin.
 const ModelInfo& load_runtime_model(const ModelSource& source);
 
+/// The key of the model's compiled objects in the cache: its source and type, the toolchain, the
+/// headers and this odeatlas.
+std::string runtime_model_key(const ModelSource& source);
+
 }  // namespace odeatlas

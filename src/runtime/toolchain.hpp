@@ -12,6 +12,11 @@ struct Toolchain {
   std::string compiler;              ///< ODEATLAS_CXX, or the configure-time compiler
   std::vector<std::string> flags;    ///< optimisation, OpenMP, -std, -fPIC -shared
   std::string include_dir;           ///< ODEATLAS_INCLUDE_DIR, the install's, or the source tree's
+  /// CUDA's headers (ODEATLAS_CUDA_INCLUDE_DIR, else the toolkit this binary was built with);
+  /// empty in a build without CUDA. A model's CUDA entries are compiled against them, and its
+  /// kernels (NVRTC) against their libcu++.
+  std::string cuda_include_dir;
+  bool cuda = false;                 ///< whether this binary has the CUDA backend
   std::string description() const;   ///< compiler and flags in one line (part of the cache key)
 };
 

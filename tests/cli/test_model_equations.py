@@ -171,6 +171,36 @@ class Equations(unittest.TestCase):
             self.assertAlmostEqual(got, want, delta=1e-6 * max(1.0, abs(want)))
 
 
+class CudaKernels(unittest.TestCase):
+    """The shipped example models' CUDA kernels compiled with NVRTC, which needs no GPU (a build
+    with CUDA only: a CPU-only build says it has none)."""
+
+    def test_the_examples_compile_for_the_gpu(self):
+        d = tempfile.mkdtemp(prefix="odeatlas-nvrtc-")
+        env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(d, "cache"))
+        jobs = [("examples/van_der_pol.toml", True), ("examples/pendulum_stop.toml", False), ("examples/rossler.toml", True),
+                ("bench/km_single_frequency_model_file.toml", True)]
+        for job, variational in jobs:
+            p = odeatlas("models", "--job", os.path.join(ROOT, "jobs", *job.split("/")), "--cuda-arch", "90", env=env,
+                         check=False)
+            if p.returncode == 2 and "built without CUDA" in p.stderr:
+                shutil.rmtree(d)
+                self.skipTest("a build without CUDA")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            self.assertIn("for sm_90 (NVRTC", p.stdout)
+            self.assertIn("compiled in", p.stdout)
+            kernels = [line for line in p.stdout.split("\n") if line.startswith("  ")]
+            # Every method's batch kernels (both transients, both register budgets), plain and
+            # variational where the model has a variational equation, and its trace kernel.
+            self.assertEqual(len(kernels), 3 * (8 if variational else 4) + 3, p.stdout)
+            for line in kernels:
+                self.assertRegex(line, r"\d+ registers, \d+ bytes stack frame", line)
+            self.assertEqual("Tangent" in p.stdout, variational)
+            again = odeatlas("models", "--job", os.path.join(ROOT, "jobs", *job.split("/")), "--cuda-arch", "90", env=env)
+            self.assertIn("from the cache", again.stdout)
+        shutil.rmtree(d)
+
+
 VDP = os.path.join(ROOT, "jobs", "examples", "van_der_pol.toml")
 
 

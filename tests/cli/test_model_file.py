@@ -105,11 +105,12 @@ class ModelFile(unittest.TestCase):
         with h5py.File(out, "r") as f:
             self.assertEqual(f["status"][0, 0], 0)
             self.assertAlmostEqual(f["lyapunov"][0, 0], 0.0714, delta=0.004)
-        # It runs on the CPU: no CUDA kernels for a model compiled at run time yet.
         p = odeatlas("run", os.path.join(ROOT, "jobs", "examples", "rossler.toml"), "--out", os.path.join(self.dir, "r2.h5"),
                      "--backend", "cuda", env=self.env, check=False)
         self.assertEqual(p.returncode, 2, p.stderr)
-        self.assertIn("no CUDA kernels yet", p.stderr)
+        # A build without CUDA has no CUDA kernels for it; one with CUDA compiles them (NVRTC),
+        # but not on a machine without a GPU.
+        self.assertTrue("no CUDA kernels yet" in p.stderr or "--backend cuda:" in p.stderr, p.stderr)
         self.assertFalse(os.path.exists(os.path.join(self.dir, "r2.h5")))
 
     def test_events_too(self):

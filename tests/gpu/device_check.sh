@@ -9,7 +9,13 @@ nvidia-smi --query-gpu=name,driver_version,memory.total --format=csv,noheader | 
 (cd /tmp && GTEST_COLOR=no test_gpu) >"$out/test_gpu.txt" 2>&1
 echo "test_gpu exit $?: $(grep -E 'PASSED|FAILED' "$out/test_gpu.txt" | tr '\n' ' ')"
 w=/tmp/runs; mkdir -p $w
-for job in jobs/*demo*.toml jobs/*small*.toml; do
+# Models compiled at run time (jobs/examples: a model file and [model] equations): their CPU
+# object with the machine's C++ compiler against this checkout's headers, their kernels with the
+# toolkit's NVRTC, both cached under /tmp.
+export ODEATLAS_CACHE_DIR=/tmp/odeatlas-cache ODEATLAS_INCLUDE_DIR=$PWD
+[ -d /usr/local/cuda/include ] && export ODEATLAS_CUDA_INCLUDE_DIR=/usr/local/cuda/include
+command -v g++ >/dev/null && export ODEATLAS_CXX=$(command -v g++)
+for job in jobs/*demo*.toml jobs/*small*.toml jobs/examples/*.toml; do
   n=$(basename "$job" .toml)
   s=$(date +%s.%N); mpirun -np 1 odeatlas run "$job" --out $w/$n.gpu.h5 --backend cuda --progress-interval 0 >>"$out/run.txt" 2>&1; rg=$?; e=$(date +%s.%N)
   odeatlas run "$job" --out $w/$n.cpu.h5 --backend cpu --progress-interval 0 >>"$out/run.txt" 2>&1; rc=$?; f=$(date +%s.%N)

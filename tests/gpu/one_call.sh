@@ -2,7 +2,8 @@
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
 # most wanted first: the benchmark table (bench_run.sh), PRV runs with phase timings (whole
-# process), the CUDA-vs-CPU suite, FP64 pipe utilisation of workload 2 (ncu), early stop at the
+# process), the CUDA-vs-CPU suite, models compiled at run time on the GPU (runtime_models.sh:
+# NVRTC, the examples against the CPU, Keller-Miksis as equations), FP64 pipe utilisation of workload 2 (ncu), early stop at the
 # paper's 2048-period transient and the fixed protocol on the campaign sample (2 members), the
 # kernel times of the other builds in VARIANTS (bin/odeatlas_mb*, unpacked over the bundle:
 # tuning_runs.sh; other register budgets, or a change to measure against the bundle's own
@@ -50,6 +51,7 @@ prv() {
 export -f timed prv
 part prv timeout 25 bash -c prv >>"$R/prv_debug.txt" 2>&1
 part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
+part runtime timeout 150 bash "$here/runtime_models.sh" "$B" >"$R/runtime_models.txt" 2>&1
 part ncu timeout 50 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
   --set protocol.transient_periods=8 --set protocol.recorded_periods=4 >/dev/null 2>&1
 part early env RUNS=early timeout 110 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1

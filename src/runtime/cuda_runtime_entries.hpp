@@ -1,0 +1,67 @@
+// The CUDA entries of a model compiled at run time, compiled into its shared object (by the C++
+// compiler, with the CPU entries; src/runtime/model_compiler.cpp): the same host code as a
+// built-in model's (src/backends/cuda_launch.hpp), its kernels compiled by NVRTC and handed over
+// by odeatlas (cuda_kernel_source.hpp).
+#pragma once
+
+#include <string>
+
+#include "kernels/tangent.hpp"
+#include "src/backends/cuda_launch.hpp"
+#include "src/backends/entry_tables.hpp"
+#include "src/runtime/cuda_kernel_source.hpp"
+
+namespace odeatlas {
+
+/// The one model of this shared object: its C++ type's name, and where its kernels come from.
+struct RuntimeCudaModel {
+  static inline std::string type;
+  static inline CudaKernelSource* source = nullptr;
+};
+
+template <class Model>
+struct KernelTypeName {
+  static std::string get() { return RuntimeCudaModel::type; }
+};
+template <class Inner>
+struct KernelTypeName<Tangent<Inner>> {
+  static std::string get() { return "odeatlas::Tangent<" + KernelTypeName<Inner>::get() + ">"; }
+};
+
+/// The kernels NVRTC compiles for the model, by name.
+template <class Method, class Model>
+struct LoadedKernels {
+  BatchKernels batch(Transient t, int device) const {
+    const std::string model = KernelTypeName<Model>::get(), transient = t == Transient::early_stop ? "early_stop" : "fixed";
+    const std::vector<const void*> k = RuntimeCudaModel::source->kernels(
+        device, {batch_kernel_expression(Method::cxx_type, model, 1, transient),
+                 batch_kernel_expression(Method::cxx_type, model, occupancy_min_blocks, transient)});
+    return {k.at(0), k.at(1)};
+  }
+  const void* trace(int device) const {
+    return RuntimeCudaModel::source->kernels(device, {trace_kernel_expression(Method::cxx_type, KernelTypeName<Model>::get())}).at(0);
+  }
+};
+
+template <class Method, class Model>
+void runtime_cuda_batch(const BatchRequest& rq, BatchResult& r, CudaContext& ctx) {
+  cuda_batch_with<Method, Model>(LoadedKernels<Method, Model>{}, rq, r, ctx);
+}
+
+template <class Method, class Model>
+void runtime_cuda_trace(const TraceRequest& rq, TraceResult& out, CudaContext& ctx) {
+  cuda_trace_with<Method, Model>(LoadedKernels<Method, Model>{}, rq, out, ctx);
+}
+
+/// The model's CUDA entries, its kernels from `source` (kept by odeatlas for the process's life).
+template <class Model>
+void add_runtime_cuda_entries(ModelEntry& e, const char* type, CudaKernelSource* source) {
+  RuntimeCudaModel::type = type;
+  RuntimeCudaModel::source = source;
+  fill_entries<Model>(
+      e.cuda_batch, e.cuda_trace,
+      [](auto method, auto model) { return &runtime_cuda_batch<typename decltype(method)::type, typename decltype(model)::type>; },
+      [](auto method, auto model) { return &runtime_cuda_trace<typename decltype(method)::type, typename decltype(model)::type>; });
+}
+
+}  // namespace odeatlas
