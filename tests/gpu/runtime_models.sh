@@ -9,6 +9,8 @@ set -u
 export ODEATLAS_CACHE_DIR=/tmp/odeatlas-cache ODEATLAS_INCLUDE_DIR=$PWD
 [ -d /usr/local/cuda/include ] && export ODEATLAS_CUDA_INCLUDE_DIR=/usr/local/cuda/include
 command -v g++ >/dev/null && export ODEATLAS_CXX=$(command -v g++)
+for f in /usr/local/cuda/lib64/libnvrtc.so.13 /usr/local/cuda/lib64/libnvrtc.so; do [ -e $f ] && export ODEATLAS_NVRTC=$f; done
+echo "compiler ${ODEATLAS_CXX:-none} ($(${ODEATLAS_CXX:-false} --version 2>&1 | head -1)), NVRTC ${ODEATLAS_NVRTC:-none}"
 mkdir -p "$out/runtime"
 for job in jobs/examples/*.toml; do
   n=$(basename "$job" .toml)
