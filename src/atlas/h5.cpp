@@ -62,7 +62,9 @@ void write_raw_attribute(hid_t obj, const std::string& name, hid_t file_type, hi
   if (H5Aexists(obj, name.c_str()) > 0) check(H5Adelete(obj, name.c_str()), "replace attribute " + name);
   Handle space = dims.empty() ? Handle(H5Screate(H5S_SCALAR), "scalar space") : simple_space(dims);
   Handle a(H5Acreate2(obj, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT), "create attribute " + name);
-  check(H5Awrite(a, mem_type, data), "write attribute " + name);
+  bool empty = false;  // an empty list (a model without parameters): the attribute, nothing to write
+  for (const hsize_t d : dims) empty = empty || d == 0;
+  if (!empty) check(H5Awrite(a, mem_type, data), "write attribute " + name);
 }
 
 namespace {

@@ -29,13 +29,14 @@ namespace odeatlas {
 namespace {
 
 /// The atlas's model as a person reads it: a built-in's name, or a run-time model's with the
-/// model file it came from (the job keeps its source: src/job/job_parser.cpp).
+/// model file or the [model] table it came from (the job keeps its source: src/job/job_parser.cpp).
 std::string model_provenance(const std::string& model, const std::string& job_text) {
   if (model_display_name(model) == model) return model;  // a built-in
   std::string origin = "a model file";
   try {
     const toml::table job = toml::parse(job_text);
     if (auto o = job["model_origin"].value<std::string>()) origin = "the model file " + *o;
+    if (job["model"].is_table()) origin = "the equations of the job's [model] table";
   } catch (const std::exception&) {
   }
   return fmt::format("{} (from {}, compiled at run time; its source is in the atlas's job_text, key {})", model_display_name(model),

@@ -201,6 +201,61 @@ class CudaKernels(unittest.TestCase):
         shutil.rmtree(d)
 
 
+class Blowups(unittest.TestCase):
+    def test_a_right_hand_side_that_gives_nan_is_a_status_not_a_crash(self):
+        # x' = -1 from x = x0: log(x) in v' is NaN once x < 0, which happens before t_end = 2
+        # for x0 < 2 (and never for the others).
+        import h5py
+        import numpy as np
+        d = tempfile.mkdtemp(prefix="odeatlas-equations-nan-")
+        job = os.path.join(d, "nan.toml")
+        with open(job, "w") as f:
+            f.write('[initial_state]\nx = 1.0\n[[axes]]\nname = "x"\nlinspace = [0.5, 3.5, 7]\n'
+                    '[protocol]\nt_end = 2.0\n[output]\nfields = ["status", "y_end"]\n'
+                    '[model]\nname = "falls"\nstates = ["x", "v"]\nrhs = { x = "-1", v = "log(x)" }\n')
+        out = os.path.join(d, "nan.h5")
+        env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(d, "cache"))
+        odeatlas("run", job, "--out", out, "--progress-interval", "0", env=env)
+        with h5py.File(out, "r") as f:
+            status = f["status"][()]
+        x0 = np.linspace(0.5, 3.5, 7)
+        self.assertTrue(np.all(status[x0 < 2] == 4), status)   # non_finite
+        self.assertTrue(np.all(status[x0 > 2] == 0), status)   # completed
+        shutil.rmtree(d)
+
+
+class OnTheGpu(unittest.TestCase):
+    """Where a GPU is present: the examples' CUDA kernels (NVRTC) against the CPU."""
+
+    def test_the_examples_on_the_gpu_against_the_cpu(self):
+        import h5py
+        import numpy as np
+        d = tempfile.mkdtemp(prefix="odeatlas-equations-gpu-")
+        env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(d, "cache"))
+        for job in ("van_der_pol.toml", "pendulum_stop.toml", "rossler.toml"):
+            path = os.path.join(ROOT, "jobs", "examples", job)
+            small = ["--set", "axes.0.linspace=" + ("[0, 6, 8]" if "van" in job else "[5, 60, 8]" if "pend" in job else
+                                                   "[2, 10, 8]"), "--progress-interval", "0"]
+            gpu, cpu = os.path.join(d, "gpu.h5"), os.path.join(d, "cpu.h5")
+            p = odeatlas("run", path, "--out", gpu, "--backend", "cuda", *small, env=env, check=False)
+            if p.returncode == 2 and ("--backend cuda:" in p.stderr or "no CUDA kernels" in p.stderr):
+                shutil.rmtree(d)
+                self.skipTest("no GPU here")
+            self.assertEqual(p.returncode, 0, p.stderr)
+            odeatlas("run", path, "--out", cpu, "--backend", "cpu", *small, env=env)
+            with h5py.File(gpu, "r") as a, h5py.File(cpu, "r") as b:
+                self.assertTrue(np.array_equal(a["status"][()], b["status"][()]), job)
+                for k in ("max", "period", "lyapunov"):
+                    if k in b and k != "period":
+                        x, y = a[k][()], b[k][()]
+                        # Chaotic problems part ways; most of a map agrees to the tolerances.
+                        close = np.abs(x - y) <= 1e-5 * np.maximum(1, np.abs(y))
+                        self.assertGreater(np.mean(close), 0.5, (job, k))
+            os.remove(gpu)
+            os.remove(cpu)
+        shutil.rmtree(d)
+
+
 VDP = os.path.join(ROOT, "jobs", "examples", "van_der_pol.toml")
 
 
@@ -329,7 +384,7 @@ class Provenance(unittest.TestCase):
             text = f.attrs["job_text"]
             text = text.decode() if isinstance(text, bytes) else text
         self.assertIn("mu*(1 - x^2)*v", text)
-        self.assertIn("van_der_pol", odeatlas("status", out, env=env).stdout)
+        self.assertIn("van_der_pol (from the equations of the job's [model] table", odeatlas("status", out, env=env).stdout)
         with open(out, "rb") as f:
             before = f.read()
         p = odeatlas("run", VDP, "--out", out, *small, "--set", "model.rhs.v=mu*(1 - x^2)*v - x", env=env, check=False)
