@@ -157,6 +157,7 @@ add_library(odeatlas_core STATIC
   src/job/job_parser.cpp
   src/job/resolved_settings.cpp
   src/model_catalog.cpp
+  src/refine/refinement_levels.cpp
   src/run/mpi_start.cpp
   src/run/run_command.cpp
   src/run/signals.cpp

@@ -31,6 +31,7 @@ add_executable(test_host
   src/test_jobs.cpp
   src/test_line_sampling.cpp
   src/test_model_source.cpp
+  src/test_refinement_levels.cpp
   src/test_mpi_start.cpp
   src/test_options.cpp)
 target_link_libraries(test_host PRIVATE odeatlas_core GTest::gtest_main)

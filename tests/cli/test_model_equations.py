@@ -200,6 +200,23 @@ class CudaKernels(unittest.TestCase):
             self.assertIn("from the cache", again.stdout)
         shutil.rmtree(d)
 
+    def test_two_processes_at_once_compile_the_kernels_once(self):
+        d = tempfile.mkdtemp(prefix="odeatlas-nvrtc-two-")
+        env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(d, "cache"))
+        job = os.path.join(ROOT, "jobs", "examples", "pendulum_stop.toml")
+        odeatlas("models", "--job", job, env=env, check=False)  # the CPU object first: this test is about the kernels
+        both = [subprocess.Popen([BIN, "models", "--job", job, "--cuda-arch", "90"], stdout=subprocess.PIPE,
+                                 stderr=subprocess.PIPE, text=True, env=env) for _ in range(2)]
+        outs = [p.communicate(timeout=900) for p in both]
+        if any(p.returncode == 2 and "built without CUDA" in err for p, (_, err) in zip(both, outs)):
+            shutil.rmtree(d)
+            self.skipTest("a build without CUDA")
+        self.assertEqual([p.returncode for p in both], [0, 0], outs)
+        said = [out.split("\n")[0] for out, _ in outs]
+        self.assertEqual(sum("compiled in" in s for s in said), 1, said)
+        self.assertEqual(sum("from the cache" in s for s in said), 1, said)
+        shutil.rmtree(d)
+
 
 class Blowups(unittest.TestCase):
     def test_a_right_hand_side_that_gives_nan_is_a_status_not_a_crash(self):

@@ -56,22 +56,34 @@ class ModelFile(unittest.TestCase):
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="odeatlas-model-file-")
         cls.env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(cls.dir, "cache"))
-        for model in ("lorenz", "pressure_relief_valve"):
+        for model in ("lorenz", "pressure_relief_valve", "harmonic", "duffing", "bouncing_ball", "keller_miksis"):
             shutil.copy(os.path.join(ROOT, "models", f"{model}.hpp"), os.path.join(cls.dir, f"my_{model}.hpp"))
 
     @classmethod
     def tearDownClass(cls):
         shutil.rmtree(cls.dir)
 
-    def run_pair(self, job, model, name):
+    def run_pair(self, job, model, name, sets=()):
         """The job with the built-in model and with its copy as a model file: the same fields."""
+        args = ["--progress-interval", "0"] + [x for s in sets for x in ("--set", s)]
         built_in = os.path.join(self.dir, f"{name}_built_in.h5")
-        odeatlas("run", os.path.join(ROOT, "jobs", job), "--out", built_in, "--progress-interval", "0", env=self.env)
+        odeatlas("run", os.path.join(ROOT, "jobs", job), "--out", built_in, *args, env=self.env)
         job_file = os.path.join(self.dir, f"{name}.toml")
         with_model_file(os.path.join(ROOT, "jobs", job), f"my_{model}.hpp", job_file)
         from_file = os.path.join(self.dir, f"{name}_file.h5")
-        p = odeatlas("run", job_file, "--out", from_file, "--progress-interval", "0", env=self.env)
+        p = odeatlas("run", job_file, "--out", from_file, *args, env=self.env)
         return built_in, from_file, job_file, p
+
+    def test_every_other_built_in_model_too(self):
+        # Harmonic, Duffing (forcing in t), the bouncing ball (impacts, a stop event) and
+        # Keller-Miksis (coefficients computed on the host, a global section) copied out of models/.
+        for job, model, sets in (("demo_harmonic.toml", "harmonic", ()), ("demo_duffing.toml", "duffing", ()),
+                                 ("demo_bouncing_ball.toml", "bouncing_ball", ()),
+                                 ("km_dual_4_3_demo.toml", "keller_miksis", ("axes.0.linspace=[0.0, 2.0, 6]",
+                                                                            "axes.1.linspace=[0.0, 2.0, 6]",
+                                                                            "protocol.transient_periods=32"))):
+            a, b, _, _ = self.run_pair(job, model, model, sets)
+            fields_equal(self, a, b)
 
     def test_a_copied_built_in_model_gives_the_same_atlas(self):
         # Lorenz: an ensemble, per-component fields and the variational equation (Lyapunov).
