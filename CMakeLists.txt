@@ -158,6 +158,7 @@ add_library(odeatlas_core STATIC
   src/job/resolved_settings.cpp
   src/model_catalog.cpp
   src/refine/refinement_levels.cpp
+  src/refine/refinement_marks.cpp
   src/run/mpi_start.cpp
   src/run/run_command.cpp
   src/run/signals.cpp
@@ -226,6 +227,9 @@ add_executable(odeatlas src/main.cpp)
 target_link_libraries(odeatlas PRIVATE odeatlas_core)
 # Models compiled at run time call back into odeatlas (src/runtime/runtime_models.hpp).
 set_target_properties(odeatlas PROPERTIES ENABLE_EXPORTS ON)
+# An installed binary finds the libraries it was linked with where they were (the CUDA runtime,
+# shared since run-time models call it: see enable_language(CUDA) above).
+set_target_properties(odeatlas PROPERTIES INSTALL_RPATH_USE_LINK_PATH ON)
 target_compile_options(odeatlas PRIVATE ${ODEATLAS_WARNINGS})
 
 include(GNUInstallDirs)

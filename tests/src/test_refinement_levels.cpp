@@ -7,6 +7,7 @@
 #include <set>
 
 #include "src/refine/refinement_levels.hpp"
+#include "src/refine/refinement_marks.hpp"
 
 namespace odeatlas::refine {
 namespace {
@@ -98,6 +99,66 @@ TEST(RefinementLevels, MarkRules) {
   const MarkRule relative{MarkRule::Kind::relative, 0.1};
   EXPECT_FALSE(marks(relative, {10.0, 10.5, 10.9, 10.2}));
   EXPECT_TRUE(marks(relative, {10.0, 10.5, 11.2, 10.2}));
+}
+
+}  // namespace
+}  // namespace odeatlas::refine
+
+namespace odeatlas::refine {
+namespace {
+
+/// A map with a curved boundary: 1 inside the circle of radius 0.3 about (0.5, 0.45), else 0.
+double disc(double x, double y) { return (x - 0.5) * (x - 0.5) + (y - 0.45) * (y - 0.45) < 0.09 ? 1.0 : 0.0; }
+
+TEST(RefinementMarks, ThreeLevelsFollowTheBoundaryAndMatchTheFineGrid) {
+  // A 17 x 17 level 0 over [0, 1]^2 with three levels of factor 2: effectively 129 x 129.
+  Levels l(17, 17, 2);
+  std::vector<std::vector<double>> values(4);
+  auto coordinate = [&](int level, long long i) { return double(i) / double(l.size_a(level) - 1); };
+  auto compute = [&](int level) {
+    for (long long k = 0; k < l.point_count(level); ++k) {
+      const LatticeIndex p = l.point(level, k);
+      values[std::size_t(level)].push_back(disc(coordinate(level, p.i), coordinate(level, p.j)));
+    }
+  };
+  const FieldValue value = [&](std::size_t, const PointAt& at, long long) { return values[std::size_t(at.level)][std::size_t(at.index)]; };
+  compute(0);
+  for (int level = 0; level < 3; ++level) {
+    l.refine(marked_cells(l, level, {{MarkRule::Kind::categorical, 0}}, 1, value));
+    compute(level + 1);
+  }
+  long long problems = 0;
+  for (int level = 0; level < 4; ++level) problems += l.point_count(level);
+  EXPECT_LT(problems, 129 * 129 / 5);  // the boundary's few percent of the plane
+  // The composite at the finest lattice: each point from the finest level that covers it (the
+  // corners of its level-3 cell where one exists, else of the coarsest cell around it). It
+  // disagrees with the map only in cells the boundary crosses at level 3, next to it.
+  int wrong = 0;
+  for (long long i = 0; i < 129; ++i)
+    for (long long j = 0; j < 129; ++j) {
+      const double truth = disc(coordinate(3, i), coordinate(3, j));
+      double composite = NAN;
+      for (int level = 3; level >= 0 && std::isnan(composite); --level) {
+        const long long scale = 1LL << (3 - level);
+        const LatticeIndex corner{std::min(i / scale, l.size_a(level) - 1), std::min(j / scale, l.size_b(level) - 1)};
+        if (const auto at = l.find(level, corner)) composite = values[std::size_t(at->level)][std::size_t(at->index)];
+      }
+      if (composite != truth) {
+        ++wrong;
+        const double r = std::hypot(coordinate(3, i) - 0.5, coordinate(3, j) - 0.45);
+        EXPECT_LT(std::fabs(r - 0.3), 2.0 / 128) << i << "," << j;
+      }
+    }
+  EXPECT_LT(wrong, 4 * 129);
+}
+
+TEST(RefinementMarks, AFieldThatNeverChangesRefinesNothing) {
+  Levels l(9, 9, 2);
+  const FieldValue flat = [](std::size_t, const PointAt&, long long) { return 3.0; };
+  EXPECT_TRUE(marked_cells(l, 0, {{MarkRule::Kind::categorical, 0}, {MarkRule::Kind::relative, 1e-3}}, 4, flat).empty());
+  // A change in one slice of the other axes marks the cell.
+  const FieldValue one_slice = [](std::size_t, const PointAt& at, long long s) { return s == 2 && at.index == 40 ? 1.0 : 0.0; };
+  EXPECT_EQ(marked_cells(l, 0, {{MarkRule::Kind::categorical, 0}}, 4, one_slice).size(), 4u);  // the 4 cells around point 40
 }
 
 }  // namespace
