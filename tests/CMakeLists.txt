@@ -83,9 +83,14 @@ set_tests_properties(scan.early_stop PROPERTIES TIMEOUT 900)
 
 # Grazing lines and focal points (against a scipy stable-manifold reference), trace figures.
 # Models compiled at run time from model files (the configure-time compiler, a cache per test).
-add_test(NAME cli.model_equations
-         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_model_equations.py $<TARGET_FILE:odeatlas>)
-set_tests_properties(cli.model_equations PROPERTIES TIMEOUT 900)
+# In parts, so that ctest runs them beside each other.
+foreach(part "Equations" "BadEquations Provenance Blowups OnTheGpu" "CudaKernels")
+  string(REGEX REPLACE " .*" "" part_name "${part}")
+  string(REPLACE " " ";" part_classes "${part}")
+  add_test(NAME cli.model_equations.${part_name}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_model_equations.py $<TARGET_FILE:odeatlas> ${part_classes})
+  set_tests_properties(cli.model_equations.${part_name} PROPERTIES TIMEOUT 900)
+endforeach()
 add_test(NAME cli.model_file
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_model_file.py $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(cli.model_file PROPERTIES TIMEOUT 900)

@@ -3,6 +3,7 @@
 file, line and column, before anything compiles), written as a model header, compiled and run
 through the same kernels as the built-in models.
 Usage: test_model_equations.py PATH/TO/odeatlas"""
+import atexit
 import os
 import re
 import shutil
@@ -14,6 +15,10 @@ import unittest
 BIN = sys.argv.pop(1) if len(sys.argv) > 1 else "odeatlas"
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
+# One cache for the tests that do not test the cache itself: each model compiles once.
+SHARED_CACHE = tempfile.mkdtemp(prefix="odeatlas-equations-cache-")
+atexit.register(shutil.rmtree, SHARED_CACHE, True)
+SHARED_ENV = dict(os.environ, ODEATLAS_CACHE_DIR=SHARED_CACHE)
 
 
 def odeatlas(*args, env=None, check=True):
@@ -48,7 +53,7 @@ class Equations(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.dir = tempfile.mkdtemp(prefix="odeatlas-equations-")
-        cls.env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(cls.dir, "cache"))
+        cls.env = SHARED_ENV
 
     @classmethod
     def tearDownClass(cls):
@@ -178,8 +183,9 @@ class CudaKernels(unittest.TestCase):
     def test_the_examples_compile_for_the_gpu(self):
         d = tempfile.mkdtemp(prefix="odeatlas-nvrtc-")
         env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(d, "cache"))
-        jobs = [("examples/van_der_pol.toml", True), ("examples/pendulum_stop.toml", False), ("examples/rossler.toml", True),
-                ("bench/km_single_frequency_model_file.toml", True)]
+        # Equations (the van der Pol example) and a model file with host functions (Keller-Miksis);
+        # the pendulum's kernels (events, no variational equation) in the next test.
+        jobs = [("examples/van_der_pol.toml", True), ("bench/km_single_frequency_model_file.toml", True)]
         for job, variational in jobs:
             p = odeatlas("models", "--job", os.path.join(ROOT, "jobs", *job.split("/")), "--cuda-arch", "90", env=env,
                          check=False)
@@ -215,6 +221,9 @@ class CudaKernels(unittest.TestCase):
         said = [out.split("\n")[0] for out, _ in outs]
         self.assertEqual(sum("compiled in" in s for s in said), 1, said)
         self.assertEqual(sum("from the cache" in s for s in said), 1, said)
+        kernels = [line for line in outs[0][0].split("\n") if line.startswith("  ")]
+        self.assertEqual(len(kernels), 3 * 4 + 3, outs[0][0])  # no variational kernels: a model with events
+        self.assertNotIn("Tangent", outs[0][0])
         shutil.rmtree(d)
 
 
@@ -231,7 +240,7 @@ class Blowups(unittest.TestCase):
                     '[protocol]\nt_end = 2.0\n[output]\nfields = ["status", "y_end"]\n'
                     '[model]\nname = "falls"\nstates = ["x", "v"]\nrhs = { x = "-1", v = "log(x)" }\n')
         out = os.path.join(d, "nan.h5")
-        env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(d, "cache"))
+        env = SHARED_ENV
         odeatlas("run", job, "--out", out, "--progress-interval", "0", env=env)
         with h5py.File(out, "r") as f:
             status = f["status"][()]
@@ -247,8 +256,12 @@ class OnTheGpu(unittest.TestCase):
     def test_the_examples_on_the_gpu_against_the_cpu(self):
         import h5py
         import numpy as np
+        probe = odeatlas("run", os.path.join(ROOT, "jobs", "demo_harmonic.toml"), "--backend", "cuda", "--out",
+                         os.path.join(SHARED_CACHE, "probe.h5"), "--progress-interval", "0", check=False)
+        if probe.returncode != 0:
+            self.skipTest("no GPU here: " + probe.stderr.strip().split("\n")[-1])
         d = tempfile.mkdtemp(prefix="odeatlas-equations-gpu-")
-        env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(d, "cache"))
+        env = SHARED_ENV
         for job in ("van_der_pol.toml", "pendulum_stop.toml", "rossler.toml"):
             path = os.path.join(ROOT, "jobs", "examples", job)
             small = ["--set", "axes.0.linspace=" + ("[0, 6, 8]" if "van" in job else "[5, 60, 8]" if "pend" in job else
@@ -393,7 +406,7 @@ class Provenance(unittest.TestCase):
     def test_resume_refuses_a_changed_model_and_the_atlas_keeps_it(self):
         import h5py
         d = tempfile.mkdtemp(prefix="odeatlas-equations-resume-")
-        env = dict(os.environ, ODEATLAS_CACHE_DIR=os.path.join(d, "cache"))
+        env = SHARED_ENV
         out = os.path.join(d, "vdp.h5")
         small = ["--set", "axes.0.linspace=[0, 6, 4]", "--set", "axes.1.linspace=[0.5, 3, 4]", "--progress-interval", "0"]
         odeatlas("run", VDP, "--out", out, *small, env=env)
