@@ -38,25 +38,25 @@ ODEATLAS_HD double sqrt(double a) { return ::sqrt(a); }
 ODEATLAS_HD Dual sqrt(const Dual& a) { return ad::sqrt(a); }
 /// sin(pi a) and cos(pi a): exact at whole and half a, and on the GPU without the rounding of
 /// pi a (the built-in models' forcing terms, kernels/fast_math.hpp).
-ODEATLAS_HD double sinpi(double a) {
-  double s, c;
+using odeatlas::sincos_pi;
+/// On duals both at once: d sin(pi a) = pi cos(pi a) da, d cos(pi a) = -pi sin(pi a) da.
+ODEATLAS_HD void sincos_pi(const Dual& a, Dual& s, Dual& c) {
+  double sv, cv;
+  sincos_pi(a.v, sv, cv);
+  s = {sv, M_PI * cv * a.d};
+  c = {cv, -M_PI * sv * a.d};
+}
+template <class A>
+ODEATLAS_HD A sinpi(const A& a) {
+  A s, c;
   sincos_pi(a, s, c);
   return s;
 }
-ODEATLAS_HD Dual sinpi(const Dual& a) {
-  double s, c;
-  sincos_pi(a.v, s, c);
-  return {s, M_PI * c * a.d};
-}
-ODEATLAS_HD double cospi(double a) {
-  double s, c;
+template <class A>
+ODEATLAS_HD A cospi(const A& a) {
+  A s, c;
   sincos_pi(a, s, c);
   return c;
-}
-ODEATLAS_HD Dual cospi(const Dual& a) {
-  double s, c;
-  sincos_pi(a.v, s, c);
-  return {c, -M_PI * s * a.d};
 }
 /// sin and cos of one argument at once (the same values as each alone).
 ODEATLAS_HD void sincos(double a, double& s, double& c) { ::sincos(a, &s, &c); }

@@ -28,6 +28,13 @@ struct ParameterSpec {
   bool upper_exclusive = false;
 };
 
+/// Whether `value` lies within the bounds of `p` (a ParameterSpec, or a type with the same four
+/// bound fields).
+template <class Bounds>
+constexpr bool within_bounds(const Bounds& p, double value) {
+  return (p.lower_exclusive ? value > p.lower : value >= p.lower) && (p.upper_exclusive ? value < p.upper : value <= p.upper);
+}
+
 /// One event surface g(t, y) = 0 of a model, with the crossing direction that triggers it.
 struct EventSpec {
   const char* name;

@@ -54,9 +54,7 @@ std::string ModelInfo::component_names() const {
 
 void ModelInfo::check_parameter(int index, double value) const {
   const ParameterSpec& p = parameters.at(static_cast<std::size_t>(index));
-  const bool low_ok = p.lower_exclusive ? value > p.lower : value >= p.lower;
-  const bool high_ok = p.upper_exclusive ? value < p.upper : value <= p.upper;
-  if (low_ok && high_ok) return;
+  if (within_bounds(p, value)) return;
   auto bound = [](double v) { return std::isinf(v) ? std::string(v < 0 ? "-inf" : "inf") : fmt::format("{:g}", v); };
   throw InputError(fmt::format("{} = {:g} is outside the physical range {}{}, {}{} of {} ({})", p.name, value,
                                p.lower_exclusive ? "(" : "[", bound(p.lower), bound(p.upper), p.upper_exclusive ? ")" : "]",

@@ -5,8 +5,7 @@
 #pragma once
 
 #include "src/backends/cuda_kernels.cuh"
-#include "src/backends/cuda_launch.hpp"
-#include "src/backends/entry_tables.hpp"
+#include "src/backends/cuda_entries.hpp"
 
 namespace odeatlas {
 
@@ -23,23 +22,10 @@ struct CompiledKernels {
   const void* trace(int) const { return reinterpret_cast<const void*>(&trace_kernel<Method, Model>); }
 };
 
-template <class Method, class Model>
-void cuda_batch(const BatchRequest& rq, BatchResult& r, CudaContext& ctx) {
-  cuda_batch_with<Method, Model>(CompiledKernels<Method, Model>{}, rq, r, ctx);
-}
-
-template <class Method, class Model>
-void cuda_trace(const TraceRequest& rq, TraceResult& out, CudaContext& ctx) {
-  cuda_trace_with<Method, Model>(CompiledKernels<Method, Model>{}, rq, out, ctx);
-}
-
 /// The model's CUDA entries (entry_tables.hpp).
 template <class Model>
 void add_cuda_entries(ModelEntry& e) {
-  fill_entries<Model>(
-      e.cuda_batch, e.cuda_trace,
-      [](auto method, auto model) { return &cuda_batch<typename decltype(method)::type, typename decltype(model)::type>; },
-      [](auto method, auto model) { return &cuda_trace<typename decltype(method)::type, typename decltype(model)::type>; });
+  fill_cuda_entries<CompiledKernels, Model>(e);
 }
 
 }  // namespace odeatlas

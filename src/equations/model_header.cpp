@@ -255,6 +255,7 @@ class Writer {
   const std::string& intermediate_name(std::size_t k) const { return m_.intermediates[k].name; }
   bool special() const { return special_; }
   bool fixed(std::size_t p) const { return special_ && fixed_[p].has_value(); }
+  const Scope& scope() const { return scope_; }
 
  private:
   const EquationModel& m_;
@@ -484,7 +485,6 @@ std::string model_header(const EquationModel& m, const Specialization& s) {
     h << "    return 0;\n  }\n";
     h << "  ODEATLAS_HD void affect([[maybe_unused]] int e, [[maybe_unused]] double t, [[maybe_unused]] Vec<" << n
       << ">& y) const {\n";
-    const Scope scope = scope_of(m);
     for (std::size_t k = 0; k < m.events.size(); ++k) {
       const EquationEvent& ev = m.events[k];
       if (ev.affect.empty()) continue;
@@ -499,7 +499,7 @@ std::string model_header(const EquationModel& m, const Specialization& s) {
         h << lines << "      const double new" << j << " = " << text << ";\n";
       }
       for (std::size_t j = 0; j < ev.affect.size(); ++j)
-        h << "      y[" << scope.find(ev.affect[j].name)->index << "] = new" << j << ";  // " << ev.affect[j].name << "\n";
+        h << "      y[" << w.scope().find(ev.affect[j].name)->index << "] = new" << j << ";  // " << ev.affect[j].name << "\n";
       h << "    }\n";
     }
     h << "  }\n";

@@ -59,17 +59,17 @@ void read_range(const Reader& r, const toml::node& n, const std::string& key, Eq
     p.upper = bound(r, a[1], key + "[1]");
   } else if (n.is_string()) {
     const std::string s = n.as_string()->get();
-    const std::size_t comma = s.find(',');
     auto trim = [](std::string x) {
       x.erase(0, x.find_first_not_of(" \t"));
       x.erase(x.find_last_not_of(" \t") + 1);
       return x;
     };
     const std::string all = trim(s);
+    const std::size_t comma = all.find(',');
     if (comma == std::string::npos || all.size() < 2 || (all.front() != '(' && all.front() != '[') ||
         (all.back() != ')' && all.back() != ']'))
       r.fail(n, key, "'" + s + "' is not an interval such as \"[0, 1]\", \"(0, inf)\" or \"(-inf, 2]\"");
-    const std::string a = trim(all.substr(1, all.find(',') - 1)), b = trim(all.substr(all.find(',') + 1, all.size() - all.find(',') - 2));
+    const std::string a = trim(all.substr(1, comma - 1)), b = trim(all.substr(comma + 1, all.size() - comma - 2));
     auto value = [&](const std::string& x) {
       if (x == "inf" || x == "+inf") return HUGE_VAL;
       if (x == "-inf") return -HUGE_VAL;
@@ -104,9 +104,7 @@ EquationParameter read_parameter(const Reader& r, const std::string& name, const
   if (auto* s = t.get("description")) p.description = r.string(*s, key + ".description");
   if (auto* g = t.get("range")) {
     read_range(r, *g, key + ".range", p);
-    const bool low_ok = p.lower_exclusive ? p.default_value > p.lower : p.default_value >= p.lower;
-    const bool high_ok = p.upper_exclusive ? p.default_value < p.upper : p.default_value <= p.upper;
-    if (!low_ok || !high_ok) r.fail(*d, key + ".default", fmt::format("{:g} is outside its range", p.default_value));
+    if (!within_bounds(p, p.default_value)) r.fail(*d, key + ".default", fmt::format("{:g} is outside its range", p.default_value));
   }
   return p;
 }

@@ -7,8 +7,7 @@
 #include <string>
 
 #include "kernels/tangent.hpp"
-#include "src/backends/cuda_launch.hpp"
-#include "src/backends/entry_tables.hpp"
+#include "src/backends/cuda_entries.hpp"
 #include "src/runtime/cuda_kernel_source.hpp"
 
 namespace odeatlas {
@@ -43,25 +42,12 @@ struct LoadedKernels {
   }
 };
 
-template <class Method, class Model>
-void runtime_cuda_batch(const BatchRequest& rq, BatchResult& r, CudaContext& ctx) {
-  cuda_batch_with<Method, Model>(LoadedKernels<Method, Model>{}, rq, r, ctx);
-}
-
-template <class Method, class Model>
-void runtime_cuda_trace(const TraceRequest& rq, TraceResult& out, CudaContext& ctx) {
-  cuda_trace_with<Method, Model>(LoadedKernels<Method, Model>{}, rq, out, ctx);
-}
-
 /// The model's CUDA entries, its kernels from `source` (kept by odeatlas for the process's life).
 template <class Model>
 void add_runtime_cuda_entries(ModelEntry& e, const char* type, CudaKernelSource* source) {
   RuntimeCudaModel::type = type;
   RuntimeCudaModel::source = source;
-  fill_entries<Model>(
-      e.cuda_batch, e.cuda_trace,
-      [](auto method, auto model) { return &runtime_cuda_batch<typename decltype(method)::type, typename decltype(model)::type>; },
-      [](auto method, auto model) { return &runtime_cuda_trace<typename decltype(method)::type, typename decltype(model)::type>; });
+  fill_cuda_entries<LoadedKernels, Model>(e);
 }
 
 }  // namespace odeatlas
