@@ -131,6 +131,7 @@ add_library(odeatlas_core STATIC
   src/atlas/field_layout.cpp
   src/atlas/field_values.cpp
   src/atlas/h5.cpp
+  src/atlas/level_composite.cpp
   src/atlas/rank_load.cpp
   src/atlas/run_log.cpp
   src/atlas/tile_io.cpp
@@ -141,6 +142,7 @@ add_library(odeatlas_core STATIC
   src/cli/bench_command.cpp
   src/cli/fields_command.cpp
   src/cli/grazing_command.cpp
+  src/cli/level_status.cpp
   src/cli/models_command.cpp
   src/cli/render_command.cpp
   src/cli/status_command.cpp
@@ -155,13 +157,18 @@ add_library(odeatlas_core STATIC
   src/job/equation_table.cpp
   src/job/job_difference.cpp
   src/job/job_parser.cpp
+  src/job/refine_table.cpp
   src/job/resolved_settings.cpp
   src/model_catalog.cpp
+  src/refine/atlas_levels.cpp
   src/refine/refinement_levels.cpp
   src/refine/refinement_marks.cpp
+  src/run/level_runs.cpp
   src/run/mpi_start.cpp
+  src/run/ranks.cpp
   src/run/run_command.cpp
   src/run/signals.cpp
+  src/run/tile_runs.cpp
   src/run/tile_scheduler.cpp
   src/run/tile_writer.cpp
   src/runtime/model_compiler.cpp

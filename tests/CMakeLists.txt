@@ -94,6 +94,8 @@ endforeach()
 add_test(NAME cli.model_file
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_model_file.py $<TARGET_FILE:odeatlas> ${MPIEXEC_EXECUTABLE})
 set_tests_properties(cli.model_file PROPERTIES TIMEOUT 900)
+add_test(NAME cli.refine COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_refine.py $<TARGET_FILE:odeatlas>)
+set_tests_properties(cli.refine PROPERTIES TIMEOUT 900)
 add_test(NAME cli.grazing
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_grazing_cli.py $<TARGET_FILE:odeatlas>)
 set_tests_properties(cli.grazing PROPERTIES TIMEOUT 600)

@@ -165,10 +165,87 @@ void fill_fields(hid_t file, const std::vector<FieldLayout>& layouts, const Job&
 
 }  // namespace
 
+namespace {
+
+/// A scan's part of the atlas in `file` (the root for level 0, a level's group): its sizes, the
+/// coordinate variables, the fields (holding their fill values) and the progress tables.
+void write_scan_group(hid_t file, const Job& job, const ScanSpace& space, const std::atomic<bool>* cancel) {
+  const ModelInfo& model = find_model(job.model);
+  const std::vector<FieldLayout> layouts = field_layouts(job, model);
+  h5::write_attribute(file, "tile_size", job.tile_size);
+  h5::write_attribute(file, "problem_count", space.problem_count());
+  h5::write_attribute(file, "tile_count", space.tile_count());
+  h5::write_attribute(file, "dimensions", space.dim_names());
+
+  std::vector<std::string> trailing_dims;
+  for (const FieldLayout& f : layouts) trailing_dims.insert(trailing_dims.end(), f.trailing_dims.begin(), f.trailing_dims.end());
+  const AtlasCoordinates coords = write_coordinates(file, job, model, space, trailing_dims);
+
+  // Fields: problem dimensions first, chunked by tile, allocated at creation so that parallel
+  // writes never touch metadata, and holding their fill value until a tile is written.
+  for (const FieldLayout& f : layouts) {
+    std::vector<hsize_t> dims, chunk;
+    const std::size_t problem_dims = space.dims().size() - (f.per_grid_point ? 1 : 0);
+    for (std::size_t k = 0; k < problem_dims; ++k) {
+      dims.push_back(static_cast<hsize_t>(space.dims()[k]));
+      chunk.push_back(static_cast<hsize_t>(space.tile_shape()[k]));
+    }
+    for (hsize_t t : f.trailing) {
+      dims.push_back(t);
+      chunk.push_back(t);
+    }
+    const FieldSpec& spec = field_spec(f.field);
+    h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
+    h5::check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "chunk");
+    h5::check(H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY), "early allocation");
+    h5::check(H5Pset_fill_value(dcpl, f.mem_type, fill_value(spec.element)), "fill value");
+    // Written below, in slabs (fill_fields), interruptibly: not by HDF5 at allocation.
+    h5::check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "fill time");
+    h5::Handle fspace = h5::simple_space(dims);
+    const char* name = field_name(f.field);
+    h5::Handle d(H5Dcreate2(file, name, f.file_type, fspace, H5P_DEFAULT, dcpl, H5P_DEFAULT), std::string("create /") + name);
+    write_field_attributes(d, f, coords.auxiliary);  // every field has every axis's dimension
+    std::vector<std::string> dim_labels(space.dim_names().begin(), space.dim_names().begin() + static_cast<long>(problem_dims));
+    for (const std::string& t : f.trailing_dims) dim_labels.push_back(t);
+    h5::write_attribute(d, "dimensions", dim_labels);
+    attach_coordinates(d, coords, problem_dims, f.trailing_dims, space.dim_names());
+  }
+
+  h5::Handle progress(H5Gcreate2(file, "progress", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /progress");
+  const hsize_t nt = static_cast<hsize_t>(space.tile_count());
+  const ProgressCoordinates tiles = write_progress_coordinates(progress, space.tile_count(), atlas_status_columns);
+  const unsigned char zero = 0;
+  const long long zero_ll = 0;
+  const auto with_tiles = [&](h5::Handle d, const std::string& long_name) {
+    h5::write_attribute(d, "long_name", long_name);
+    h5::check(H5DSattach_scale(d, tiles.tile, 0), "attach /progress/tile");
+    return d;
+  };
+  with_tiles(make_progress(progress, "tile_done", H5T_STD_U8LE, {nt}, &zero), "1 when the tile's results are complete and durable");
+  h5::Handle counts = with_tiles(make_progress(progress, "tile_status_counts", H5T_STD_I64LE, {nt, atlas_status_columns}, &zero_ll),
+                                 "problems of the tile per status code");
+  h5::check(H5DSattach_scale(counts, tiles.status_code, 1), "attach /progress/status_code");
+  // Provenance as netCDF character arrays (tiles x width): parallel HDF5 writes no
+  // variable-length strings, and the netCDF library reads no fixed-length ones.
+  for (const auto& [name, width, what] :
+       {std::tuple{"tile_backend", provenance_backend_chars, "backend that computed the tile"},
+        std::tuple{"tile_build", provenance_build_chars, "build of odeatlas that computed the tile"},
+        std::tuple{"tile_host", provenance_host_chars, "host of the rank that computed the tile"}}) {
+    const std::string chars = std::string(name).substr(5) + "_chars";  // backend_chars, ...
+    h5::Handle width_dim = h5::netcdf_dimension(progress, chars, static_cast<hsize_t>(width));
+    h5::Handle type = h5::char_type();
+    h5::Handle d = with_tiles(make_progress(progress, name, type, {nt, static_cast<hsize_t>(width)}, nullptr), what);
+    h5::check(H5DSattach_scale(d, width_dim, 1), "attach a character dimension");
+  }
+  stop_if_asked(cancel);
+  fill_fields(file, layouts, job, space, cancel);
+}
+
+}  // namespace
+
 void write_empty_atlas(const std::string& tmp, const Job& job, const ScanSpace& space, const AtlasOrigin& origin,
                        const std::atomic<bool>* cancel) {
   const ModelInfo& model = find_model(job.model);
-  const std::vector<FieldLayout> layouts = field_layouts(job, model);
   {
     h5::Handle file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + tmp);
     h5::write_attribute(file, "odeatlas_format", std::string(atlas_format));
@@ -190,74 +267,8 @@ void write_empty_atlas(const std::string& tmp, const Job& job, const ScanSpace& 
     h5::write_attribute(file, "solver", solver_description(job.solver));
     if (!origin.resolved_settings.empty()) h5::write_attribute(file, "resolved_settings", origin.resolved_settings);
     if (!origin.resolved_problem.empty()) h5::write_attribute(file, "resolved_problem", origin.resolved_problem);
-    h5::write_attribute(file, "tile_size", job.tile_size);
-    h5::write_attribute(file, "problem_count", space.problem_count());
-    h5::write_attribute(file, "tile_count", space.tile_count());
-    h5::write_attribute(file, "dimensions", space.dim_names());
+    write_scan_group(file, job, space, cancel);
     h5::write_attribute(file, "created", origin.created);
-
-    std::vector<std::string> trailing_dims;
-    for (const FieldLayout& f : layouts) trailing_dims.insert(trailing_dims.end(), f.trailing_dims.begin(), f.trailing_dims.end());
-    const AtlasCoordinates coords = write_coordinates(file, job, model, space, trailing_dims);
-
-    // Fields: problem dimensions first, chunked by tile, allocated at creation so that parallel
-    // writes never touch metadata, and holding their fill value until a tile is written.
-    for (const FieldLayout& f : layouts) {
-      std::vector<hsize_t> dims, chunk;
-      const std::size_t problem_dims = space.dims().size() - (f.per_grid_point ? 1 : 0);
-      for (std::size_t k = 0; k < problem_dims; ++k) {
-        dims.push_back(static_cast<hsize_t>(space.dims()[k]));
-        chunk.push_back(static_cast<hsize_t>(space.tile_shape()[k]));
-      }
-      for (hsize_t t : f.trailing) {
-        dims.push_back(t);
-        chunk.push_back(t);
-      }
-      const FieldSpec& spec = field_spec(f.field);
-      h5::Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), "dcpl");
-      h5::check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), "chunk");
-      h5::check(H5Pset_alloc_time(dcpl, H5D_ALLOC_TIME_EARLY), "early allocation");
-      h5::check(H5Pset_fill_value(dcpl, f.mem_type, fill_value(spec.element)), "fill value");
-      // Written below, in slabs (fill_fields), interruptibly: not by HDF5 at allocation.
-      h5::check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), "fill time");
-      h5::Handle fspace = h5::simple_space(dims);
-      const char* name = field_name(f.field);
-      h5::Handle d(H5Dcreate2(file, name, f.file_type, fspace, H5P_DEFAULT, dcpl, H5P_DEFAULT), std::string("create /") + name);
-      write_field_attributes(d, f, coords.auxiliary);  // every field has every axis's dimension
-      std::vector<std::string> dim_labels(space.dim_names().begin(), space.dim_names().begin() + static_cast<long>(problem_dims));
-      for (const std::string& t : f.trailing_dims) dim_labels.push_back(t);
-      h5::write_attribute(d, "dimensions", dim_labels);
-      attach_coordinates(d, coords, problem_dims, f.trailing_dims, space.dim_names());
-    }
-
-    h5::Handle progress(H5Gcreate2(file, "progress", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /progress");
-    const hsize_t nt = static_cast<hsize_t>(space.tile_count());
-    const ProgressCoordinates tiles = write_progress_coordinates(progress, space.tile_count(), atlas_status_columns);
-    const unsigned char zero = 0;
-    const long long zero_ll = 0;
-    const auto with_tiles = [&](h5::Handle d, const std::string& long_name) {
-      h5::write_attribute(d, "long_name", long_name);
-      h5::check(H5DSattach_scale(d, tiles.tile, 0), "attach /progress/tile");
-      return d;
-    };
-    with_tiles(make_progress(progress, "tile_done", H5T_STD_U8LE, {nt}, &zero), "1 when the tile's results are complete and durable");
-    h5::Handle counts = with_tiles(make_progress(progress, "tile_status_counts", H5T_STD_I64LE, {nt, atlas_status_columns}, &zero_ll),
-                                   "problems of the tile per status code");
-    h5::check(H5DSattach_scale(counts, tiles.status_code, 1), "attach /progress/status_code");
-    // Provenance as netCDF character arrays (tiles x width): parallel HDF5 writes no
-    // variable-length strings, and the netCDF library reads no fixed-length ones.
-    for (const auto& [name, width, what] :
-         {std::tuple{"tile_backend", provenance_backend_chars, "backend that computed the tile"},
-          std::tuple{"tile_build", provenance_build_chars, "build of odeatlas that computed the tile"},
-          std::tuple{"tile_host", provenance_host_chars, "host of the rank that computed the tile"}}) {
-      const std::string chars = std::string(name).substr(5) + "_chars";  // backend_chars, ...
-      h5::Handle width_dim = h5::netcdf_dimension(progress, chars, static_cast<hsize_t>(width));
-      h5::Handle type = h5::char_type();
-      h5::Handle d = with_tiles(make_progress(progress, name, type, {nt, static_cast<hsize_t>(width)}, nullptr), what);
-      h5::check(H5DSattach_scale(d, width_dim, 1), "attach a character dimension");
-    }
-    stop_if_asked(cancel);
-    fill_fields(file, layouts, job, space, cancel);
     h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
   }
 }
@@ -285,11 +296,17 @@ std::vector<std::string> leftover_creations(const std::string& path) {
   return out;
 }
 
-void create_atlas(const std::string& path, const Job& job, const ScanSpace& space, const std::atomic<bool>* cancel) {
+namespace {
+
+/// Writes the atlas at `path` anew: `write(tmp)` makes the whole file under the temporary name,
+/// which then replaces `path` (nothing at `path` changes until that rename). A failure removes
+/// the temporary file and names a full disk.
+template <class Write>
+void write_then_rename(const std::string& path, const Job& job, const ScanSpace& space, Write&& write) {
   h5::quiet_errors();
   const std::string tmp = creating_path(path);
   try {
-    write_empty_atlas(tmp, job, space, new_atlas_origin(job), cancel);
+    write(tmp);
   } catch (const CreationStopped&) {
     std::remove(tmp.c_str());
     throw;
@@ -303,31 +320,97 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
                                            describe_file_system(fs, path), path, format_bytes(needed), format_bytes(fs.free_bytes)));
     throw std::runtime_error(std::string(e.what()) + " while creating " + path + " (nothing was written)");
   }
-  reset_run_log(path);
   if (std::rename(tmp.c_str(), path.c_str()) != 0) {
     std::remove(tmp.c_str());
     throw std::runtime_error("cannot rename " + tmp + " to " + path);
   }
 }
 
-ParallelAtlas::ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& job, const ScanSpace& space)
-    : path_(path), job_(job), space_(space) {
+/// Makes what was written to `path` durable before the rename that publishes it.
+void sync_file(const std::string& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) throw std::runtime_error("cannot open " + path + " to sync it: " + std::strerror(errno));
+  const int rc = fsync(fd);
+  const int saved = errno;
+  ::close(fd);
+  if (rc != 0 && saved != EINVAL && saved != EROFS) throw std::runtime_error("cannot sync " + path + ": " + std::strerror(saved));
+}
+
+}  // namespace
+
+void create_atlas(const std::string& path, const Job& job, const ScanSpace& space, const std::atomic<bool>* cancel) {
+  write_then_rename(path, job, space, [&](const std::string& tmp) {
+    write_empty_atlas(tmp, job, space, new_atlas_origin(job), cancel);
+    sync_file(tmp);
+  });
+  reset_run_log(path);
+}
+
+std::string level_group(int level) { return "/levels/" + std::to_string(level); }
+
+void add_level(const std::string& path, const Job& job, const ScanSpace& space, const std::vector<refine::LatticeIndex>& refined_cells,
+               const std::atomic<bool>* cancel) {
+  const LevelPlane& plane = *space.plane();
+  write_then_rename(path, job, space, [&](const std::string& tmp) {
+    std::filesystem::copy_file(path, tmp, std::filesystem::copy_options::overwrite_existing);
+    h5::Handle file(H5Fopen(tmp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + tmp);
+    if (H5Lexists(file, "levels", H5P_DEFAULT) <= 0) {
+      h5::Handle levels(H5Gcreate2(file, "levels", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /levels");
+      const Axis &a = job.axes[static_cast<std::size_t>(plane.axis_a)], &b = job.axes[static_cast<std::size_t>(plane.axis_b)];
+      h5::write_attribute(levels, "refined_axes", std::vector<std::string>{a.label, b.label});
+      h5::write_attribute(levels, "factor", static_cast<long long>(job.refine.factor));
+      h5::write_attribute(levels, "refine_rules", job.refine.rules_text);
+    }
+    const std::string name = level_group(plane.level);
+    h5::Handle group(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create " + name);
+    h5::write_attribute(group, "level", static_cast<long long>(plane.level));
+    h5::write_attribute(group, "scale", plane.scale);
+    h5::write_attribute(group, "lattice_shape",
+                        std::vector<long long>{(job.axes[static_cast<std::size_t>(plane.axis_a)].size() - 1) * plane.scale + 1,
+                                               (job.axes[static_cast<std::size_t>(plane.axis_b)].size() - 1) * plane.scale + 1});
+    write_scan_group(group, job, space, cancel);
+    // The cells of the level before whose refinement made this level (its lattice indices).
+    std::vector<long long> cells;
+    for (const refine::LatticeIndex& c : refined_cells) {
+      cells.push_back(c.i);
+      cells.push_back(c.j);
+    }
+    h5::Handle cell_dim = h5::netcdf_dimension(group, "refined_cell", static_cast<hsize_t>(refined_cells.size()));
+    h5::Handle corner_dim = h5::netcdf_dimension(group, "lattice_axis", 2);
+    h5::Handle d = h5::write_dataset(group, "refined_cells", cells, {static_cast<hsize_t>(refined_cells.size()), 2});
+    h5::write_attribute(d, "long_name", std::string("cells of the level before (their corner of lowest lattice indices i, j) "
+                                                    "refined into this level"));
+    h5::check(H5DSattach_scale(d, cell_dim, 0), "attach refined_cell");
+    h5::check(H5DSattach_scale(d, corner_dim, 1), "attach lattice_axis");
+    h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+    file.reset();
+    sync_file(tmp);
+  });
+}
+
+ParallelAtlas::ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& job, const ScanSpace& space, const std::string& group,
+                             long long log_offset)
+    : path_(path), job_(job), space_(space), log_offset_(log_offset) {
   h5::quiet_errors();
   h5::Handle fapl(H5Pcreate(H5P_FILE_ACCESS), "fapl");
   h5::check(H5Pset_fapl_mpio(fapl, comm, MPI_INFO_NULL), "mpio driver");
   file_ = h5::Handle(H5Fopen(path.c_str(), H5F_ACC_RDWR, fapl), "open " + path + " for writing");
   const ModelInfo& model = find_model(job.model);
   for (const FieldLayout& f : field_layouts(job, model))
-    fields_.push_back({f.field, h5::Handle(H5Dopen2(file_, field_name(f.field), H5P_DEFAULT), "open field"), f.mem_type,
-                       f.trailing, f.per_grid_point});
-  done_ = h5::Handle(H5Dopen2(file_, "/progress/tile_done", H5P_DEFAULT), "open progress");
-  counts_ = h5::Handle(H5Dopen2(file_, "/progress/tile_status_counts", H5P_DEFAULT), "open progress");
-  const auto optional = [&](const char* name) {
-    return H5Lexists(file_, name, H5P_DEFAULT) > 0 ? h5::Handle(H5Dopen2(file_, name, H5P_DEFAULT), name) : h5::Handle();
+    fields_.push_back({f.field, h5::Handle(H5Dopen2(file_, (group + "/" + field_name(f.field)).c_str(), H5P_DEFAULT), "open field"),
+                       f.mem_type, f.trailing, f.per_grid_point});
+  const auto open = [&](const char* name) {
+    const std::string p = group + "/progress/" + name;
+    return h5::Handle(H5Dopen2(file_, p.c_str(), H5P_DEFAULT), "open " + p);
   };
-  backend_ = optional("/progress/tile_backend");
-  build_ = optional("/progress/tile_build");
-  host_ = optional("/progress/tile_host");
+  done_ = open("tile_done");
+  counts_ = open("tile_status_counts");
+  const auto optional = [&](const char* name) {
+    return H5Lexists(file_, (group + "/progress/" + name).c_str(), H5P_DEFAULT) > 0 ? open(name) : h5::Handle();
+  };
+  backend_ = optional("tile_backend");
+  build_ = optional("tile_build");
+  host_ = optional("tile_host");
   sync_fd_ = ::open(path.c_str(), O_RDONLY);
   if (sync_fd_ < 0) throw std::runtime_error("cannot open " + path + " to sync it: " + std::strerror(errno));
 }
@@ -391,7 +474,7 @@ void ParallelAtlas::mark_done(const TileDone& result, int rank, const TileProven
   write_fixed_string(host_, result.tile, provenance.host);
   write_entry(done_, result.tile, 1, H5T_NATIVE_UCHAR, &one);  // last: the tile is complete
   const double finished = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  append_tile_timing(path_, result.tile, TileTiming{result.seconds, finished, rank, result.backend});
+  append_tile_timing(path_, log_offset_ + result.tile, TileTiming{result.seconds, finished, rank, result.backend});
 }
 
 void ParallelAtlas::close() {

@@ -73,6 +73,19 @@ void write_empty_atlas(const std::string& tmp, const Job& job, const ScanSpace& 
 /// (CreationStopped); on any failure the temporary file is removed and a full disk is named.
 void create_atlas(const std::string& path, const Job& job, const ScanSpace& space, const std::atomic<bool>* cancel = nullptr);
 
+/// The group of refined level `level` (>= 1): "/levels/LEVEL" (docs/atlas.md).
+std::string level_group(int level);
+
+/// The tile numbers of level `level` in the run log are its own plus this.
+constexpr long long level_log_offset(int level) { return 1000000000000LL * level; }
+
+/// Adds refined level `space.plane()->level` to the complete atlas at `path`: its group with the
+/// level's coordinates, fields (fill values) and progress tables, and the cells of the level
+/// before that made it. Written to a copy that then replaces `path`: a stop or a failure leaves
+/// the atlas as it was. Serial: call on one rank, with no other process writing the atlas.
+void add_level(const std::string& path, const Job& job, const ScanSpace& space, const std::vector<refine::LatticeIndex>& refined_cells,
+               const std::atomic<bool>* cancel = nullptr);
+
 /// One computed tile, in the batch's structure-of-arrays layout.
 struct TileResult {
   long long tile = -1;
@@ -105,7 +118,10 @@ constexpr int provenance_backend_chars = 16, provenance_build_chars = 64, proven
 /// flag (mark_done). Independent I/O throughout.
 class ParallelAtlas {
  public:
-  ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& job, const ScanSpace& space);
+  /// The scan in `group` of the atlas: "" for level 0, level_group(k) for a refined level, whose
+  /// tiles the run log numbers from `log_offset`.
+  ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& job, const ScanSpace& space, const std::string& group = "",
+                long long log_offset = 0);
   ~ParallelAtlas();
   /// Writes the tile's fields.
   void write_fields(const TileResult& result);
@@ -132,6 +148,7 @@ class ParallelAtlas {
   std::vector<Dataset> fields_;
   h5::Handle done_, counts_, backend_, build_, host_;  ///< provenance: absent in older atlases
   int sync_fd_ = -1;
+  long long log_offset_ = 0;
 };
 
 }  // namespace odeatlas

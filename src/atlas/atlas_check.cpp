@@ -47,33 +47,36 @@ std::string check_structure(hid_t file, const std::string& path, Job& job) {
   return "";
 }
 
-}  // namespace
-
-AtlasCheck check_atlas(const std::string& path, bool read_data) {
-  h5::quiet_errors();
-  AtlasCheck c;
-  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
-  Job job;
-  c.damage = check_structure(file, path, job);
-  if (!c.damage.empty()) return c;
-  const ScanSpace space(job);
+/// The scan in `group` ("" for level 0) against `job` and `space`: its sizes, fields and
+/// progress tables, and each done tile's results.
+void check_scan(hid_t file, const std::string& group, const Job& job, const ScanSpace& space, bool read_data, AtlasCheck& c) {
+  const std::string where = group.empty() ? std::string("/") : group;
+  if (!group.empty() && H5Lexists(file, where.c_str(), H5P_DEFAULT) <= 0) {
+    c.damage = "the group " + where + " is missing";
+    return;
+  }
+  h5::Handle scan(H5Oopen(file, where.c_str(), H5P_DEFAULT), "open " + where);
   c.tiles = space.tile_count();
   c.problems = space.problem_count();
   const struct { const char* name; long long expected; } sizes[] = {
       {"problem_count", space.problem_count()}, {"tile_count", space.tile_count()}, {"tile_size", job.tile_size}};
   for (const auto& s : sizes) {
-    const long long stored = h5::read_long_attribute(file, s.name);
+    if (!h5::has_attribute(scan, s.name)) {
+      c.damage = fmt::format("the attribute {} of {} is missing", s.name, where);
+      return;
+    }
+    const long long stored = h5::read_long_attribute(scan, s.name);
     if (stored != s.expected) {
       c.damage = fmt::format("its attribute {} is {}, its job makes {}", s.name, stored, s.expected);
-      return c;
+      return;
     }
   }
   const ModelInfo& model = find_model(job.model);
   for (const FieldLayout& f : field_layouts(job, model)) {
-    const std::string name = std::string("/") + field_name(f.field);
+    const std::string name = group + "/" + field_name(f.field);
     if (H5Lexists(file, name.c_str(), H5P_DEFAULT) <= 0) {
       c.damage = fmt::format("the field dataset {} is missing", name);
-      return c;
+      return;
     }
     std::vector<hsize_t> want;
     const std::size_t problem_dims = space.dims().size() - (f.per_grid_point ? 1 : 0);
@@ -83,24 +86,25 @@ AtlasCheck check_atlas(const std::string& path, bool read_data) {
     const std::vector<hsize_t> got = dataset_shape(d);
     if (got != want) {
       c.damage = fmt::format("the field dataset {} is {}, its job makes {}", name, shape_text(got), shape_text(want));
-      return c;
+      return;
     }
   }
   const std::vector<hsize_t> want_done{static_cast<hsize_t>(c.tiles)}, want_counts{static_cast<hsize_t>(c.tiles), atlas_status_columns};
-  for (const auto& [name, want] : {std::pair{"/progress/tile_done", want_done}, std::pair{"/progress/tile_status_counts", want_counts}}) {
-    if (H5Lexists(file, "/progress", H5P_DEFAULT) <= 0 || H5Lexists(file, name, H5P_DEFAULT) <= 0) {
+  const std::string progress = group + "/progress", done_name = progress + "/tile_done", counts_name = progress + "/tile_status_counts";
+  for (const auto& [name, want] : {std::pair{done_name.c_str(), want_done}, std::pair{counts_name.c_str(), want_counts}}) {
+    if (H5Lexists(file, progress.c_str(), H5P_DEFAULT) <= 0 || H5Lexists(file, name, H5P_DEFAULT) <= 0) {
       c.damage = fmt::format("the progress table {} is missing", name);
-      return c;
+      return;
     }
     h5::Handle d(H5Dopen2(file, name, H5P_DEFAULT), std::string("open ") + name);
     if (dataset_shape(d) != want) {
       c.damage = fmt::format("the progress table {} is {}, its job makes {}", name, shape_text(dataset_shape(d)), shape_text(want));
-      return c;
+      return;
     }
   }
-  c.complete = h5::read_all<unsigned char>(file, "/progress/tile_done", H5T_NATIVE_UCHAR);
-  c.counts = h5::read_all<long long>(file, "/progress/tile_status_counts", H5T_NATIVE_LLONG);
-  h5::Handle status(H5Dopen2(file, "/status", H5P_DEFAULT), "open /status");
+  c.complete = h5::read_all<unsigned char>(file, done_name, H5T_NATIVE_UCHAR);
+  c.counts = h5::read_all<long long>(file, counts_name, H5T_NATIVE_LLONG);
+  h5::Handle status(H5Dopen2(file, (group + "/status").c_str(), H5P_DEFAULT), "open " + group + "/status");
   c.data_read = read_data;
   for (long long t = 0; t < c.tiles; ++t) {
     unsigned char& done = c.complete[static_cast<std::size_t>(t)];
@@ -128,6 +132,29 @@ AtlasCheck check_atlas(const std::string& path, bool read_data) {
       done = 0;
     }
   }
+
+}
+
+}  // namespace
+
+AtlasCheck check_atlas(const std::string& path, bool read_data) {
+  h5::quiet_errors();
+  AtlasCheck c;
+  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+  Job job;
+  c.damage = check_structure(file, path, job);
+  if (!c.damage.empty()) return c;
+  const ScanSpace space(job);
+  check_scan(file, "", job, space, read_data, c);
+  c.job = std::move(job);
+  return c;
+}
+
+AtlasCheck check_level(const std::string& path, const Job& job, const ScanSpace& space, bool read_data) {
+  h5::quiet_errors();
+  AtlasCheck c;
+  h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+  check_scan(file, level_group(space.plane()->level), job, space, read_data, c);
   return c;
 }
 

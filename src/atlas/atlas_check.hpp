@@ -6,6 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "src/job/job.hpp"
+#include "src/scan/scan_space.hpp"
+
 namespace odeatlas {
 
 struct AtlasCheck {
@@ -23,10 +26,14 @@ struct AtlasCheck {
   std::vector<unsigned char> complete;
   std::vector<long long> counts;
   bool data_read = false;
+  Job job;  ///< check_atlas: the atlas's own job (its job_text), when it could be read
 };
 
 /// Checks the atlas at `path` (an odeatlas atlas by its format attribute), read-only. With
 /// `read_data` it also reads every done tile's status values (the cost of reading /status).
 AtlasCheck check_atlas(const std::string& path, bool read_data);
+
+/// Checks refined level `space.plane()->level` of the atlas at `path` (its group) likewise.
+AtlasCheck check_level(const std::string& path, const Job& job, const ScanSpace& space, bool read_data);
 
 }  // namespace odeatlas

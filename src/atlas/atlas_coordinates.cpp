@@ -1,7 +1,10 @@
 // The coordinate variables of an atlas (see atlas_coordinates.hpp).
 #include "src/atlas/atlas_coordinates.hpp"
 
+#include <fmt/format.h>
 #include <hdf5_hl.h>
+
+#include <algorithm>
 
 #include "kernels/status.hpp"
 #include "src/atlas/field_layout.hpp"
@@ -74,10 +77,60 @@ h5::Handle trailing_coordinate(hid_t file, const std::string& dim, const Job& jo
 
 }  // namespace
 
+namespace {
+
+/// A refined level's `point` dimension: the point's index as its coordinate, and along it the
+/// refined axes' values and the point's lattice indices as auxiliary coordinates.
+h5::Handle point_coordinates(hid_t file, const Job& job, const ModelInfo& model, const LevelPlane& plane, std::string& auxiliary) {
+  const long long n = static_cast<long long>(plane.points.size());
+  h5::Handle index = h5::write_dataset(file, "point", indices(n));
+  describe(index, "point of the level (its lattice indices: lattice_i, lattice_j)");
+  make_scale(index);
+  const auto along = [&](h5::Handle d, const std::string& name) {
+    h5::check(H5DSattach_scale(d, index, 0), "attach a level's point index");
+    auxiliary += (auxiliary.empty() ? "" : " ") + name;
+  };
+  for (const int a : {plane.axis_a, plane.axis_b}) {
+    const Axis& axis = job.axes[static_cast<std::size_t>(a)];
+    std::vector<long long> lattice;
+    for (const refine::LatticeIndex& q : plane.points) lattice.push_back(a == plane.axis_a ? q.i : q.j);
+    for (std::size_t t = 0; t < axis.targets.size(); ++t) {
+      std::vector<double> values;
+      for (long long i : lattice) values.push_back(lattice_value(axis, t, i, plane.scale));
+      along(target_coordinate(file, axis.targets[t], values, model), axis.targets[t].name);
+    }
+    const std::string name = a == plane.axis_a ? "lattice_i" : "lattice_j";
+    h5::Handle d = h5::write_dataset(file, name, lattice);
+    describe(d, fmt::format("index along {} on the level's lattice ({} points: {} between neighbouring values of level 0)", axis.label,
+                            (axis.size() - 1) * plane.scale + 1, plane.scale));
+    along(std::move(d), name);
+  }
+  return index;
+}
+
+}  // namespace
+
 AtlasCoordinates write_coordinates(hid_t file, const Job& job, const ModelInfo& model, const ScanSpace& space,
                                    const std::vector<std::string>& trailing_dims) {
   AtlasCoordinates c;
-  for (const Axis& a : job.axes) {
+  for (const std::string& dim : space.dim_names()) {
+    if (dim == "point" && space.plane()) {
+      c.problem.push_back(point_coordinates(file, job, model, *space.plane(), c.auxiliary));
+      continue;
+    }
+    if (dim == "member") {
+      c.problem.push_back(h5::write_dataset(file, "member", indices(job.ensemble.count)));
+      describe(c.problem.back(), "ensemble member");
+      make_scale(c.problem.back());
+      continue;
+    }
+    if (dim == "problem") {
+      c.problem.push_back(h5::write_dataset(file, "problem", indices(1)));
+      describe(c.problem.back(), "problem");
+      make_scale(c.problem.back());
+      continue;
+    }
+    const Axis& a = *std::find_if(job.axes.begin(), job.axes.end(), [&](const Axis& x) { return x.label == dim; });
     if (a.targets.size() == 1) {
       c.problem.push_back(target_coordinate(file, a.targets[0], a.values[0], model));
       make_scale(c.problem.back());
@@ -96,16 +149,6 @@ AtlasCoordinates write_coordinates(hid_t file, const Job& job, const ModelInfo& 
       c.auxiliary += (c.auxiliary.empty() ? "" : " ") + a.targets[t].name;
     }
     c.problem.push_back(std::move(index));
-  }
-  if (job.ensemble.present) {
-    c.problem.push_back(h5::write_dataset(file, "member", indices(job.ensemble.count)));
-    describe(c.problem.back(), "ensemble member");
-    make_scale(c.problem.back());
-  }
-  if (job.axes.empty() && !job.ensemble.present) {
-    c.problem.push_back(h5::write_dataset(file, "problem", indices(1)));
-    describe(c.problem.back(), "problem");
-    make_scale(c.problem.back());
   }
   if (c.problem.size() != space.dim_names().size()) throw std::logic_error("coordinates: one per problem dimension expected");
   for (const std::string& dim : trailing_dims) {

@@ -10,6 +10,7 @@
 
 #include "src/atlas/atlas.hpp"
 #include "src/atlas/h5.hpp"
+#include "src/atlas/level_composite.hpp"
 #include "src/fields/field_table.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/parse.hpp"
@@ -71,9 +72,10 @@ std::vector<std::string> string_array_attribute(hid_t obj, const char* name) {
 
 /// A dimension's coordinates: its coordinate variable at the root (for a zipped axis, whose
 /// coordinate is the point's index, its first name's auxiliary coordinate).
-GridAxis describe_dimension(hid_t file, const std::string& name, hsize_t size) {
+GridAxis describe_dimension(hid_t file, const std::string& group, const std::string& name, hsize_t size) {
   GridAxis d{name, static_cast<std::size_t>(size), {}, {}, "", false};
-  const std::string coord = "/" + name.substr(0, name.find('+'));
+  std::string coord = group + "/" + name.substr(0, name.find('+'));
+  if (!group.empty() && H5Lexists(file, coord.c_str(), H5P_DEFAULT) <= 0) coord = "/" + name.substr(0, name.find('+'));
   if (H5Lexists(file, coord.c_str(), H5P_DEFAULT) <= 0) return d;
   h5::Handle ds(H5Dopen2(file, coord.c_str(), H5P_DEFAULT), "open " + coord);
   h5::Handle type(H5Dget_type(ds), "type");
@@ -140,25 +142,22 @@ std::vector<double> read_selection(hid_t file, const std::string& name, const st
   return v;
 }
 
-bool is_trailing_dimension(const std::string& n) { return n != "member" && n != "problem" && is_non_axis_dimension(n); }
+bool is_trailing_dimension(const std::string& n) { return n != "member" && n != "problem" && n != "point" && is_non_axis_dimension(n); }
 
-}  // namespace
 
-FieldGrid read_field_grid(const FieldQuery& q) {
-  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 0);
-  const AtlasIdentity id = inspect_atlas(q.atlas);
-  if (!id.exists) throw InputError(q.atlas + ": no such file");
-  if (!id.is_atlas) throw InputError(id.problem);
-  h5::Handle file(H5Fopen(q.atlas.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + q.atlas);
-  if (!find_field(q.field) || H5Lexists(file, q.field.c_str(), H5P_DEFAULT) <= 0)
-    throw InputError(q.atlas + " has no field '" + q.field + "'");
-  h5::Handle ds(H5Dopen2(file, q.field.c_str(), H5P_DEFAULT), "open " + q.field);
+/// The field of `group` ("" for level 0) with the query's selections, masks and reduction
+/// applied, over the dimensions `show` names (empty: the first two free ones of size > 1).
+FieldGrid read_reduced(hid_t file, const std::string& group, const FieldQuery& q, const std::vector<std::string>& show) {
+  const std::string field = group + "/" + q.field;
+  if (!find_field(q.field) || H5Lexists(file, field.c_str(), H5P_DEFAULT) <= 0)
+    throw InputError(q.atlas + " has no field '" + q.field + "'" + (group.empty() ? "" : " in " + group));
+  h5::Handle ds(H5Dopen2(file, field.c_str(), H5P_DEFAULT), "open " + field);
   const std::vector<std::string> names = string_array_attribute(ds, "dimensions");
   h5::Handle space(H5Dget_space(ds), "space");
   std::vector<hsize_t> sizes(names.size());
   H5Sget_simple_extent_dims(space, sizes.data(), nullptr);
   std::vector<GridAxis> dims;
-  for (std::size_t k = 0; k < names.size(); ++k) dims.push_back(describe_dimension(file, names[k], sizes[k]));
+  for (std::size_t k = 0; k < names.size(); ++k) dims.push_back(describe_dimension(file, group, names[k], sizes[k]));
 
   // Fixed indices: --select, then defaults for trailing dimensions (first component, last sample).
   std::vector<long long> fixed(dims.size(), -1);
@@ -178,35 +177,46 @@ FieldGrid read_field_grid(const FieldQuery& q) {
     const std::string& n = dims[k].name;
     if (fixed[k] >= 0) continue;
     if (is_trailing_dimension(n)) fixed[k] = n == "section_time" ? static_cast<long long>(dims[k].size) - 1 : 0;
-    else if (n != "member" && dims[k].size > 1 && shown.size() < 2) shown.push_back(k);
+    else if (show.empty() && n != "member" && dims[k].size > 1 && shown.size() < 2) shown.push_back(k);
+    else if (std::find(show.begin(), show.end(), n) != show.end()) shown.push_back(k);
   }
-  if (shown.size() < 2)
+  if (!show.empty() && shown.size() != show.size())
+    throw InputError(fmt::format("{}: field {} does not have the dimensions {} free after --select", group, q.field, fmt::join(show, ", ")));
+  if (shown.size() < 2 && show.empty())
     throw InputError("field " + q.field + " needs two dimensions of size > 1 left after --select (it has: " +
                      fmt::format("{}", fmt::join(names, ", ")) + ")");
-  std::vector<double> v = read_selection(file, q.field, fixed, sizes);
+  if (shown.size() == 1) {  // one dimension shown (a level's points): a grid of one row
+    dims.push_back(GridAxis{"row", 1, {}, {}, "", false});
+    sizes.push_back(1);
+    fixed.push_back(-1);
+    shown.insert(shown.begin(), dims.size() - 1);
+  }
+  std::vector<double> v = read_selection(file, field, fixed, std::vector<hsize_t>(sizes.begin(), sizes.begin() + static_cast<long>(names.size())));
 
   // Problems not computed yet hold every field's fill value (NaN above), the mask fields too.
   // --where FIELD=VALUE masks problems (the mask field's dimensions are a prefix of this one's).
   for (const std::string& w : q.wheres) {
-    const auto [field, value] = split_assignment(w, "--where");
-    const double want = parse_finite(value, "--where " + field);
-    if (!find_field(field) || H5Lexists(file, field.c_str(), H5P_DEFAULT) <= 0) throw InputError("--where: no field '" + field + "'");
-    h5::Handle m(H5Dopen2(file, field.c_str(), H5P_DEFAULT), "open " + field);
+    const auto [mask_name, value] = split_assignment(w, "--where");
+    const double want = parse_finite(value, "--where " + mask_name);
+    const std::string mask_field = group + "/" + mask_name;
+    if (!find_field(mask_name) || H5Lexists(file, mask_field.c_str(), H5P_DEFAULT) <= 0)
+      throw InputError("--where: no field '" + mask_name + "'");
+    h5::Handle m(H5Dopen2(file, mask_field.c_str(), H5P_DEFAULT), "open " + mask_field);
     h5::Handle ms(H5Dget_space(m), "space");
     const int nm = H5Sget_simple_extent_ndims(ms);
     std::vector<hsize_t> msizes(static_cast<std::size_t>(nm));
     H5Sget_simple_extent_dims(ms, msizes.data(), nullptr);
     for (int k = 0; k < nm; ++k)
       if (static_cast<std::size_t>(k) >= sizes.size() || msizes[static_cast<std::size_t>(k)] != sizes[static_cast<std::size_t>(k)])
-        throw InputError("--where " + field + ": its dimensions are not those of " + q.field);
+        throw InputError("--where " + mask_name + ": its dimensions are not those of " + q.field);
     const std::vector<long long> mfixed(fixed.begin(), fixed.begin() + nm);
-    const std::vector<double> mask = read_selection(file, field, mfixed, msizes);
+    const std::vector<double> mask = read_selection(file, mask_field, mfixed, msizes);
     hsize_t inner = 1;  // elements of v per mask element: the rest of the free dims
     for (std::size_t k = static_cast<std::size_t>(nm); k < dims.size(); ++k)
       if (fixed[k] < 0) inner *= sizes[k];
     for (std::size_t i = 0; i < v.size(); ++i)
       if (mask[i / inner] != want) v[i] = NAN;
-    out.selection += fmt::format("{}{} = {}", out.selection.empty() ? "" : ", ", field, value);
+    out.selection += fmt::format("{}{} = {}", out.selection.empty() ? "" : ", ", mask_name, value);
   }
 
   // Reduce every free dimension except the two shown (members: the highest period, as the paper).
@@ -248,6 +258,21 @@ FieldGrid read_field_grid(const FieldQuery& q) {
     if (!low.empty() && seen[i] > 0) out.values[i] -= low[i];
   }
   return out;
+}
+
+}  // namespace
+
+FieldGrid read_field_grid(const FieldQuery& q) {
+  setenv("HDF5_USE_FILE_LOCKING", "FALSE", 0);
+  const AtlasIdentity id = inspect_atlas(q.atlas);
+  if (!id.exists) throw InputError(q.atlas + ": no such file");
+  if (!id.is_atlas) throw InputError(id.problem);
+  h5::Handle file(H5Fopen(q.atlas.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + q.atlas);
+  FieldGrid grid = read_reduced(file, "", q, {});
+  if (q.finest_level != 0) compose_levels(file, q, grid, [&](int level) {
+    return read_reduced(file, level_group(level), q, {"point"}).values;
+  });
+  return grid;
 }
 
 }  // namespace odeatlas

@@ -38,6 +38,9 @@ struct FieldQuery {
   std::vector<std::string> wheres;   ///< FIELD=VALUE: keep only problems whose FIELD has VALUE
   std::string reduce = "max";        ///< over the free dimensions left (members): max, min, mean, first, spread (max - min)
   bool absolute = false;             ///< |value| (y2E is negative at an impact)
+  /// An adaptive scan's finest level drawn (its composite over the refined axes): -1 every
+  /// level the atlas has, 0 level 0 alone.
+  int finest_level = -1;
 };
 
 /// The field over two dimensions, y (rows, the outer one) and x; NaN where nothing is left.
@@ -45,6 +48,8 @@ struct FieldGrid {
   GridAxis y, x;
   std::vector<double> values;  ///< row-major: values[iy * x.size + ix]
   std::string selection;       ///< "component = y2, period = 1": what was fixed or masked
+  /// A composite of refined levels: per value, the finest level covering it (empty otherwise).
+  std::vector<int> level;
   double at(std::size_t iy, std::size_t ix) const { return values[iy * x.size + ix]; }
 };
 

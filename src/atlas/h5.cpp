@@ -3,6 +3,7 @@
 
 #include <hdf5_hl.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace odeatlas::h5 {
@@ -68,8 +69,10 @@ void write_raw_attribute(hid_t obj, const std::string& name, hid_t file_type, hi
 }
 
 namespace {
-Handle write_whole(hid_t group, const std::string& name, hid_t file_type, hid_t mem_type, std::size_t n, const void* data) {
-  Handle space = simple_space({n});
+Handle write_whole(hid_t group, const std::string& name, hid_t file_type, hid_t mem_type, std::size_t n, const void* data,
+                   std::vector<hsize_t> dims = {}) {
+  if (dims.empty()) dims = {n};
+  Handle space = simple_space(dims);
   Handle d(H5Dcreate2(group, name.c_str(), file_type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create dataset " + name);
   if (n > 0) check(H5Dwrite(d, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write dataset " + name);
   return d;
@@ -82,6 +85,14 @@ Handle write_dataset(hid_t group, const std::string& name, const std::vector<dou
 
 Handle write_dataset(hid_t group, const std::string& name, const std::vector<long long>& values) {
   return write_whole(group, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, values.size(), values.data());
+}
+
+Handle write_dataset(hid_t group, const std::string& name, const std::vector<long long>& values, const std::vector<hsize_t>& dims) {
+  return write_whole(group, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, values.size(), values.data(), dims);
+}
+
+void write_attribute(hid_t obj, const std::string& name, const std::vector<long long>& values) {
+  write_raw_attribute(obj, name, H5T_STD_I64LE, H5T_NATIVE_LLONG, {values.size()}, values.data());
 }
 
 Handle write_dataset(hid_t group, const std::string& name, const std::vector<std::string>& values) {
@@ -126,6 +137,20 @@ std::string read_string_attribute(hid_t obj, const std::string& name) {
   std::string s = p ? p : "";
   if (p) H5free_memory(p);
   return s;
+}
+
+std::vector<std::string> read_string_list_attribute(hid_t obj, const std::string& name) {
+  Handle a(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "open attribute " + name);
+  Handle space(H5Aget_space(a), "dataspace of attribute " + name);
+  std::vector<char*> p(static_cast<std::size_t>(std::max<hssize_t>(0, H5Sget_simple_extent_npoints(space))), nullptr);
+  Handle t = string_type();
+  if (!p.empty()) check(H5Aread(a, t, p.data()), "read attribute " + name);
+  std::vector<std::string> out;
+  for (char* c : p) {
+    out.push_back(c ? c : "");
+    if (c) H5free_memory(c);
+  }
+  return out;
 }
 
 long long read_long_attribute(hid_t obj, const std::string& name) {

@@ -56,6 +56,7 @@ void write_attribute(hid_t obj, const std::string& name, double value);
 void write_attribute(hid_t obj, const std::string& name, long long value);
 void write_attribute(hid_t obj, const std::string& name, const std::vector<double>& values);
 void write_attribute(hid_t obj, const std::string& name, const std::vector<std::string>& values);
+void write_attribute(hid_t obj, const std::string& name, const std::vector<long long>& values);
 /// An attribute of any type: `dims` empty for a scalar (replaces one of that name).
 void write_raw_attribute(hid_t obj, const std::string& name, hid_t file_type, hid_t mem_type, const std::vector<hsize_t>& dims,
                          const void* data);
@@ -64,10 +65,14 @@ void write_raw_attribute(hid_t obj, const std::string& name, hid_t file_type, hi
 Handle write_dataset(hid_t group, const std::string& name, const std::vector<double>& values);
 Handle write_dataset(hid_t group, const std::string& name, const std::vector<long long>& values);
 Handle write_dataset(hid_t group, const std::string& name, const std::vector<std::string>& values);
+/// An N-D dataset of `dims` holding `values` (row-major), written whole.
+Handle write_dataset(hid_t group, const std::string& name, const std::vector<long long>& values, const std::vector<hsize_t>& dims);
 
 bool has_attribute(hid_t obj, const std::string& name);
 std::string read_string_attribute(hid_t obj, const std::string& name);
 long long read_long_attribute(hid_t obj, const std::string& name);
+/// A 1-D attribute of variable-length strings.
+std::vector<std::string> read_string_list_attribute(hid_t obj, const std::string& name);
 
 /// Reads a whole 1-D or N-D dataset of the given native type into a flat vector.
 template <class T>

@@ -29,6 +29,10 @@ CLI::App* add_render_command(CLI::App& app, RenderArguments& a) {
       ->check(CLI::IsMember({"max", "min", "mean", "first", "spread"}));
   c->add_option("--palette", a.palette, "atlas: auto, period, whitered, viridis");
   c->add_flag("--abs", a.query.absolute, "atlas: colour the absolute value");
+  c->add_option("--level", a.query.finest_level,
+                "atlas: an adaptive scan's finest level drawn (default: all, the composite; 0: level 0 alone)")
+      ->check(CLI::Range(0, 30));
+  c->add_flag("--level-boundaries", a.level_boundaries, "atlas: draw the borders between an adaptive scan's levels");
   c->add_option("--low", a.low, "atlas: value at the bottom of the colour range");
   c->add_option("--high", a.high, "atlas: value at the top of the colour range");
   c->add_option("--component", a.component, "trace: the component plotted against t (default y1)");
@@ -87,6 +91,13 @@ void render_field(const FieldGrid& g, const std::string& title, const RenderArgu
   for (std::size_t y = 0; y < ny; ++y)
     for (std::size_t x = 0; x < nx; ++x)
       img.fill(left + static_cast<int>(x) * cell, top + ph - (static_cast<int>(y) + 1) * cell, cell, cell, colour(g.at(y, x)));
+  if (a.level_boundaries && !g.level.empty())  // where the finest covering level changes
+    for (std::size_t y = 0; y < ny; ++y)
+      for (std::size_t x = 0; x < nx; ++x) {
+        const int l = g.level[y * nx + x];
+        if ((x + 1 < nx && g.level[y * nx + x + 1] != l) || (y + 1 < ny && g.level[(y + 1) * nx + x] != l))
+          img.fill(left + static_cast<int>(x) * cell, top + ph - (static_cast<int>(y) + 1) * cell, cell, cell, {40, 40, 40});
+      }
   // Overlay: index (x, y) is the centre of cell (y, x).
   auto px = [&](double x) { return left + (x + 0.5) * cell; };
   auto py = [&](double y) { return top + ph - (y + 0.5) * cell; };

@@ -22,6 +22,7 @@ struct RenderArguments {
   std::string out;
   std::string palette = "auto";
   std::optional<double> low, high;  ///< colour range (default: the data's)
+  bool level_boundaries = false;    ///< an adaptive scan's composite: draw where the finest level changes
   // Trace plots:
   std::string component = "y1";     ///< what to plot against t
   double grazing_velocity = 0.1;    ///< an impact slower than this counts as grazing

@@ -18,6 +18,7 @@
 #include "src/atlas/atlas_lock.hpp"
 #include "src/atlas/rank_load.hpp"
 #include "src/atlas/run_log.hpp"
+#include "src/cli/level_status.hpp"
 #include "src/model_catalog.hpp"
 #include "src/util/build_info.hpp"
 #include "src/util/clock.hpp"
@@ -155,6 +156,8 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank, boo
         out << fmt::format("ETA:        {:.3g} s at that rate ({} problems left)\n", (problems - problems_done) / rate,
                            problems - problems_done);
     }
+    const LevelStatus levels = level_status(path, check.job, verify);
+    out << levels.lines;
     out << fmt::format("writer:     {}\n", writer);
     if (verify)
       out << fmt::format("verified:   the status values of {} done tile(s) read in {:.3g} s\n", check.tiles_done, verify_seconds);
@@ -162,7 +165,7 @@ void print_status(const std::string& path, std::ostream& out, bool per_rank, boo
     if (unfinished)
       out << fmt::format("unfinished: {} tile(s) marked done hold no complete results ({}); `odeatlas run` computes them again\n",
                          unfinished, check.first_unfinished);
-    out << fmt::format("state:      {}\n", tiles_done == tiles && !unfinished ? "complete" : "incomplete: `odeatlas run` on it resumes");
+    out << fmt::format("state:      {}\n", tiles_done == tiles && !unfinished && levels.complete ? "complete" : "incomplete: `odeatlas run` on it resumes");
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const InputError*>(&e)) throw;
     throw InputError(path + ": cannot read the atlas (damaged?): " + e.what());

@@ -136,7 +136,7 @@ std::vector<std::string> trailing_dimensions(Trailing t) {
 }
 
 bool is_non_axis_dimension(const std::string& name) {
-  if (name == "member" || name == "problem") return true;
+  if (name == "member" || name == "problem" || name == "point") return true;
   for (Trailing t : {Trailing::component, Trailing::section_time_component, Trailing::event, Trailing::collapse_value,
                      Trailing::attractor_index})
     for (const std::string& d : trailing_dimensions(t))
@@ -148,6 +148,8 @@ std::string reserved_atlas_name(const std::string& name) {
   if (find_field(name)) return "it is the name of a field";
   if (is_non_axis_dimension(name)) return "it is the name of a dimension of the atlas";
   if (name == "progress") return "it is the name of the atlas's progress group";
+  if (name == "levels") return "it is the name of the atlas's group of refined levels";
+  if (name == "lattice_i" || name == "lattice_j") return "it is the name of a refined level's coordinate";
   return "";
 }
 

@@ -9,6 +9,7 @@
 #include "kernels/settings.hpp"
 #include "src/backends/backend.hpp"
 #include "src/fields/field_table.hpp"
+#include "src/refine/refine_settings.hpp"
 
 namespace odeatlas {
 
@@ -24,6 +25,9 @@ struct Axis {
   std::string label;  ///< the name, or the names joined by '+'
   std::vector<AxisTarget> targets;
   std::vector<std::vector<double>> values;
+  /// How the values were given: refined levels place their points between them in the same
+  /// spacing (a list: linearly between neighbours).
+  enum class Spacing { list, linear, logarithmic } spacing = Spacing::list;
   long long size() const { return values.empty() ? 0 : static_cast<long long>(values[0].size()); }
 };
 
@@ -56,6 +60,9 @@ struct Job {
   bool global_section = false;
   std::vector<Field> fields;
   std::vector<int> components;  ///< components recorded by per-component fields
+  /// The [refine] table: levels computed after this job's own grid (level 0). Not part of
+  /// `text` and `hash`, which are level 0's: an atlas refined further stays the same job's.
+  RefineSettings refine;
   long long tile_size = 4096;
   int section_points = 32;  ///< the last K recorded section points are kept
   int max_period = 6;       ///< periods searched for, 1..max_period

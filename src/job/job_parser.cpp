@@ -16,6 +16,7 @@
 #include "src/equations/equation_info.hpp"
 #include "src/equations/model_header.hpp"
 #include "src/job/equation_table.hpp"
+#include "src/job/refine_table.hpp"
 #include "src/job/job_limits.hpp"
 #include "src/job/toml_reader.hpp"
 #include "src/model_catalog.hpp"
@@ -168,6 +169,7 @@ Axis parse_axis(const Reader& r, const toml::table& t, const std::string& key, c
     const bool lg = t.contains("logspace");
     const toml::node& n = *t.get(lg ? "logspace" : "linspace");
     axis.values[0] = spaced(r, n, key + (lg ? ".logspace" : ".linspace"), lg);
+    axis.spacing = lg ? Axis::Spacing::logarithmic : Axis::Spacing::linear;
   }
   for (std::size_t k = 0; k < axis.targets.size(); ++k)
     if (axis.targets[k].kind == AxisTarget::parameter)
@@ -385,7 +387,7 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
     }
   }
   const Reader r(source, origins);
-  r.only(root, "", {"model", "model_file", "model_source", "model_origin", "specialize", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output", "bench"});
+  r.only(root, "", {"model", "model_file", "model_source", "model_origin", "specialize", "title", "description", "parameters", "initial_state", "axes", "ensemble", "solver", "protocol", "output", "bench", "refine"});
   Job job;
   job.source = source;
   if (auto* n = root.get("title")) job.title = r.string(*n, "title");
@@ -538,6 +540,10 @@ Job parse_job(const std::string& text, const std::string& source, const std::vec
     throw InputError(fmt::format("{}: the axes and ensemble make {:.4g} problems (their product); one atlas holds at most {:.0e}",
                                  source, static_cast<double>(total), max_problems));
 
+  if (auto* n = root.get("refine")) {
+    job.refine = read_refine_table(r, r.table(*n, "refine"), job, model);
+    root.erase("refine");  // level 0's job, the same however far it is refined
+  }
   if (equations) compile_equations(root, r, source, *equations, job);
 
   std::ostringstream canonical;

@@ -2,6 +2,7 @@
 #include "src/scan/scan_space.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <exception>
 
 #include "src/model_catalog.hpp"
@@ -17,10 +18,27 @@ long long Box::size() const {
   return n;
 }
 
-ScanSpace::ScanSpace(const Job& job) : job_(job) {
-  for (const Axis& a : job.axes) {
-    dims_.push_back(a.size());
-    dim_names_.push_back(a.label);
+double lattice_value(const Axis& axis, std::size_t target, long long index, long long scale) {
+  const std::vector<double>& v = axis.values[target];
+  const long long i0 = index / scale, r = index % scale;
+  if (r == 0) return v[static_cast<std::size_t>(i0)];
+  if (axis.spacing == Axis::Spacing::linear)  // as a linspace of the level's lattice writes it (job_parser.cpp, spaced)
+    return v.front() + (v.back() - v.front()) * static_cast<double>(index) / static_cast<double>((axis.size() - 1) * scale);
+  const double w = static_cast<double>(r) / static_cast<double>(scale);
+  const double a = v[static_cast<std::size_t>(i0)], b = v[static_cast<std::size_t>(i0 + 1)];
+  if (axis.spacing == Axis::Spacing::logarithmic && a > 0 && b > 0) return std::exp(std::log(a) + (std::log(b) - std::log(a)) * w);
+  return a + (b - a) * w;
+}
+
+ScanSpace::ScanSpace(const Job& job, std::optional<LevelPlane> plane) : job_(job), plane_(std::move(plane)) {
+  for (std::size_t a = 0; a < job.axes.size(); ++a) {
+    if (plane_ && (static_cast<int>(a) == plane_->axis_a || static_cast<int>(a) == plane_->axis_b)) continue;
+    dims_.push_back(job.axes[a].size());
+    dim_names_.push_back(job.axes[a].label);
+  }
+  if (plane_) {
+    dims_.push_back(static_cast<long long>(plane_->points.size()));
+    dim_names_.push_back("point");
   }
   if (job.ensemble.present) {
     dims_.push_back(job.ensemble.count);
@@ -113,9 +131,28 @@ void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch
   clear_with_room_in_huge_pages(batch.y0, nc * n);
   for (double value : job_.parameters) batch.params.insert(batch.params.end(), n, value);
   for (double value : job_.initial_state) batch.y0.insert(batch.y0.end(), n, value);
-  // Problem p is grid point p / members (row-major over the axes, the last fastest), member p % members.
-  long long stride = job_.ensemble.present ? job_.ensemble.count : 1;
+  // Problem p is grid point p / members (row-major over the axes, the last fastest; a refined
+  // level's point innermost of them), member p % members.
+  const long long members = job_.ensemble.present ? job_.ensemble.count : 1;
+  const long long points = plane_ ? static_cast<long long>(plane_->points.size()) : 1;
+  const auto refined = [&](std::size_t a) { return plane_ && (static_cast<int>(a) == plane_->axis_a || static_cast<int>(a) == plane_->axis_b); };
+  long long stride = members * points;
+  for (std::size_t a = 0; a < job_.axes.size(); ++a) {
+    if (!refined(a)) continue;
+    const Axis& axis = job_.axes[a];
+    const bool first = static_cast<int>(a) == plane_->axis_a;
+    for (std::size_t t = 0; t < axis.targets.size(); ++t) {
+      const AxisTarget& target = axis.targets[t];
+      double* column = (target.kind == AxisTarget::parameter ? batch.params : batch.y0).data() +
+                       static_cast<std::size_t>(target.index) * n;
+      for (std::size_t i = 0; i < n; ++i) {
+        const refine::LatticeIndex& q = plane_->points[static_cast<std::size_t>((problems[i] / members) % points)];
+        column[i] = lattice_value(axis, t, first ? q.i : q.j, plane_->scale);
+      }
+    }
+  }
   for (std::size_t a = job_.axes.size(); a-- > 0;) {
+    if (refined(a)) continue;
     const Axis& axis = job_.axes[a];
     const long long size = axis.size();
     for (std::size_t t = 0; t < axis.targets.size(); ++t) {
@@ -127,11 +164,33 @@ void ScanSpace::fill(const std::vector<long long>& problems, BatchRequest& batch
     }
     stride *= size;
   }
+  // The generator's counter: level 0's problem index; on a refined level the problem's index
+  // in the whole lattice of the level (the other axes, the two refined ones, the member), with
+  // the seed made the level's own: keyed by the point, not by which points were refined.
+  std::vector<std::uint64_t> counters;
+  std::uint64_t seed = job_.ensemble.seed;
+  if (!job_.ensemble.ranges.empty()) {
+    counters.resize(n);
+    if (!plane_) {
+      for (std::size_t i = 0; i < n; ++i) counters[i] = static_cast<std::uint64_t>(problems[i]);
+    } else {
+      seed ^= 0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(plane_->level);
+      const auto lattice = [&](int a) {
+        return (job_.axes[static_cast<std::size_t>(a)].size() - 1) * plane_->scale + 1;
+      };
+      const std::uint64_t na = static_cast<std::uint64_t>(lattice(plane_->axis_a)), nb = static_cast<std::uint64_t>(lattice(plane_->axis_b));
+      for (std::size_t i = 0; i < n; ++i) {
+        const long long p = problems[i], member = p % members, point = (p / members) % points, other = p / (members * points);
+        const refine::LatticeIndex& q = plane_->points[static_cast<std::size_t>(point)];
+        counters[i] = ((static_cast<std::uint64_t>(other) * na + static_cast<std::uint64_t>(q.i)) * nb + static_cast<std::uint64_t>(q.j)) *
+                          static_cast<std::uint64_t>(members) + static_cast<std::uint64_t>(member);
+      }
+    }
+  }
   for (const Ensemble::Range& r : job_.ensemble.ranges) {
     double* column = batch.y0.data() + static_cast<std::size_t>(r.component) * n;
     for (std::size_t i = 0; i < n; ++i)
-      column[i] = r.low + (r.high - r.low) * counter_uniform(job_.ensemble.seed, static_cast<std::uint64_t>(problems[i]),
-                                                             static_cast<std::uint64_t>(r.component));
+      column[i] = r.low + (r.high - r.low) * counter_uniform(seed, counters[i], static_cast<std::uint64_t>(r.component));
   }
   const ModelInfo* model = job_.global_section ? &find_model(job_.model) : nullptr;
   batch.section_periods.assign(model ? n : 0, 0.0);

@@ -2,13 +2,31 @@
 // members, its tiles (boxes of whole atlas chunks), and each problem's parameters and state.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "src/backends/backend.hpp"
 #include "src/job/job.hpp"
+#include "src/refine/refinement_levels.hpp"
 
 namespace odeatlas {
+
+/// The plane of a refined level (src/refine/refinement_levels.hpp): its new points of the two
+/// refined axes, which take those axes' place as one dimension, `point`.
+struct LevelPlane {
+  int level = 1;
+  int axis_a = 0, axis_b = 1;  ///< Job::axes indices, axis_a < axis_b
+  long long scale = 1;         ///< factor^level: lattice index i lies at i / scale of the axis's values
+  std::vector<refine::LatticeIndex> points;
+};
+
+/// The value of target `target` of `axis` at lattice index `index` of a level of `scale`:
+/// the axis's own value where the index falls on it; else, on a linspace axis, the value a
+/// linspace over the level's whole lattice has there (bit for bit: a refined point is the same
+/// problem as in a uniform scan of that lattice), and between its neighbours in the axis's
+/// spacing otherwise (logarithmic for a logspace axis, linear for a list of values).
+double lattice_value(const Axis& axis, std::size_t target, long long index, long long scale);
 
 /// A box of the problem grid: start and count per dimension.
 struct Box {
@@ -18,7 +36,11 @@ struct Box {
 
 class ScanSpace {
  public:
-  explicit ScanSpace(const Job& job);
+  /// Level 0 (the job's own grid), or the refined level `plane`: the axes other than the
+  /// refined ones, then `point`, then the member.
+  explicit ScanSpace(const Job& job, std::optional<LevelPlane> plane = std::nullopt);
+  /// The refined level's plane; nullptr for level 0.
+  const LevelPlane* plane() const { return plane_ ? &*plane_ : nullptr; }
 
   /// Dimensions of the problem grid: one per axis, then the ensemble member when there is an
   /// ensemble; a single dimension of size 1 for a job with neither.
@@ -44,6 +66,7 @@ class ScanSpace {
 
  private:
   const Job& job_;
+  std::optional<LevelPlane> plane_;
   std::vector<long long> dims_, tile_shape_, tiles_per_dim_;
   std::vector<std::string> dim_names_;
   long long problems_ = 1, tiles_ = 1;

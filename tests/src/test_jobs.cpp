@@ -348,5 +348,63 @@ TEST(BatchRequest, KeepsOnlyWhatTheFieldsNeed) {
   EXPECT_EQ(r.get<Output::status>().size(), static_cast<std::size_t>(rq.count));
 }
 
+
+TEST(ScanSpace, ARefinedLevelsPointsCarryTheOtherAxesAndMembers) {
+  // Axes: y2 and y1 refined, g carried along; a level of scale 4 with two points.
+  const Job j = parse_job(R"(model = "bouncing_ball"
+[[axes]]
+name = "y2"
+linspace = [0.0, 1.0, 3]
+[[axes]]
+name = "g"
+values = [9.0, 10.0]
+[[axes]]
+name = "y1"
+logspace = [0.0, 2.0, 3]
+[ensemble]
+count = 2
+seed = 3
+[protocol]
+t_end = 1
+[refine]
+axes = ["y1", "y2"]
+levels = 2
+[[refine.fields]]
+field = "status"
+)", "level.toml");
+  ASSERT_TRUE(j.refine.present);
+  EXPECT_EQ(j.refine.axis_a, 0);  // in the job's order: y2 first
+  EXPECT_EQ(j.refine.axis_b, 2);
+  LevelPlane plane;
+  plane.level = 2;
+  plane.axis_a = 0;
+  plane.axis_b = 2;
+  plane.scale = 4;
+  plane.points = {{1, 6}, {7, 0}};
+  const ScanSpace s(j, plane);
+  EXPECT_EQ(s.dims(), (std::vector<long long>{2, 2, 2}));
+  EXPECT_EQ(s.dim_names(), (std::vector<std::string>{"g", "point", "member"}));
+  std::vector<long long> all(8);
+  for (long long i = 0; i < 8; ++i) all[static_cast<std::size_t>(i)] = i;
+  BatchRequest b;
+  s.fill(all, b);
+  for (long long i = 0; i < 8; ++i) {
+    const long long point = (i / 2) % 2, g = i / 4;
+    // y2 (component 1) on its linspace of the level's 9-point lattice, bit for bit.
+    EXPECT_EQ(b.y0[8 + i], point == 0 ? 0.0 + (1.0 - 0.0) * 1.0 / 8.0 : 0.0 + (1.0 - 0.0) * 7.0 / 8.0) << i;
+    // y1 (component 0) logarithmically between its values 1, 10, 100: lattice index 6 of 9 is
+    // 10^1.5; index 0 is 1.
+    EXPECT_NEAR(b.y0[i], point == 0 ? std::pow(10.0, 1.5) : 1.0, 1e-12) << i;
+    const std::size_t g_index = static_cast<std::size_t>(find_model("bouncing_ball").parameter_index("g"));
+    EXPECT_EQ(b.params[g_index * 8 + static_cast<std::size_t>(i)], g == 0 ? 9.0 : 10.0);
+  }
+  EXPECT_EQ(lattice_value(j.axes[0], 0, 4, 4), 0.5);
+  EXPECT_EQ(lattice_value(j.axes[2], 0, 8, 4), 100.0);
+  std::set<long long> tiles_seen;
+  for (long long t = 0; t < s.tile_count(); ++t)
+    for (long long p : s.tile_problems(t)) EXPECT_TRUE(tiles_seen.insert(p).second);
+  EXPECT_EQ(tiles_seen.size(), 8u);
+}
+
 }  // namespace
 }  // namespace odeatlas

@@ -1,0 +1,175 @@
+// One part of a run over the ranks (see tile_runs.hpp).
+#include "src/run/tile_runs.hpp"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <thread>
+
+#include "kernels/status.hpp"
+#include "src/atlas/atlas.hpp"
+#include "src/atlas/rank_load.hpp"
+#include "src/atlas/run_log.hpp"
+#include "src/run/signals.hpp"
+#include "src/run/tile_scheduler.hpp"
+#include "src/run/tile_writer.hpp"
+#include "src/scan/batch_request.hpp"
+#include "src/util/build_info.hpp"
+#include "src/util/clock.hpp"
+#include "src/util/host_name.hpp"
+
+namespace odeatlas {
+namespace {
+
+/// What one worker did.
+struct WorkerTally {
+  long long tiles = 0, problems = 0, abandoned = 0;
+  double compute_seconds = 0;
+  std::string failure;
+};
+
+/// One worker: takes tiles from the scheduler, computes them on its backend and queues them
+/// for the writer, until none is left, a stop is asked for, or something fails.
+void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& writer, const Job& job,
+                   const ScanSpace& space, WorkerTally& tally) {
+  long long finished = 0;
+  try {
+    while (true) {
+      const long long tile = scheduler.next(finished, stop_requested().load());
+      finished = 0;
+      if (tile < 0) break;
+      TileResult result;
+      result.tile = tile;
+      const auto filling = std::chrono::steady_clock::now();
+      BatchRequest rq = batch_request(job);
+      rq.cancel = &stop_requested();
+      space.fill(space.tile_problems(tile), rq);
+      const auto t0 = std::chrono::steady_clock::now();
+      backend.run(rq, result.batch);
+      result.seconds = seconds_since(t0);
+      result.backend = backend.name();
+      spdlog::debug("tile {}: {} problems set up in {:.3f} s, computed in {:.3f} s (kernel {:.3f} s)", tile, rq.count,
+                    std::chrono::duration<double>(t0 - filling).count(), result.seconds, result.batch.kernel_seconds);
+      if (stop_requested().load()) {  // possibly cut short: recomputed on resume
+        ++tally.abandoned;
+        scheduler.next(0, true);
+        break;
+      }
+      finished = rq.count;
+      ++tally.tiles;
+      tally.problems += rq.count;
+      tally.compute_seconds += result.seconds;
+      result.y0 = std::move(rq.y0);
+      writer.push(std::move(result));
+    }
+  } catch (const std::exception& e) {
+    tally.failure = e.what();
+    stop_requested() = true;
+    scheduler.next(0, true);
+  }
+}
+
+/// Every rank's load, on rank 0 (empty elsewhere).
+std::vector<RankLoad> gather_loads(const RankLoad& mine, const Ranks& r) {
+  const long long counts[2] = {mine.tiles, mine.problems};
+  std::vector<long long> all_counts(r.rank == 0 ? 2 * static_cast<std::size_t>(r.size) : 0);
+  std::vector<double> all_seconds(r.rank == 0 ? static_cast<std::size_t>(r.size) : 0);
+  MPI_Gather(counts, 2, MPI_LONG_LONG, all_counts.data(), 2, MPI_LONG_LONG, 0, r.world);
+  MPI_Gather(&mine.compute_seconds, 1, MPI_DOUBLE, all_seconds.data(), 1, MPI_DOUBLE, 0, r.world);
+  std::vector<RankLoad> out(all_seconds.size());
+  for (std::size_t i = 0; i < out.size(); ++i)
+    out[i] = RankLoad{static_cast<int>(i), all_counts[2 * i], all_counts[2 * i + 1], all_seconds[i]};
+  return out;
+}
+
+}  // namespace
+
+int run_tiles(const RunArguments& a, const Ranks& r, const Job& job, const ScanSpace& space, const std::vector<unsigned char>& done,
+              std::vector<std::unique_ptr<Backend>>& backends, const ScanPart& part) {
+  const std::string what = part.name.empty() ? a.out : a.out + " " + part.name;
+  std::vector<long long> pending, sizes;
+  for (long long t = 0; t < space.tile_count(); ++t)
+    if (!done[static_cast<std::size_t>(t)]) {
+      pending.push_back(t);
+      sizes.push_back(space.tile_box(t).size());
+    }
+  if (r.rank == 0 && part.resumed)
+    spdlog::info("resuming {}: {} of {} tiles done, {} to go", what, space.tile_count() - static_cast<long long>(pending.size()),
+                 space.tile_count(), pending.size());
+  if (pending.empty()) {
+    if (r.rank == 0) spdlog::info("{} is complete; nothing to do", what);
+    return 0;
+  }
+  spdlog::debug("backend {} on rank {} (local rank {} of {}), {} worker(s)", backends.front()->name(), r.rank, r.local_rank,
+                r.local_size, backends.size());
+
+  const auto start = std::chrono::steady_clock::now();
+  ParallelAtlas atlas(a.out, r.world, job, space, part.group, part.log_offset);
+  long long abandoned = 0, written = 0;
+  RankLoad my_load;
+  my_load.rank = r.rank;
+  long long counts[atlas_status_columns] = {};
+  std::string failure;
+  {
+    TileScheduler scheduler(r.world, pending, sizes, a.progress_seconds);
+    TileWriter writer(atlas, r.rank, TileProvenance{backends.front()->name(), build_name(build_description()), host_name()});
+    std::vector<WorkerTally> tallies(backends.size());
+    std::vector<std::thread> workers;
+    for (std::size_t w = 1; w < backends.size(); ++w)
+      workers.emplace_back(compute_tiles, std::ref(*backends[w]), std::ref(scheduler), std::ref(writer), std::cref(job),
+                           std::cref(space), std::ref(tallies[w]));
+    compute_tiles(*backends[0], scheduler, writer, job, space, tallies[0]);
+    for (std::thread& t : workers) t.join();
+    for (const WorkerTally& t : tallies) {
+      abandoned += t.abandoned;
+      my_load.tiles += t.tiles;
+      my_load.problems += t.problems;
+      my_load.compute_seconds += t.compute_seconds;
+      if (failure.empty()) failure = t.failure;
+    }
+    try {
+      writer.finish();
+    } catch (const std::exception& e) {
+      if (failure.empty()) failure = e.what();
+    }
+    written = writer.tiles_written();
+    spdlog::debug("{} sync(s) of the atlas before its done flags took {:.3f} s", writer.syncs(), writer.sync_seconds());
+    for (int s = 0; s < atlas_status_columns; ++s) counts[s] = writer.status_counts()[s];
+    scheduler.finish();
+  }
+  const auto phase = std::chrono::steady_clock::now();
+  atlas.close();
+  spdlog::debug("atlas closed in {:.3f} s", seconds_since(phase));
+
+  long long totals[3 + atlas_status_columns] = {written, my_load.problems, abandoned};
+  for (int s = 0; s < atlas_status_columns; ++s) totals[3 + s] = counts[s];
+  long long sums[3 + atlas_status_columns];
+  MPI_Allreduce(totals, sums, 3 + atlas_status_columns, MPI_LONG_LONG, MPI_SUM, r.world);
+  int local_flags[2] = {stop_requested().load() ? 1 : 0, failure.empty() ? 0 : 1}, flags[2];
+  MPI_Allreduce(local_flags, flags, 2, MPI_INT, MPI_MAX, r.world);
+  if (!failure.empty()) spdlog::error("{}", failure);
+  const std::vector<RankLoad> loads = gather_loads(my_load, r);
+  const double seconds = seconds_since(start);
+  const bool complete = sums[0] == static_cast<long long>(pending.size());
+  if (r.rank == 0) {
+    std::string status_text;
+    for (int s = 0; s < atlas_status_columns; ++s)
+      if (sums[3 + s]) status_text += fmt::format("{}{} {}", status_text.empty() ? "" : ", ", status_name(static_cast<Status>(s)), sums[3 + s]);
+    spdlog::info("{}: {} tiles ({} problems) in {:.3g} s on {} rank(s), {:.4g} problems/s; {}{}",
+                 (part.name.empty() ? std::string("scan") : part.name) + (complete ? " complete" : flags[1] ? " FAILED" : " interrupted"), sums[0], sums[1], seconds,
+                 r.size, seconds > 0 ? sums[1] / seconds : 0.0, status_text.empty() ? "no problems" : status_text,
+                 complete ? "" : fmt::format("; {} tiles left, run again to resume", static_cast<long long>(pending.size()) - sums[0]));
+    if (r.size > 1) spdlog::info("load: {}", load_summary(loads));
+    spdlog::debug("load per rank:\n{}", load_table(loads));
+    const auto timings = read_tile_timings(a.out);
+    if (mixes_backends(timings))
+      spdlog::warn("{} holds tiles computed on more than one backend ({}): they agree to the solver's tolerance, not bit "
+                   "for bit (odeatlas status lists them)", a.out, tiles_per_backend(timings));
+  }
+  if (complete) return 0;
+  if (flags[1]) return 1;
+  return exit_interrupted;
+}
+
+}  // namespace odeatlas
