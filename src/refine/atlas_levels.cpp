@@ -91,14 +91,20 @@ Levels stored_levels(hid_t file, const Job& job, int count) {
   return levels;
 }
 
+LevelPlane job_plane(const Job& job, int level, std::vector<LatticeIndex> points) {
+  LevelPlane p;
+  p.level = level;
+  p.axis_a = job.refine.axis_a;
+  p.axis_b = job.refine.axis_b;
+  p.scale = scale_of(job.refine.factor, level);
+  p.points = std::move(points);
+  return p;
+}
+
 LevelPlane next_plane(const Job& job, const Levels& levels, const std::vector<LatticeIndex>& marked) {
   Levels next = levels;
   next.refine(marked);
-  LevelPlane p;
-  p.level = levels.count();
-  p.axis_a = job.refine.axis_a;
-  p.axis_b = job.refine.axis_b;
-  p.scale = scale_of(job.refine.factor, p.level);
+  LevelPlane p = job_plane(job, levels.count(), {});
   for (long long k = 0; k < next.point_count(p.level); ++k) p.points.push_back(next.point(p.level, k));
   return p;
 }
@@ -113,19 +119,17 @@ std::vector<LatticeIndex> marked_cells_of(hid_t file, const Job& job, const Leve
     for (const RefineDriver& d : r.drivers) values[static_cast<std::size_t>(l)].push_back(driver_values(file, l ? level_group(l) : "", d));
   // Level 0's flat index of lattice point (i, j) in the slice (other, member): the job's axes in
   // order, the refined ones at their places.
+  // Level 0's flat index of lattice point (i, j) in the slice (other, member): the job's axes in
+  // order (their strides computed once), the refined ones at their places.
+  std::vector<long long> stride(job.axes.size(), 1);
+  for (std::size_t a = job.axes.size(); a-- > 1;) stride[a - 1] = stride[a] * job.axes[a].size();
   const auto level0 = [&](long long i, long long j, long long other, long long member, bool with_member) {
-    long long flat = 0;
-    long long rest = other;
-    std::vector<long long> index(job.axes.size());
+    long long flat = i * stride[static_cast<std::size_t>(r.axis_a)] + j * stride[static_cast<std::size_t>(r.axis_b)];
     for (std::size_t a = job.axes.size(); a-- > 0;) {
-      if (static_cast<int>(a) == r.axis_a) index[a] = i;
-      else if (static_cast<int>(a) == r.axis_b) index[a] = j;
-      else {
-        index[a] = rest % job.axes[a].size();
-        rest /= job.axes[a].size();
-      }
+      if (static_cast<int>(a) == r.axis_a || static_cast<int>(a) == r.axis_b) continue;
+      flat += (other % job.axes[a].size()) * stride[a];
+      other /= job.axes[a].size();
     }
-    for (std::size_t a = 0; a < job.axes.size(); ++a) flat = flat * job.axes[a].size() + index[a];
     return with_member ? flat * members + member : flat;
   };
   std::vector<MarkRule> rules;

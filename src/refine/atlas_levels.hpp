@@ -36,6 +36,9 @@ std::vector<LatticeIndex> stored_refined_cells(hid_t file, int level);
 /// The levels 0 .. `count` rebuilt from the stored cells of levels 1 .. `count`.
 Levels stored_levels(hid_t file, const Job& job, int count);
 
+/// Level `level`'s plane over the job's refined axes, with these points.
+LevelPlane job_plane(const Job& job, int level, std::vector<LatticeIndex> points);
+
 /// The plane of the level `levels` would build next from these marks (levels.count()).
 LevelPlane next_plane(const Job& job, const Levels& levels, const std::vector<LatticeIndex>& marked);
 

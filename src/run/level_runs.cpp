@@ -52,9 +52,10 @@ LevelDecision decide_level(const RunArguments& a, const Job& job, int level, lon
     const refine::Levels levels = refine::stored_levels(file, job, level - 1);
     marked = refine::marked_cells_of(file, job, levels);
     if (level <= stored) {
-      if (refine::stored_refined_cells(file, level) != marked)
+      const std::vector<refine::LatticeIndex> made_from = refine::stored_refined_cells(file, level);
+      if (made_from != marked)
         return refuse(fmt::format("{}: level {} was made from {} cells of level {}, but the [refine] rules now mark {} (the rules "
-                                  "changed?)", a.out, level, refine::stored_refined_cells(file, level).size(), level - 1, marked.size()));
+                                  "changed?)", a.out, level, made_from.size(), level - 1, marked.size()));
       d.plane = refine::stored_plane(file, job, level);
       if (d.plane.points != refine::next_plane(job, levels, marked).points)
         return refuse(fmt::format("{}: the points of level {} are not those its cells make", a.out, level));
@@ -134,13 +135,9 @@ int run_levels(const RunArguments& a, const Ranks& r, const Job& job, std::vecto
     broadcast_bytes(d.done, r.world);
     int resumed = d.resumed;
     MPI_Bcast(&resumed, 1, MPI_INT, 0, r.world);
-    d.plane.points.clear();
-    for (std::size_t k = 0; k + 1 < lattice.size(); k += 2) d.plane.points.push_back({lattice[k], lattice[k + 1]});
-    d.plane.level = level;
-    d.plane.axis_a = job.refine.axis_a;
-    d.plane.axis_b = job.refine.axis_b;
-    d.plane.scale = 1;
-    for (int k = 0; k < level; ++k) d.plane.scale *= job.refine.factor;
+    std::vector<refine::LatticeIndex> points;
+    for (std::size_t k = 0; k + 1 < lattice.size(); k += 2) points.push_back({lattice[k], lattice[k + 1]});
+    d.plane = refine::job_plane(job, level, std::move(points));
     const ScanSpace space(job, d.plane);
     const int code = run_tiles(a, r, job, space, d.done, backends,
                                ScanPart{level_group(level), level_log_offset(level), "level " + std::to_string(level), resumed != 0});
