@@ -361,7 +361,7 @@ void add_level(const std::string& path, const Job& job, const ScanSpace& space, 
       h5::write_attribute(levels, "factor", static_cast<long long>(job.refine.factor));
       h5::write_attribute(levels, "refine_rules", job.refine.rules_text);
     }
-    const std::string name = level_group(plane.level);
+    const std::string name = level_group(plane.batch);
     h5::Handle group(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create " + name);
     h5::write_attribute(group, "level", static_cast<long long>(plane.level));
     h5::write_attribute(group, "scale", plane.scale);

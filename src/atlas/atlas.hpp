@@ -73,15 +73,15 @@ void write_empty_atlas(const std::string& tmp, const Job& job, const ScanSpace& 
 /// (CreationStopped); on any failure the temporary file is removed and a full disk is named.
 void create_atlas(const std::string& path, const Job& job, const ScanSpace& space, const std::atomic<bool>* cancel = nullptr);
 
-/// The group of refined level `level` (>= 1): "/levels/LEVEL" (docs/atlas.md).
-std::string level_group(int level);
+/// The group of batch `batch` (>= 1) of the refined levels: "/levels/BATCH" (docs/atlas.md).
+std::string level_group(int batch);
 
-/// The tile numbers of level `level` in the run log are its own plus this.
-constexpr long long level_log_offset(int level) { return 1000000000000LL * level; }
+/// The tile numbers of batch `batch` in the run log are its own plus this.
+constexpr long long level_log_offset(int batch) { return 1000000000000LL * batch; }
 
-/// Adds refined level `space.plane()->level` to the complete atlas at `path`: its group with the
-/// level's coordinates, fields (fill values) and progress tables, and the cells of the level
-/// before that made it. Written to a copy that then replaces `path`: a stop or a failure leaves
+/// Adds batch `space.plane()->batch` of the refined levels to the complete atlas at `path`: its
+/// group with the batch's level, coordinates, fields (fill values) and progress tables, and the
+/// cells of the level before that made it. Written to a copy that then replaces `path`: a stop or a failure leaves
 /// the atlas as it was. Serial: call on one rank, with no other process writing the atlas.
 void add_level(const std::string& path, const Job& job, const ScanSpace& space, const std::vector<refine::LatticeIndex>& refined_cells,
                const std::atomic<bool>* cancel = nullptr);

@@ -154,7 +154,7 @@ AtlasCheck check_level(const std::string& path, const Job& job, const ScanSpace&
   h5::quiet_errors();
   AtlasCheck c;
   h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
-  check_scan(file, level_group(space.plane()->level), job, space, read_data, c);
+  check_scan(file, level_group(space.plane()->batch), job, space, read_data, c);
   return c;
 }
 

@@ -33,7 +33,7 @@ struct AtlasCheck {
 /// `read_data` it also reads every done tile's status values (the cost of reading /status).
 AtlasCheck check_atlas(const std::string& path, bool read_data);
 
-/// Checks refined level `space.plane()->level` of the atlas at `path` (its group) likewise.
+/// Checks batch `space.plane()->batch` of the refined levels of the atlas at `path` (its group) likewise.
 AtlasCheck check_level(const std::string& path, const Job& job, const ScanSpace& space, bool read_data);
 
 }  // namespace odeatlas

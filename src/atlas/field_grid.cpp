@@ -269,8 +269,8 @@ FieldGrid read_field_grid(const FieldQuery& q) {
   if (!id.is_atlas) throw InputError(id.problem);
   h5::Handle file(H5Fopen(q.atlas.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + q.atlas);
   FieldGrid grid = read_reduced(file, "", q, {});
-  if (q.finest_level != 0) compose_levels(file, q, grid, [&](int level) {
-    return read_reduced(file, level_group(level), q, {"point"}).values;
+  if (q.finest_level != 0) compose_levels(file, q, grid, [&](int batch) {
+    return read_reduced(file, level_group(batch), q, {"point"}).values;
   });
   return grid;
 }

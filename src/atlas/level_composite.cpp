@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "src/atlas/atlas.hpp"
 #include "src/refine/atlas_levels.hpp"
 
 namespace odeatlas {
@@ -24,17 +25,16 @@ GridAxis finer(const GridAxis& a, long long scale) {
 }  // namespace
 
 void compose_levels(hid_t file, const FieldQuery& q, FieldGrid& grid, const LevelValues& level_values) {
-  const int stored = refine::stored_levels(file);
+  const int stored = refine::stored_batches(file);
   if (stored == 0 || q.finest_level == 0) return;
   const refine::StoredRefinement r = refine::stored_refinement(file);
   if (grid.y.name != r.axes.at(0) || grid.x.name != r.axes.at(1)) {
     spdlog::info("{}: its refined levels are over {} x {}, not the dimensions drawn: level 0 alone", q.atlas, r.axes[0], r.axes[1]);
     return;
   }
-  const int top = q.finest_level < 0 ? stored : std::min(q.finest_level, stored);
   const long long na = static_cast<long long>(grid.y.size), nb = static_cast<long long>(grid.x.size);
-  refine::Levels levels(na, nb, r.factor);
-  for (int k = 1; k <= top; ++k) levels.refine(refine::stored_refined_cells(file, k));
+  const refine::Levels levels = refine::stored_levels(file, na, nb, r.factor, stored, q.finest_level < 0 ? 30 : q.finest_level);
+  const int top = levels.count() - 1;
   std::vector<long long> scale(static_cast<std::size_t>(top) + 1, 1);
   for (int k = 1; k <= top; ++k) scale[static_cast<std::size_t>(k)] = scale[static_cast<std::size_t>(k) - 1] * r.factor;
   const long long finest = scale.back(), rows = levels.size_a(top), cols = levels.size_b(top);
@@ -46,20 +46,24 @@ void compose_levels(hid_t file, const FieldQuery& q, FieldGrid& grid, const Leve
       fine[at(i * finest, j * finest)] = grid.at(static_cast<std::size_t>(i), static_cast<std::size_t>(j));
       computed[at(i * finest, j * finest)] = 1;
     }
-  // Per level, which of its cells exist (level 0: all); the values of its points.
+  // Per level, which of its cells exist (level 0: all).
   std::vector<std::vector<char>> has_cell(static_cast<std::size_t>(top) + 1);
   for (int k = 0; k <= top; ++k) {
-    const long long s = finest / scale[static_cast<std::size_t>(k)], ca = levels.size_a(k) - 1, cb = levels.size_b(k) - 1;
+    const long long ca = levels.size_a(k) - 1, cb = levels.size_b(k) - 1;
     std::vector<char>& cells = has_cell[static_cast<std::size_t>(k)];
     cells.assign(static_cast<std::size_t>(ca * cb), k == 0 ? 1 : 0);
-    if (k == 0) continue;
-    for (const refine::LatticeIndex& c : levels.cells(k)) cells[static_cast<std::size_t>(c.i * cb + c.j)] = 1;
-    const std::vector<double> values = level_values(k);
-    if (static_cast<long long>(values.size()) != levels.point_count(k))
-      throw std::runtime_error(q.atlas + ": level " + std::to_string(k) + " holds " + std::to_string(values.size()) + " values for " +
-                               std::to_string(levels.point_count(k)) + " points");
-    for (long long p = 0; p < levels.point_count(k); ++p) {
-      const refine::LatticeIndex l = levels.point(k, p);
+    if (k > 0)
+      for (const refine::LatticeIndex& c : levels.cells(k)) cells[static_cast<std::size_t>(c.i * cb + c.j)] = 1;
+  }
+  // Every batch's points, at their places on the finest lattice.
+  for (int b = 1; b <= levels.batch_count(); ++b) {
+    const long long s = finest / scale[static_cast<std::size_t>(levels.level_of(b))];
+    const std::vector<double> values = level_values(b);
+    if (static_cast<long long>(values.size()) != levels.point_count(b))
+      throw std::runtime_error(q.atlas + ": " + level_group(b) + " holds " + std::to_string(values.size()) + " values for " +
+                               std::to_string(levels.point_count(b)) + " points");
+    for (long long p = 0; p < levels.point_count(b); ++p) {
+      const refine::LatticeIndex l = levels.point(b, p);
       fine[at(l.i * s, l.j * s)] = values[static_cast<std::size_t>(p)];
       computed[at(l.i * s, l.j * s)] = 1;
     }

@@ -18,26 +18,43 @@ LevelStatus level_status(const std::string& path, const Job& job, bool verify) {
   refine::StoredRefinement stored;
   {
     h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
-    const int n = refine::stored_levels(file);
+    const int n = refine::stored_batches(file);
     if (n == 0) return s;
     stored = refine::stored_refinement(file);
-    for (int level = 1; level <= n; ++level) {
-      planes.push_back(refine::stored_plane(file, job, level));
-      cells.push_back(refine::stored_refined_cells(file, level).size());
+    for (int batch = 1; batch <= n; ++batch) {
+      planes.push_back(refine::stored_plane(file, job, batch));
+      cells.push_back(refine::stored_refined_cells(file, batch).size());
     }
   }
-  s.lines += fmt::format("levels:     {} refined over {} x {}, factor {} per level\n", planes.size(), stored.axes.at(0), stored.axes.at(1),
-                         stored.factor);
+  // Per level, its batches together.
+  struct Level {
+    int batches = 0;
+    long long cells = 0, points = 0, problems = 0, done = 0, tiles = 0, again = 0;
+  };
+  std::vector<Level> levels;
   for (std::size_t k = 0; k < planes.size(); ++k) {
     const ScanSpace space(job, planes[k]);
     const AtlasCheck check = check_level(path, job, space, verify);
-    if (!check.damage.empty()) throw InputError(fmt::format("{} is damaged: level {}: {}", path, k + 1, check.damage));
-    long long done = 0;
-    for (unsigned char d : check.complete) done += d;
-    s.complete = s.complete && done == check.tiles;
-    s.lines += fmt::format("level {}:    {} cells of level {} refined: {} points, {} problems; {} of {} tiles done{}\n", k + 1, cells[k], k,
-                           planes[k].points.size(), space.problem_count(), done, check.tiles,
-                           check.unfinished_done.empty() ? "" : fmt::format(" ({} to compute again)", check.unfinished_done.size()));
+    if (!check.damage.empty())
+      throw InputError(fmt::format("{} is damaged: batch {} (level {}): {}", path, k + 1, planes[k].level, check.damage));
+    if (levels.size() < static_cast<std::size_t>(planes[k].level)) levels.resize(static_cast<std::size_t>(planes[k].level));
+    Level& l = levels[static_cast<std::size_t>(planes[k].level) - 1];
+    ++l.batches;
+    l.cells += static_cast<long long>(cells[k]);
+    l.points += static_cast<long long>(planes[k].points.size());
+    l.problems += space.problem_count();
+    for (unsigned char d : check.complete) l.done += d;
+    l.tiles += check.tiles;
+    l.again += static_cast<long long>(check.unfinished_done.size());
+  }
+  s.lines += fmt::format("levels:     {} refined over {} x {}, factor {} per level, in {} batches\n", levels.size(), stored.axes.at(0),
+                         stored.axes.at(1), stored.factor, planes.size());
+  for (std::size_t k = 0; k < levels.size(); ++k) {
+    const Level& l = levels[k];
+    s.complete = s.complete && l.done == l.tiles;
+    s.lines += fmt::format("level {}:    {} cells of level {} refined in {} batch{}: {} points, {} problems; {} of {} tiles done{}\n", k + 1,
+                           l.cells, k, l.batches, l.batches == 1 ? "" : "es", l.points, l.problems, l.done, l.tiles,
+                           l.again == 0 ? "" : fmt::format(" ({} to compute again)", l.again));
   }
   return s;
 }

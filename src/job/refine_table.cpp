@@ -86,7 +86,7 @@ RefineDriver read_driver(const Reader& r, const toml::table& t, const std::strin
 }  // namespace
 
 RefineSettings read_refine_table(const Reader& r, const toml::table& t, const Job& job, const ModelInfo& model) {
-  r.only(t, "refine.", {"axes", "levels", "factor", "max_problems", "fields"});
+  r.only(t, "refine.", {"axes", "levels", "factor", "max_problems", "follow", "fields"});
   RefineSettings s;
   s.present = true;
   if (const toml::node* a = t.get("axes")) {
@@ -122,6 +122,7 @@ RefineSettings read_refine_table(const Reader& r, const toml::table& t, const Jo
     if (s.max_problems < level0)
       r.fail(*m, "refine.max_problems", fmt::format("{} is below level 0's own {} problems", s.max_problems, level0));
   }
+  if (const toml::node* f = t.get("follow")) s.follow = r.boolean(*f, "refine.follow");
   const toml::node* fields = t.get("fields");
   if (!fields) r.fail(t, "refine.fields", "is required: [[refine.fields]] with a field and its rule (docs/jobs.md)");
   const toml::array& list = r.array(*fields, "refine.fields");
@@ -133,6 +134,7 @@ RefineSettings read_refine_table(const Reader& r, const toml::table& t, const Jo
   toml::table rules = t;
   rules.erase("levels");
   rules.erase("max_problems");
+  rules.insert_or_assign("follow", s.follow);  // as it applies, written or not
   std::ostringstream text;
   text << rules;
   s.rules_text = text.str();

@@ -42,7 +42,7 @@ std::vector<double> driver_values(hid_t file, const std::string& group, const Re
 
 }  // namespace
 
-int stored_levels(hid_t file) {
+int stored_batches(hid_t file) {
   int n = 0;
   while (H5Lexists(file, "levels", H5P_DEFAULT) > 0 && H5Lexists(file, level_group(n + 1).c_str(), H5P_DEFAULT) > 0) ++n;
   return n;
@@ -58,18 +58,27 @@ StoredRefinement stored_refinement(hid_t file) {
   return s;
 }
 
-LevelPlane stored_plane(hid_t file, const Job& job, int level) {
+int stored_level(hid_t file, int batch) {
+  const std::string g = level_group(batch);
+  h5::Handle group(H5Gopen2(file, g.c_str(), H5P_DEFAULT), "open " + g);
+  const long long level = h5::read_long_attribute(group, "level");
+  if (level < 1 || level > 30) throw std::runtime_error(fmt::format("{}: level {} is not a refined level (1 .. 30)", g, level));
+  return static_cast<int>(level);
+}
+
+LevelPlane stored_plane(hid_t file, const Job& job, int batch) {
   const StoredRefinement s = stored_refinement(file);
   LevelPlane p;
-  p.level = level;
+  p.batch = batch;
+  p.level = stored_level(file, batch);
   p.axis_a = job.refine.axis_a;
   p.axis_b = job.refine.axis_b;
   for (std::size_t a = 0; a < job.axes.size(); ++a) {
     if (s.axes.size() == 2 && job.axes[a].label == s.axes[0]) p.axis_a = static_cast<int>(a);
     if (s.axes.size() == 2 && job.axes[a].label == s.axes[1]) p.axis_b = static_cast<int>(a);
   }
-  p.scale = scale_of(s.factor, level);
-  const std::string g = level_group(level);
+  p.scale = scale_of(s.factor, p.level);
+  const std::string g = level_group(batch);
   const std::vector<long long> i = h5::read_all<long long>(file, g + "/lattice_i", H5T_NATIVE_LLONG);
   const std::vector<long long> j = h5::read_all<long long>(file, g + "/lattice_j", H5T_NATIVE_LLONG);
   if (i.size() != j.size()) throw std::runtime_error(g + ": lattice_i and lattice_j differ in length");
@@ -77,23 +86,36 @@ LevelPlane stored_plane(hid_t file, const Job& job, int level) {
   return p;
 }
 
-std::vector<LatticeIndex> stored_refined_cells(hid_t file, int level) {
-  const std::vector<long long> v = h5::read_all<long long>(file, level_group(level) + "/refined_cells", H5T_NATIVE_LLONG);
+std::vector<LatticeIndex> stored_refined_cells(hid_t file, int batch) {
+  const std::vector<long long> v = h5::read_all<long long>(file, level_group(batch) + "/refined_cells", H5T_NATIVE_LLONG);
   std::vector<LatticeIndex> cells;
   for (std::size_t k = 0; k + 1 < v.size(); k += 2) cells.push_back({v[k], v[k + 1]});
   return cells;
 }
 
-Levels stored_levels(hid_t file, const Job& job, int count) {
-  Levels levels(job.axes[static_cast<std::size_t>(job.refine.axis_a)].size(), job.axes[static_cast<std::size_t>(job.refine.axis_b)].size(),
-                job.refine.factor);
-  for (int k = 1; k <= count; ++k) levels.refine(stored_refined_cells(file, k));
+Levels stored_levels(hid_t file, long long na, long long nb, int factor, int batches, int finest_level) {
+  Levels levels(na, nb, factor);
+  for (int b = 1; b <= batches; ++b) {
+    const int level = stored_level(file, b);
+    if (level > finest_level) break;
+    try {
+      levels.add(level, stored_refined_cells(file, b));
+    } catch (const std::invalid_argument& e) {
+      throw std::runtime_error(fmt::format("{}: its refined cells do not follow from the batches before it ({})", level_group(b), e.what()));
+    }
+  }
   return levels;
 }
 
-LevelPlane job_plane(const Job& job, int level, std::vector<LatticeIndex> points) {
+Levels stored_levels(hid_t file, const Job& job, int batches) {
+  return stored_levels(file, job.axes[static_cast<std::size_t>(job.refine.axis_a)].size(),
+                       job.axes[static_cast<std::size_t>(job.refine.axis_b)].size(), job.refine.factor, batches, 30);
+}
+
+LevelPlane job_plane(const Job& job, int level, int batch, std::vector<LatticeIndex> points) {
   LevelPlane p;
   p.level = level;
+  p.batch = batch;
   p.axis_a = job.refine.axis_a;
   p.axis_b = job.refine.axis_b;
   p.scale = scale_of(job.refine.factor, level);
@@ -101,24 +123,19 @@ LevelPlane job_plane(const Job& job, int level, std::vector<LatticeIndex> points
   return p;
 }
 
-LevelPlane next_plane(const Job& job, const Levels& levels, const std::vector<LatticeIndex>& marked) {
-  Levels next = levels;
-  next.refine(marked);
-  LevelPlane p = job_plane(job, levels.count(), {});
-  for (long long k = 0; k < next.point_count(p.level); ++k) p.points.push_back(next.point(p.level, k));
-  return p;
+LevelPlane next_plane(const Job& job, const Levels& levels, const NextBatch& next) {
+  Levels after = levels;
+  const int batch = after.add(next.level, next.cells);
+  return job_plane(job, next.level, batch, after.batch(batch).points);
 }
 
-std::vector<LatticeIndex> marked_cells_of(hid_t file, const Job& job, const Levels& levels) {
-  const int last = levels.count() - 1;
+std::optional<NextBatch> next_batch_of(hid_t file, const Job& job, const Levels& levels) {
   const RefineSettings& r = job.refine;
   const long long members = job.ensemble.present ? job.ensemble.count : 1, others = other_count(job);
-  // values[level][driver], each in its level's dataset order.
-  std::vector<std::vector<std::vector<double>>> values(static_cast<std::size_t>(last + 1));
-  for (int l = 0; l <= last; ++l)
-    for (const RefineDriver& d : r.drivers) values[static_cast<std::size_t>(l)].push_back(driver_values(file, l ? level_group(l) : "", d));
-  // Level 0's flat index of lattice point (i, j) in the slice (other, member): the job's axes in
-  // order, the refined ones at their places.
+  // values[batch][driver], each in its batch's dataset order.
+  std::vector<std::vector<std::vector<double>>> values(static_cast<std::size_t>(levels.batch_count() + 1));
+  for (int b = 0; b <= levels.batch_count(); ++b)
+    for (const RefineDriver& d : r.drivers) values[static_cast<std::size_t>(b)].push_back(driver_values(file, b ? level_group(b) : "", d));
   // Level 0's flat index of lattice point (i, j) in the slice (other, member): the job's axes in
   // order (their strides computed once), the refined ones at their places.
   std::vector<long long> stride(job.axes.size(), 1);
@@ -132,25 +149,27 @@ std::vector<LatticeIndex> marked_cells_of(hid_t file, const Job& job, const Leve
     }
     return with_member ? flat * members + member : flat;
   };
-  std::vector<MarkRule> rules;
+  MarkRules rules;
   std::vector<bool> per_grid_point;
   for (const RefineDriver& d : r.drivers) {
-    rules.push_back(d.rule);
+    rules.rules.push_back(d.rule);
     per_grid_point.push_back(field_spec(d.field).per_grid_point);
   }
+  rules.slices = others * members;
+  rules.finest_level = r.levels;
+  rules.follow = r.follow;
   const long long nb = job.axes[static_cast<std::size_t>(r.axis_b)].size();
-  return marked_cells(levels, last, rules, others * members, [&](std::size_t rule, const PointAt& at, long long slice) {
+  return next_batch(levels, rules, [&](std::size_t rule, const PointAt& at, long long slice) {
     const long long other = slice / members, member = slice % members;
     const bool with_member = !per_grid_point[rule] && job.ensemble.present;
     long long flat;
-    if (at.level == 0) {
+    if (at.batch == 0) {
       flat = level0(at.index / nb, at.index % nb, other, member, with_member);
     } else {
-      const long long points = levels.point_count(at.level);
-      flat = other * points + at.index;
+      flat = other * levels.point_count(at.batch) + at.index;
       if (with_member) flat = flat * members + member;
     }
-    return values[static_cast<std::size_t>(at.level)][rule][static_cast<std::size_t>(flat)];
+    return values[static_cast<std::size_t>(at.batch)][rule][static_cast<std::size_t>(flat)];
   });
 }
 

@@ -1,21 +1,23 @@
-// The refined levels an atlas holds (docs/atlas.md, "Refined levels"): how many, each level's
-// plane (its points' lattice indices, the cells that made it), the levels rebuilt from those
-// cells, and the cells of a completed level that the job's [refine] rules mark, read from the
-// atlas's own values (the same bytes whatever ranks or tiles wrote them).
+// The refined levels an atlas holds (docs/atlas.md, "Refined levels"), in batches: how many,
+// each batch's level and plane (its points' lattice indices, the cells that made it), the
+// levels rebuilt from those cells, and the batch the job's [refine] rules make next, read from
+// the atlas's own values (the same bytes whatever ranks or tiles wrote them).
 #pragma once
 
 #include <hdf5.h>
 
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "src/job/job.hpp"
+#include "src/refine/refinement_marks.hpp"
 #include "src/scan/scan_space.hpp"
 
 namespace odeatlas::refine {
 
-/// The refined levels stored: /levels/1 .. /levels/N (0: none).
-int stored_levels(hid_t file);
+/// The batches stored: /levels/1 .. /levels/N (0: none).
+int stored_batches(hid_t file);
 
 /// What the atlas says about its refinement: the refined axes' labels and the factor (empty and
 /// 0 without levels).
@@ -26,24 +28,31 @@ struct StoredRefinement {
 };
 StoredRefinement stored_refinement(hid_t file);
 
-/// Level `level`'s plane as stored (its points' lattice indices), for the refined axes and the
+/// The lattice level of stored batch `batch`.
+int stored_level(hid_t file, int batch);
+
+/// Batch `batch`'s plane as stored (its points' lattice indices), for the refined axes and the
 /// factor stored.
-LevelPlane stored_plane(hid_t file, const Job& job, int level);
+LevelPlane stored_plane(hid_t file, const Job& job, int batch);
 
-/// The cells of level `level` - 1 that made level `level`, as stored.
-std::vector<LatticeIndex> stored_refined_cells(hid_t file, int level);
+/// The cells (of the level before the batch's) that made batch `batch`, as stored.
+std::vector<LatticeIndex> stored_refined_cells(hid_t file, int batch);
 
-/// The levels 0 .. `count` rebuilt from the stored cells of levels 1 .. `count`.
-Levels stored_levels(hid_t file, const Job& job, int count);
+/// The levels of batches 1 .. `batches` as stored, over a level 0 of na x nb points; only the
+/// batches before the first one finer than `finest_level` (the atlas as a run of that many
+/// levels made it).
+Levels stored_levels(hid_t file, long long na, long long nb, int factor, int batches, int finest_level);
+/// The same for the job's level 0 and factor, all `batches`.
+Levels stored_levels(hid_t file, const Job& job, int batches);
 
-/// Level `level`'s plane over the job's refined axes, with these points.
-LevelPlane job_plane(const Job& job, int level, std::vector<LatticeIndex> points);
+/// The plane of batch `batch` of level `level` over the job's refined axes, with these points.
+LevelPlane job_plane(const Job& job, int level, int batch, std::vector<LatticeIndex> points);
 
-/// The plane of the level `levels` would build next from these marks (levels.count()).
-LevelPlane next_plane(const Job& job, const Levels& levels, const std::vector<LatticeIndex>& marked);
+/// The plane of the batch `levels` would add next for `next`.
+LevelPlane next_plane(const Job& job, const Levels& levels, const NextBatch& next);
 
-/// The cells of the last level of `levels` (complete in the atlas at `file`) that the job's
-/// driving fields mark.
-std::vector<LatticeIndex> marked_cells_of(hid_t file, const Job& job, const Levels& levels);
+/// The batch the job's driving fields make next from `levels` (every batch complete in the atlas
+/// at `file`), or nothing.
+std::optional<NextBatch> next_batch_of(hid_t file, const Job& job, const Levels& levels);
 
 }  // namespace odeatlas::refine

@@ -27,8 +27,9 @@ struct RefineSettings {
   int levels = 0;              ///< levels after level 0
   int factor = 2;              ///< per axis and level
   long long max_problems = 0;  ///< the ceiling on every level's problems together; 0: none
+  bool follow = true;          ///< follow boundaries past the cells their corners mark (refinement_marks.hpp)
   std::vector<RefineDriver> drivers;
-  /// The table as canonical TOML, without `levels` and `max_problems` (what the levels already
+  /// The table as canonical TOML, without `levels` and `max_problems`, with `follow` (what the levels already
   /// computed must agree with to be kept).
   std::string rules_text;
 };

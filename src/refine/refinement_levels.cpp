@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 namespace odeatlas::refine {
@@ -25,18 +26,18 @@ long long Levels::size_b(int level) const {
   return n + 1;
 }
 
-long long Levels::point_count(int level) const {
-  if (level == 0) return na_ * nb_;
-  return static_cast<long long>(points_.at(static_cast<std::size_t>(level - 1)).size());
+long long Levels::point_count(int b) const {
+  if (b == 0) return na_ * nb_;
+  return static_cast<long long>(batch(b).points.size());
 }
 
-LatticeIndex Levels::point(int level, long long k) const {
-  if (level == 0) return {k / nb_, k % nb_};
-  return points_.at(static_cast<std::size_t>(level - 1)).at(static_cast<std::size_t>(k));
+LatticeIndex Levels::point(int b, long long k) const {
+  if (b == 0) return {k / nb_, k % nb_};
+  return batch(b).points.at(static_cast<std::size_t>(k));
 }
 
 std::optional<PointAt> Levels::find(int level, LatticeIndex p) const {
-  if (level < 0 || level >= count() || p.i < 0 || p.j < 0 || p.i >= size_a(level) || p.j >= size_b(level)) return std::nullopt;
+  if (level < 0 || p.i < 0 || p.j < 0 || p.i >= size_a(level) || p.j >= size_b(level)) return std::nullopt;
   // Down to the coarsest lattice the point lies on.
   while (level > 0 && p.i % factor_ == 0 && p.j % factor_ == 0) {
     p.i /= factor_;
@@ -44,10 +45,18 @@ std::optional<PointAt> Levels::find(int level, LatticeIndex p) const {
     --level;
   }
   if (level == 0) return PointAt{0, p.i * nb_ + p.j};
-  const std::vector<LatticeIndex>& pts = points_[static_cast<std::size_t>(level - 1)];
-  const auto it = std::lower_bound(pts.begin(), pts.end(), p);
-  if (it == pts.end() || !(*it == p)) return std::nullopt;
-  return PointAt{level, static_cast<long long>(it - pts.begin())};
+  if (level > static_cast<int>(points_.size())) return std::nullopt;
+  const std::vector<Entry>& pts = points_[static_cast<std::size_t>(level - 1)];
+  const auto it = std::lower_bound(pts.begin(), pts.end(), Entry{p, {}});
+  if (it == pts.end() || it->p != p) return std::nullopt;
+  return it->at;
+}
+
+bool Levels::is_cell(int level, LatticeIndex c) const {
+  if (level < 0 || c.i < 0 || c.j < 0 || c.i + 1 >= size_a(level) || c.j + 1 >= size_b(level)) return false;
+  if (level == 0) return true;
+  const std::vector<LatticeIndex>& parents = marked(level - 1);
+  return std::binary_search(parents.begin(), parents.end(), LatticeIndex{c.i / factor_, c.j / factor_});
 }
 
 std::vector<LatticeIndex> Levels::cells(int level) const {
@@ -65,44 +74,68 @@ std::vector<LatticeIndex> Levels::cells(int level) const {
   return out;
 }
 
-std::vector<LatticeIndex> Levels::new_points(const std::vector<LatticeIndex>& marked) const {
+const std::vector<LatticeIndex>& Levels::marked(int level) const {
+  static const std::vector<LatticeIndex> none;
+  return level >= 0 && level < count() ? marked_[static_cast<std::size_t>(level)] : none;
+}
+
+std::vector<LatticeIndex> Levels::new_points(int level, const std::vector<LatticeIndex>& cells) const {
   std::vector<LatticeIndex> out;
-  for (const LatticeIndex& m : marked)
+  for (const LatticeIndex& m : cells)
     for (int a = 0; a <= factor_; ++a)
-      for (int b = 0; b <= factor_; ++b)
-        if ((a % factor_) != 0 || (b % factor_) != 0) out.push_back({m.i * factor_ + a, m.j * factor_ + b});
+      for (int b = 0; b <= factor_; ++b) {
+        const LatticeIndex p{m.i * factor_ + a, m.j * factor_ + b};
+        // Level `level` - 1's points (both indices multiples of the factor) and points of an
+        // earlier batch of this level (on the edges of cells marked before) are computed.
+        if ((a % factor_) != 0 || (b % factor_) != 0)
+          if (!find(level, p)) out.push_back(p);
+      }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());
   return out;
 }
 
-long long Levels::new_point_count(const std::vector<LatticeIndex>& marked) const {
-  return static_cast<long long>(new_points(marked).size());
+long long Levels::new_point_count(int level, const std::vector<LatticeIndex>& cells) const {
+  return static_cast<long long>(new_points(level, cells).size());
 }
 
-void Levels::refine(std::vector<LatticeIndex> marked) {
-  std::sort(marked.begin(), marked.end());
-  marked.erase(std::unique(marked.begin(), marked.end()), marked.end());
-  const int last = count() - 1;
-  const std::vector<LatticeIndex> existing = cells(last);
-  for (const LatticeIndex& m : marked)
-    if (!std::binary_search(existing.begin(), existing.end(), m))
-      throw std::invalid_argument("a marked cell that is not a cell of the last level");
-  points_.push_back(new_points(marked));
-  marked_.back() = std::move(marked);
-  marked_.emplace_back();
+int Levels::add(int level, std::vector<LatticeIndex> cells) {
+  if (level < 1 || level > count()) throw std::invalid_argument("a batch of a level whose level before has no cells");
+  std::sort(cells.begin(), cells.end());
+  cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  const std::vector<LatticeIndex>& before = marked(level - 1);
+  for (const LatticeIndex& c : cells) {
+    if (!is_cell(level - 1, c)) throw std::invalid_argument("a marked cell that is not a cell of its level");
+    if (std::binary_search(before.begin(), before.end(), c)) throw std::invalid_argument("a cell marked twice");
+  }
+  Batch b{level, cells, new_points(level, cells)};
+  const int number = batch_count() + 1;
+  if (level == count()) {
+    marked_.emplace_back();
+    points_.emplace_back();
+  }
+  std::vector<LatticeIndex>& m = marked_[static_cast<std::size_t>(level - 1)];
+  const std::size_t old_marks = m.size();
+  m.insert(m.end(), cells.begin(), cells.end());
+  std::inplace_merge(m.begin(), m.begin() + static_cast<std::ptrdiff_t>(old_marks), m.end());
+  std::vector<Entry>& pts = points_[static_cast<std::size_t>(level - 1)];
+  const std::size_t old_points = pts.size();
+  for (std::size_t k = 0; k < b.points.size(); ++k) pts.push_back({b.points[k], {number, static_cast<long long>(k)}});
+  std::inplace_merge(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(old_points), pts.end());
+  batches_.push_back(std::move(b));
+  return number;
 }
 
-bool marks(const MarkRule& rule, const double (&corners)[4]) {
-  int nans = 0;
-  for (const double v : corners) nans += std::isnan(v) ? 1 : 0;
-  if (nans == 4) return false;
+bool marks(const MarkRule& rule, const double* values, std::size_t n) {
+  std::size_t nans = 0;
+  for (std::size_t k = 0; k < n; ++k) nans += std::isnan(values[k]) ? 1 : 0;
+  if (nans == n) return false;
   if (nans > 0) return true;
-  double low = corners[0], high = corners[0], largest = 0;
-  for (const double v : corners) {
-    low = std::min(low, v);
-    high = std::max(high, v);
-    largest = std::max(largest, std::fabs(v));
+  double low = values[0], high = values[0], largest = 0;
+  for (std::size_t k = 0; k < n; ++k) {
+    low = std::min(low, values[k]);
+    high = std::max(high, values[k]);
+    largest = std::max(largest, std::fabs(values[k]));
   }
   switch (rule.kind) {
     case MarkRule::Kind::categorical: return low != high;

@@ -1,30 +1,74 @@
-// Marking a level's cells (see refinement_marks.hpp).
+// Marking the cells of the next batch (see refinement_marks.hpp).
 #include "src/refine/refinement_marks.hpp"
 
+#include <algorithm>
+#include <map>
 #include <stdexcept>
 
 namespace odeatlas::refine {
+namespace {
 
-std::vector<LatticeIndex> marked_cells(const Levels& levels, int level, const std::vector<MarkRule>& rules, long long slices,
-                                       const FieldValue& value) {
-  std::vector<LatticeIndex> out;
-  for (const LatticeIndex& c : levels.cells(level)) {
-    PointAt corners[4];
-    const LatticeIndex at[4] = {c, {c.i + 1, c.j}, {c.i, c.j + 1}, {c.i + 1, c.j + 1}};
-    for (int k = 0; k < 4; ++k) {
-      const std::optional<PointAt> found = levels.find(level, at[k]);
-      if (!found) throw std::logic_error("a corner of a cell of the level has no problem");
-      corners[k] = *found;
+/// Whether any rule in any slice marks the points.
+bool any_marks(const MarkRules& r, const FieldValue& value, const std::vector<PointAt>& points) {
+  std::vector<double> v(points.size());
+  for (std::size_t rule = 0; rule < r.rules.size(); ++rule)
+    for (long long s = 0; s < r.slices; ++s) {
+      for (std::size_t k = 0; k < points.size(); ++k) v[k] = value(rule, points[k], s);
+      if (marks(r.rules[rule], v.data(), v.size())) return true;
     }
-    bool marked = false;
-    for (std::size_t r = 0; r < rules.size() && !marked; ++r)
-      for (long long s = 0; s < slices && !marked; ++s) {
-        const double v[4] = {value(r, corners[0], s), value(r, corners[1], s), value(r, corners[2], s), value(r, corners[3], s)};
-        marked = marks(rules[r], v);
-      }
-    if (marked) out.push_back(c);
+  return false;
+}
+
+std::vector<PointAt> found(const Levels& levels, int level, const std::vector<LatticeIndex>& at) {
+  std::vector<PointAt> out;
+  for (const LatticeIndex& p : at) {
+    const std::optional<PointAt> f = levels.find(level, p);
+    if (!f) throw std::logic_error("a point of a cell of the level has no problem");
+    out.push_back(*f);
   }
   return out;
+}
+
+}  // namespace
+
+std::optional<NextBatch> next_batch(const Levels& levels, const MarkRules& r, const FieldValue& value) {
+  std::map<int, std::vector<LatticeIndex>> wanted;  // by the level of the cells
+  const int f = levels.factor(), top = std::min(levels.count(), r.finest_level);
+  for (int level = 0; level < top; ++level) {
+    const std::vector<LatticeIndex>& marked = levels.marked(level);
+    const auto is_marked = [&](const LatticeIndex& c) { return std::binary_search(marked.begin(), marked.end(), c); };
+    for (const LatticeIndex& c : levels.cells(level))
+      if (!is_marked(c) && any_marks(r, value, found(levels, level, {c, {c.i + 1, c.j}, {c.i, c.j + 1}, {c.i + 1, c.j + 1}})))
+        wanted[level].push_back(c);
+    if (!r.follow) continue;
+    for (const LatticeIndex& c : marked) {
+      const LatticeIndex neighbours[4] = {{c.i - 1, c.j}, {c.i + 1, c.j}, {c.i, c.j - 1}, {c.i, c.j + 1}};
+      for (int side = 0; side < 4; ++side) {
+        const LatticeIndex n = neighbours[side];
+        if (n.i < 0 || n.j < 0 || n.i + 1 >= levels.size_a(level) || n.j + 1 >= levels.size_b(level) || is_marked(n)) continue;
+        // The shared edge's points on the finer lattice, corner to corner.
+        std::vector<LatticeIndex> edge;
+        const bool across_i = side < 2;  // the edge runs along j
+        const long long fixed = across_i ? (side == 0 ? c.i : c.i + 1) * f : (side == 2 ? c.j : c.j + 1) * f;
+        for (int k = 0; k <= f; ++k) edge.push_back(across_i ? LatticeIndex{fixed, c.j * f + k} : LatticeIndex{c.i * f + k, fixed});
+        if (!any_marks(r, value, found(levels, level + 1, edge))) continue;
+        // The neighbour, or the cell of the finest level that holds it.
+        int at = level;
+        LatticeIndex cell = n;
+        while (!levels.is_cell(at, cell)) {
+          cell = {cell.i / f, cell.j / f};
+          --at;
+        }
+        wanted[at].push_back(cell);
+      }
+    }
+  }
+  for (auto& [level, cells] : wanted) {
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    if (!cells.empty()) return NextBatch{level + 1, std::move(cells)};
+  }
+  return std::nullopt;
 }
 
 }  // namespace odeatlas::refine

@@ -1,10 +1,20 @@
-// Which cells of a completed level an adaptive scan refines (issue 31): a cell is marked when one
-// of the driving fields' rules marks it (refinement_levels.hpp, MarkRule) in any slice of the
-// axes and ensemble members that are not refined. Read from the level's values alone, in the
-// cells' order: the same values mark the same cells.
+// Which cells an adaptive scan refines next (issue 31), from the values its batches computed:
+// - a cell of any level below the finest is marked when one of the driving fields' rules
+//   (refinement_levels.hpp, MarkRule) marks its four corners;
+// - following the front (`follow`): across an edge between a marked cell and an unmarked
+//   neighbour, the finer points the marked cell's block put on that edge show what the
+//   neighbour's corners cannot (a boundary that leaves the cells first marked). When the rule
+//   marks them, the neighbour is marked; where the neighbour is not yet a cell (its region is
+//   refined less), the cell of the finest level that holds it is, and the front goes on from
+//   there as the batches refine it.
+// Either marks a cell if any slice of the axes and ensemble members that are not refined does.
+// The next batch is the lowest level's marks: a coarse batch can make finer cells to mark, never
+// the other way. Read from the values alone, in the cells' order: the same values give the same
+// batches, and the batches end when nothing more is marked.
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "src/refine/refinement_levels.hpp"
@@ -15,8 +25,21 @@ namespace odeatlas::refine {
 /// other axes and members (0 .. slices - 1), for rule `rule`.
 using FieldValue = std::function<double(std::size_t rule, const PointAt& at, long long slice)>;
 
-/// The cells of `level` (its last completed one) that the rules mark.
-std::vector<LatticeIndex> marked_cells(const Levels& levels, int level, const std::vector<MarkRule>& rules, long long slices,
-                                       const FieldValue& value);
+/// The batch to compute next: cells of level `level` - 1 and the level of the points they add.
+struct NextBatch {
+  int level = 1;
+  std::vector<LatticeIndex> cells;
+};
+
+/// How the rules read the values.
+struct MarkRules {
+  std::vector<MarkRule> rules;
+  long long slices = 1;
+  int finest_level = 1;  ///< no batch beyond this level
+  bool follow = true;    ///< follow the front past the cells marked by their corners
+};
+
+/// The next batch of `levels` (every batch's values known), or nothing when no cell is marked.
+std::optional<NextBatch> next_batch(const Levels& levels, const MarkRules& rules, const FieldValue& value);
 
 }  // namespace odeatlas::refine

@@ -4,6 +4,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <optional>
+
 #include "src/atlas/atlas.hpp"
 #include "src/atlas/atlas_check.hpp"
 #include "src/atlas/h5.hpp"
@@ -34,44 +36,45 @@ std::string refinement_mismatch(const refine::StoredRefinement& s, const Job& jo
   return "";
 }
 
-LevelDecision decide_level(const RunArguments& a, const Job& job, int level, long long& problems_so_far) {
+LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, long long& problems_so_far) {
   LevelDecision d;
   const auto refuse = [&](const std::string& why) {
     d.action = LevelDecision::refuse;
     d.message = why + "; --restart replaces the atlas (its results are lost), or choose another --out";
     return d;
   };
-  std::vector<refine::LatticeIndex> marked;
+  std::optional<refine::NextBatch> next;
   int stored = 0;
   {
     h5::Handle file(H5Fopen(a.out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + a.out);
-    stored = refine::stored_levels(file);
+    stored = refine::stored_batches(file);
     if (stored > 0)
       if (const std::string m = refinement_mismatch(refine::stored_refinement(file), job); !m.empty())
         return refuse(a.out + " holds refined levels made otherwise (" + m + ")");
-    const refine::Levels levels = refine::stored_levels(file, job, level - 1);
-    marked = refine::marked_cells_of(file, job, levels);
-    if (level <= stored) {
-      const std::vector<refine::LatticeIndex> made_from = refine::stored_refined_cells(file, level);
-      if (made_from != marked)
-        return refuse(fmt::format("{}: level {} was made from {} cells of level {}, but the [refine] rules now mark {} (the rules "
-                                  "changed?)", a.out, level, made_from.size(), level - 1, marked.size()));
-      d.plane = refine::stored_plane(file, job, level);
-      if (d.plane.points != refine::next_plane(job, levels, marked).points)
-        return refuse(fmt::format("{}: the points of level {} are not those its cells make", a.out, level));
-    } else {
-      if (marked.empty()) {
-        d.action = LevelDecision::stop;
-        d.message = fmt::format("refinement complete: the [refine] rules mark no cell of level {}", level - 1);
-        return d;
-      }
-      d.plane = refine::next_plane(job, levels, marked);
+    const refine::Levels levels = refine::stored_levels(file, job, batch - 1);
+    next = refine::next_batch_of(file, job, levels);
+    if (!next) {
+      d.action = LevelDecision::stop;
+      d.message = levels.batch_count() == 0 ? "refinement complete: the [refine] rules mark no cell of level 0"
+                                            : fmt::format("refinement complete after {} batches: the [refine] rules mark no more cells",
+                                                          levels.batch_count());
+      return d;
+    }
+    d.plane = refine::next_plane(job, levels, *next);
+    if (batch <= stored) {
+      const int level = refine::stored_level(file, batch);
+      const std::vector<refine::LatticeIndex> made_from = refine::stored_refined_cells(file, batch);
+      if (level != next->level || made_from != next->cells)
+        return refuse(fmt::format("{}: batch {} was made from {} cells of level {}, but the [refine] rules now mark {} cells of level {} "
+                                  "(the rules changed?)", a.out, batch, made_from.size(), level - 1, next->cells.size(), next->level - 1));
+      if (refine::stored_plane(file, job, batch).points != d.plane.points)
+        return refuse(fmt::format("{}: the points of batch {} are not those its cells make", a.out, batch));
     }
   }
   const ScanSpace space(job, d.plane);
-  if (level <= stored) {
+  if (batch <= stored) {
     const AtlasCheck check = check_level(a.out, job, space, true);
-    if (!check.damage.empty()) return refuse(fmt::format("{} is damaged: level {}: {}", a.out, level, check.damage));
+    if (!check.damage.empty()) return refuse(fmt::format("{} is damaged: batch {}: {}", a.out, batch, check.damage));
     d.done = check.complete;
     d.resumed = true;
     problems_so_far += space.problem_count();
@@ -80,18 +83,18 @@ LevelDecision decide_level(const RunArguments& a, const Job& job, int level, lon
   const long long added = space.problem_count();
   if (job.refine.max_problems > 0 && problems_so_far + added > job.refine.max_problems) {
     d.action = LevelDecision::stop;
-    d.message = fmt::format("refinement stopped before level {}: its {} problems would make {} in all, above refine.max_problems = {}",
-                            level, added, problems_so_far + added, job.refine.max_problems);
+    d.message = fmt::format("refinement stopped before batch {} (level {}): its {} problems would make {} in all, above "
+                            "refine.max_problems = {}", batch, next->level, added, problems_so_far + added, job.refine.max_problems);
     return d;
   }
   try {
-    add_level(a.out, job, space, marked, &stop_requested());
+    add_level(a.out, job, space, next->cells, &stop_requested());
   } catch (const CreationStopped&) {
     d.action = LevelDecision::stopped;
     return d;
   }
-  spdlog::info("{}: level {} added: {} cells of level {} marked, {} new points, {} problems in {} tiles", a.out, level, marked.size(),
-               level - 1, d.plane.points.size(), added, space.tile_count());
+  spdlog::info("{}: batch {} added: {} cells of level {} marked, {} new points of level {}, {} problems in {} tiles", a.out, batch,
+               next->cells.size(), next->level - 1, d.plane.points.size(), next->level, added, space.tile_count());
   problems_so_far += added;
   d.done.assign(static_cast<std::size_t>(space.tile_count()), 0);
   return d;
@@ -101,17 +104,17 @@ LevelDecision decide_level(const RunArguments& a, const Job& job, int level, lon
 
 int run_levels(const RunArguments& a, const Ranks& r, const Job& job, std::vector<std::unique_ptr<Backend>>& backends) {
   long long problems_so_far = ScanSpace(job).problem_count();
-  for (int level = 1; level <= job.refine.levels; ++level) {
+  for (int batch = 1;; ++batch) {
     LevelDecision d;
     if (r.rank == 0) {
       try {
-        d = decide_level(a, job, level, problems_so_far);
+        d = decide_batch(a, job, batch, problems_so_far);
       } catch (const InputError& e) {
         d.action = LevelDecision::refuse;
         d.message = e.what();
       } catch (const std::exception& e) {
         d.action = LevelDecision::refuse;
-        d.message = fmt::format("{}: level {}: {}", a.out, level, e.what());
+        d.message = fmt::format("{}: batch {} of the refined levels: {}", a.out, batch, e.what());
       }
     }
     int action = d.action;
@@ -119,14 +122,14 @@ int run_levels(const RunArguments& a, const Ranks& r, const Job& job, std::vecto
     broadcast_string(d.message, r.world);
     if (action == LevelDecision::refuse) throw InputError(d.message);
     if (action == LevelDecision::stopped) {
-      if (r.rank == 0) spdlog::info("stopped while adding level {} to {}: the atlas is as it was (run again to go on)", level, a.out);
+      if (r.rank == 0) spdlog::info("stopped while adding batch {} to {}: the atlas is as it was (run again to go on)", batch, a.out);
       return exit_interrupted;
     }
     if (action == LevelDecision::stop) {
       if (r.rank == 0) spdlog::info("{}: {}", a.out, d.message);
       return 0;
     }
-    std::vector<long long> lattice;
+    std::vector<long long> lattice{d.plane.level};
     for (const refine::LatticeIndex& q : d.plane.points) {
       lattice.push_back(q.i);
       lattice.push_back(q.j);
@@ -136,14 +139,15 @@ int run_levels(const RunArguments& a, const Ranks& r, const Job& job, std::vecto
     int resumed = d.resumed;
     MPI_Bcast(&resumed, 1, MPI_INT, 0, r.world);
     std::vector<refine::LatticeIndex> points;
-    for (std::size_t k = 0; k + 1 < lattice.size(); k += 2) points.push_back({lattice[k], lattice[k + 1]});
-    d.plane = refine::job_plane(job, level, std::move(points));
+    for (std::size_t k = 1; k + 1 < lattice.size(); k += 2) points.push_back({lattice[k], lattice[k + 1]});
+    const int level = static_cast<int>(lattice[0]);
+    d.plane = refine::job_plane(job, level, batch, std::move(points));
     const ScanSpace space(job, d.plane);
     const int code = run_tiles(a, r, job, space, d.done, backends,
-                               ScanPart{level_group(level), level_log_offset(level), "level " + std::to_string(level), resumed != 0});
+                               ScanPart{level_group(batch), level_log_offset(batch),
+                                        fmt::format("level {} (batch {})", level, batch), resumed != 0});
     if (code != 0) return code;
   }
-  return 0;
 }
 
 }  // namespace odeatlas

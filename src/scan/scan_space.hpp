@@ -12,10 +12,11 @@
 
 namespace odeatlas {
 
-/// The plane of a refined level (src/refine/refinement_levels.hpp): its new points of the two
+/// The plane of a batch of a refined level (src/refine/refinement_levels.hpp): its new points of the two
 /// refined axes, which take those axes' place as one dimension, `point`.
 struct LevelPlane {
-  int level = 1;
+  int level = 1;               ///< the lattice level of the points
+  int batch = 1;               ///< which batch of the atlas's refinement they are (its group /levels/BATCH)
   int axis_a = 0, axis_b = 1;  ///< Job::axes indices, axis_a < axis_b
   long long scale = 1;         ///< factor^level: lattice index i lies at i / scale of the axis's values
   std::vector<refine::LatticeIndex> points;

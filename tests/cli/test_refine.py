@@ -108,40 +108,56 @@ class Refine(unittest.TestCase):
         self.assertEqual(differ, [], f"{a} and {b} differ")
 
     def test_levels_are_the_uniform_fine_scan(self):
-        """Each level's points hold the uniform 129 x 129 scan's values there, bit for bit, and
-        no lattice point is computed twice; the levels follow the jumps of the field."""
+        """Each batch's points hold the uniform 129 x 129 scan's values there, bit for bit, and
+        no lattice point is computed twice; the levels follow the jumps of the field. Without
+        following the front, each level is one batch of the cells whose corners jump; followed,
+        every refined cell holds a jump (on the fine lattice, inside or on its border)."""
         import h5py
         import numpy as np
         fine = self.out("fine")
         odeatlas("run", self.job("fine", n=129, refine=False), "--out", fine)
-        atlas = self.out("levels")
-        odeatlas("run", self.job("levels"), "--out", atlas)
-        with h5py.File(fine) as u, h5py.File(atlas) as a:
+        with h5py.File(fine) as u:
             reference = u["event_state"][:, :, 0]
-            self.assertTrue(np.array_equal(a["event_state"][:, :, 0], reference[::4, ::4]))
-            seen = set((i, j) for i in range(0, 129, 4) for j in range(0, 129, 4))
-            for level in (1, 2):
-                g = a[f"levels/{level}"]
-                scale = g.attrs["scale"]
-                self.assertEqual(scale, 2 ** level)
-                i, j = g["lattice_i"][:] * (4 // scale), g["lattice_j"][:] * (4 // scale)
-                self.assertTrue(np.array_equal(g["event_state"][:, 0], reference[i, j]), f"level {level}")
-                self.assertTrue(np.array_equal(g["y3"][:], u["y3"][:][i]))
-                self.assertTrue(np.array_equal(g["y2"][:], u["y2"][:][j]))
-                points = set(zip(i.tolist(), j.tolist()))
-                self.assertEqual(len(points), len(i))
-                self.assertFalse(points & seen, "a point computed twice")
-                seen |= points
-                # Every point of a level lies in a cell of the level before that its rule marks:
-                # corners differing by more than the threshold.
-                cells = g["refined_cells"][:]
-                self.assertGreater(len(cells), 0)
-                coarse = 4 // (scale // 2)
-                for ci, cj in cells[:: max(1, len(cells) // 50)]:
-                    corners = reference[[ci * coarse, ci * coarse, (ci + 1) * coarse, (ci + 1) * coarse],
-                                        [cj * coarse, (cj + 1) * coarse, cj * coarse, (cj + 1) * coarse]]
-                    self.assertGreater(np.nanmax(corners) - np.nanmin(corners), 0.2)
-            self.assertLess(len(seen), 0.6 * 129 * 129)
+            y3, y2 = u["y3"][:], u["y2"][:]
+        counts = {}
+        for follow in ("false", "true"):
+            atlas = self.out("levels_" + follow)
+            odeatlas("run", self.job("levels_" + follow, more=f"follow = {follow}"), "--out", atlas)
+            with h5py.File(atlas) as a:
+                self.assertTrue(np.array_equal(a["event_state"][:, :, 0], reference[::4, ::4]))
+                seen = set((i, j) for i in range(0, 129, 4) for j in range(0, 129, 4))
+                batches = sorted(a["levels"], key=int)
+                levels = [int(a[f"levels/{b}"].attrs["level"]) for b in batches]
+                if follow == "false":
+                    self.assertEqual(levels, [1, 2])
+                else:
+                    self.assertGreater(len(levels), 2)
+                    self.assertEqual(sorted(set(levels)), [1, 2])
+                for batch, level in zip(batches, levels):
+                    g = a[f"levels/{batch}"]
+                    scale = g.attrs["scale"]
+                    self.assertEqual(scale, 2 ** level)
+                    i, j = g["lattice_i"][:] * (4 // scale), g["lattice_j"][:] * (4 // scale)
+                    self.assertTrue(np.array_equal(g["event_state"][:, 0], reference[i, j]), f"batch {batch}")
+                    self.assertTrue(np.array_equal(g["y3"][:], y3[i]))
+                    self.assertTrue(np.array_equal(g["y2"][:], y2[j]))
+                    points = set(zip(i.tolist(), j.tolist()))
+                    self.assertEqual(len(points), len(i))
+                    self.assertFalse(points & seen, "a point computed twice")
+                    seen |= points
+                    cells = g["refined_cells"][:]
+                    self.assertGreater(len(cells), 0)
+                    coarse = 4 // (scale // 2)
+                    for ci, cj in cells[:: max(1, len(cells) // 50)]:
+                        if follow == "false":  # corners differing by more than the threshold
+                            v = reference[[ci * coarse, ci * coarse, (ci + 1) * coarse, (ci + 1) * coarse],
+                                          [cj * coarse, (cj + 1) * coarse, cj * coarse, (cj + 1) * coarse]]
+                        else:
+                            v = reference[ci * coarse:(ci + 1) * coarse + 1, cj * coarse:(cj + 1) * coarse + 1]
+                        self.assertGreater(np.nanmax(v) - np.nanmin(v), 0.2)
+                self.assertLess(len(seen), 0.6 * 129 * 129)
+                counts[follow] = len(seen)
+        self.assertGreater(counts["true"], counts["false"])
 
     def test_same_atlas_for_any_ranks_and_tiles(self):
         a, b, c = self.out("np1"), self.out("np3"), self.out("tiles")
@@ -165,8 +181,8 @@ class Refine(unittest.TestCase):
         with h5py.File(a) as f:
             self.assertEqual([d.label for d in f["levels/1/y0"].dims], ["point", "member", "component"])
             level0 = f["y0"][:, :, :, 0].ravel()
-            for level in ("1", "2"):
-                y1 = f[f"levels/{level}/y0"][:, :, 0]
+            for batch in f["levels"]:
+                y1 = f[f"levels/{batch}/y0"][:, :, 0]
                 self.assertTrue(((y1 >= 0) & (y1 < 0.01)).all())
                 self.assertFalse(np.array_equal(y1[:, 0], y1[:, 1]))
                 self.assertEqual(len(set(y1.ravel()) & set(level0)), 0, "a refined point drew level 0's numbers")
@@ -185,7 +201,7 @@ class Refine(unittest.TestCase):
         with subprocess.Popen([BIN, "run", job, "--out", killed, "--progress-interval", "0"], stderr=subprocess.PIPE, text=True,
                               env=ENV) as p:
             for line in p.stderr:
-                if "level 3 added" in line:
+                if "new points of level 3" in line:
                     time.sleep(0.1)
                     p.send_signal(signal.SIGKILL)
                     break
@@ -206,8 +222,8 @@ class Refine(unittest.TestCase):
         self.assertIn("level 1:", status)
         self.assertNotIn("level 2:", status)
         r = odeatlas("run", self.job("twice", levels=2), "--out", twice)
-        self.assertIn("level 2 added", r.stderr)
-        self.assertNotIn("level 1 added", r.stderr)
+        self.assertIn("new points of level 2", r.stderr)
+        self.assertNotIn("batch 1 added", r.stderr)
         self.assertSameAtlas(once, twice, progress=False)
         # Another rule over the same atlas: its levels no longer follow from it.
         with open(self.job("rules", levels=3)) as f:
@@ -217,7 +233,7 @@ class Refine(unittest.TestCase):
         before = contents(twice)
         r = odeatlas("run", os.path.join(self.dir, "rules.toml"), "--out", twice, check=False)
         self.assertEqual(r.returncode, 2, r.stderr)
-        self.assertIn("level 1", r.stderr)
+        self.assertIn("batch 1", r.stderr)
         self.assertIn("rules", r.stderr)
         after = contents(twice)
         self.assertEqual(sorted(before), sorted(after))
@@ -234,7 +250,7 @@ class Refine(unittest.TestCase):
             total = f.attrs["problem_count"] + sum(f[f"levels/{k}"].attrs["problem_count"] for k in f["levels"])
             self.assertLessEqual(total, 5000)
             self.assertIn("1", f["levels"])
-            self.assertNotIn("3", f["levels"])
+            self.assertNotIn(3, [f[f"levels/{k}"].attrs["level"] for k in f["levels"]])
 
     def test_a_field_that_never_changes_refines_nothing(self):
         import h5py
@@ -268,6 +284,7 @@ class Refine(unittest.TestCase):
              "refine.fields[0].component", "required"),
             ('[refine]\nlevels = 2\naxes = ["y3", "mu"]\n[[refine.fields]]\nfield = "status"\n', "refine.axes[1]", "not an axis"),
             ('[refine]\nlevels = 2\ndepth = 3\n[[refine.fields]]\nfield = "status"\n', "refine.depth", "unknown key"),
+            ('[refine]\nlevels = 2\nfollow = 1\n[[refine.fields]]\nfield = "status"\n', "refine.follow", "true or false"),
             ('[refine]\nlevels = 2\n', "refine.fields", "required"),
             ('[refine]\nlevels = 2\nmax_problems = 10\n[[refine.fields]]\nfield = "status"\n', "refine.max_problems", "below"),
             ('[refine]\nlevels = 2\n[[refine.fields]]\nfield = "status"\nrule = "steps"\n', "refine.fields[0].rule", "not a rule"),
