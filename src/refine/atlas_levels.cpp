@@ -124,9 +124,7 @@ LevelPlane job_plane(const Job& job, int level, int batch, std::vector<LatticeIn
 }
 
 LevelPlane next_plane(const Job& job, const Levels& levels, const NextBatch& next) {
-  Levels after = levels;
-  const int batch = after.add(next.level, next.cells);
-  return job_plane(job, next.level, batch, after.batch(batch).points);
+  return job_plane(job, next.level, levels.batch_count() + 1, levels.new_points(next.level, next.cells));
 }
 
 std::optional<NextBatch> next_batch_of(hid_t file, const Job& job, const Levels& levels) {

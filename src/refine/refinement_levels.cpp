@@ -95,10 +95,6 @@ std::vector<LatticeIndex> Levels::new_points(int level, const std::vector<Lattic
   return out;
 }
 
-long long Levels::new_point_count(int level, const std::vector<LatticeIndex>& cells) const {
-  return static_cast<long long>(new_points(level, cells).size());
-}
-
 int Levels::add(int level, std::vector<LatticeIndex> cells) {
   if (level < 1 || level > count()) throw std::invalid_argument("a batch of a level whose level before has no cells");
   std::sort(cells.begin(), cells.end());
@@ -120,6 +116,7 @@ int Levels::add(int level, std::vector<LatticeIndex> cells) {
   std::inplace_merge(m.begin(), m.begin() + static_cast<std::ptrdiff_t>(old_marks), m.end());
   std::vector<Entry>& pts = points_[static_cast<std::size_t>(level - 1)];
   const std::size_t old_points = pts.size();
+  pts.reserve(old_points + b.points.size());
   for (std::size_t k = 0; k < b.points.size(); ++k) pts.push_back({b.points[k], {number, static_cast<long long>(k)}});
   std::inplace_merge(pts.begin(), pts.begin() + static_cast<std::ptrdiff_t>(old_points), pts.end());
   batches_.push_back(std::move(b));

@@ -74,8 +74,11 @@ class Levels {
   /// The cells of `level` marked so far, sorted (none for a level without cells).
   const std::vector<LatticeIndex>& marked(int level) const;
 
-  /// The points a batch of `level` would compute for these cells of level `level` - 1.
-  long long new_point_count(int level, const std::vector<LatticeIndex>& cells) const;
+  /// The points a batch of `level` would compute for these cells of level `level` - 1, sorted.
+  std::vector<LatticeIndex> new_points(int level, const std::vector<LatticeIndex>& cells) const;
+  long long new_point_count(int level, const std::vector<LatticeIndex>& cells) const {
+    return static_cast<long long>(new_points(level, cells).size());
+  }
   /// Adds the batch of `level` (1 .. count()) for these unmarked cells of level `level` - 1 (any
   /// order, repeats allowed); returns its number.
   int add(int level, std::vector<LatticeIndex> cells);
@@ -86,8 +89,6 @@ class Levels {
     PointAt at;
     bool operator<(const Entry& o) const { return p < o.p; }
   };
-  std::vector<LatticeIndex> new_points(int level, const std::vector<LatticeIndex>& cells) const;
-
   long long na_, nb_;
   int factor_;
   std::vector<Batch> batches_;
