@@ -107,11 +107,6 @@ Levels stored_levels(hid_t file, long long na, long long nb, int factor, int bat
   return levels;
 }
 
-Levels stored_levels(hid_t file, const Job& job, int batches) {
-  return stored_levels(file, job.axes[static_cast<std::size_t>(job.refine.axis_a)].size(),
-                       job.axes[static_cast<std::size_t>(job.refine.axis_b)].size(), job.refine.factor, batches, 30);
-}
-
 LevelPlane job_plane(const Job& job, int level, int batch, std::vector<LatticeIndex> points) {
   LevelPlane p;
   p.level = level;
@@ -127,48 +122,51 @@ LevelPlane next_plane(const Job& job, const Levels& levels, const NextBatch& nex
   return job_plane(job, next.level, levels.batch_count() + 1, levels.new_points(next.level, next.cells));
 }
 
-std::optional<NextBatch> next_batch_of(hid_t file, const Job& job, const Levels& levels) {
-  const RefineSettings& r = job.refine;
-  const long long members = job.ensemble.present ? job.ensemble.count : 1, others = other_count(job);
-  // values[batch][driver], each in its batch's dataset order.
-  std::vector<std::vector<std::vector<double>>> values(static_cast<std::size_t>(levels.batch_count() + 1));
-  for (int b = 0; b <= levels.batch_count(); ++b)
-    for (const RefineDriver& d : r.drivers) values[static_cast<std::size_t>(b)].push_back(driver_values(file, b ? level_group(b) : "", d));
-  // Level 0's flat index of lattice point (i, j) in the slice (other, member): the job's axes in
-  // order (their strides computed once), the refined ones at their places.
-  std::vector<long long> stride(job.axes.size(), 1);
-  for (std::size_t a = job.axes.size(); a-- > 1;) stride[a - 1] = stride[a] * job.axes[a].size();
-  const auto level0 = [&](long long i, long long j, long long other, long long member, bool with_member) {
-    long long flat = i * stride[static_cast<std::size_t>(r.axis_a)] + j * stride[static_cast<std::size_t>(r.axis_b)];
-    for (std::size_t a = job.axes.size(); a-- > 0;) {
-      if (static_cast<int>(a) == r.axis_a || static_cast<int>(a) == r.axis_b) continue;
-      flat += (other % job.axes[a].size()) * stride[a];
-      other /= job.axes[a].size();
-    }
-    return with_member ? flat * members + member : flat;
-  };
+MarkRules mark_rules(const Job& job) {
   MarkRules rules;
-  std::vector<bool> per_grid_point;
-  for (const RefineDriver& d : r.drivers) {
-    rules.rules.push_back(d.rule);
-    per_grid_point.push_back(field_spec(d.field).per_grid_point);
-  }
-  rules.slices = others * members;
-  rules.finest_level = r.levels;
-  rules.follow = r.follow;
-  const long long nb = job.axes[static_cast<std::size_t>(r.axis_b)].size();
-  return next_batch(levels, rules, [&](std::size_t rule, const PointAt& at, long long slice) {
-    const long long other = slice / members, member = slice % members;
-    const bool with_member = !per_grid_point[rule] && job.ensemble.present;
-    long long flat;
-    if (at.batch == 0) {
-      flat = level0(at.index / nb, at.index % nb, other, member, with_member);
-    } else {
-      flat = other * levels.point_count(at.batch) + at.index;
-      if (with_member) flat = flat * members + member;
+  for (const RefineDriver& d : job.refine.drivers) rules.rules.push_back(d.rule);
+  rules.slices = other_count(job) * (job.ensemble.present ? job.ensemble.count : 1);
+  rules.finest_level = job.refine.levels;
+  rules.follow = job.refine.follow;
+  return rules;
+}
+
+DriverValues::DriverValues(const Job& job)
+    : job_(job),
+      members_(job.ensemble.present ? job.ensemble.count : 1),
+      nb_(job.axes[static_cast<std::size_t>(job.refine.axis_b)].size()),
+      stride_(job.axes.size(), 1) {
+  for (std::size_t a = job.axes.size(); a-- > 1;) stride_[a - 1] = stride_[a] * job.axes[a].size();
+  for (const RefineDriver& d : job.refine.drivers) per_grid_point_.push_back(field_spec(d.field).per_grid_point);
+}
+
+void DriverValues::read(hid_t file, const Levels& levels, int batch) {
+  if (batch != static_cast<int>(values_.size())) throw std::logic_error("the batches' values are read in turn");
+  values_.emplace_back();
+  for (const RefineDriver& d : job_.refine.drivers) values_.back().push_back(driver_values(file, batch ? level_group(batch) : "", d));
+  points_.push_back(levels.point_count(batch));
+}
+
+double DriverValues::operator()(std::size_t rule, const PointAt& at, long long slice) const {
+  const RefineSettings& r = job_.refine;
+  long long other = slice / members_;
+  const long long member = slice % members_;
+  const bool with_member = !per_grid_point_[rule] && job_.ensemble.present;
+  long long flat;
+  if (at.batch == 0) {
+    // Level 0's flat index of lattice point (i, j) in the slice (other, member): the job's axes
+    // in order, the refined ones at their places.
+    flat = (at.index / nb_) * stride_[static_cast<std::size_t>(r.axis_a)] + (at.index % nb_) * stride_[static_cast<std::size_t>(r.axis_b)];
+    for (std::size_t a = job_.axes.size(); a-- > 0;) {
+      if (static_cast<int>(a) == r.axis_a || static_cast<int>(a) == r.axis_b) continue;
+      flat += (other % job_.axes[a].size()) * stride_[a];
+      other /= job_.axes[a].size();
     }
-    return values[static_cast<std::size_t>(at.batch)][rule][static_cast<std::size_t>(flat)];
-  });
+  } else {
+    flat = other * points_[static_cast<std::size_t>(at.batch)] + at.index;
+  }
+  if (with_member) flat = flat * members_ + member;
+  return values_[static_cast<std::size_t>(at.batch)][rule][static_cast<std::size_t>(flat)];
 }
 
 }  // namespace odeatlas::refine

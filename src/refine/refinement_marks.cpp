@@ -30,50 +30,82 @@ bool any_marks(const MarkRules& r, const FieldValue& value, const CellPoints& po
   return false;
 }
 
+bool is_marked(const Levels& levels, int level, const LatticeIndex& c) {
+  const std::vector<LatticeIndex>& m = levels.marked(level);
+  return std::binary_search(m.begin(), m.end(), c);
+}
+
 }  // namespace
 
-std::optional<NextBatch> next_batch(const Levels& levels, const MarkRules& r, const FieldValue& value) {
-  std::map<int, std::vector<LatticeIndex>> wanted;  // by the level of the cells
-  const int f = levels.factor(), top = std::min(levels.count(), r.finest_level);
-  for (int level = 0; level < top; ++level) {
-    const std::vector<LatticeIndex>& marked = levels.marked(level);
-    const auto is_marked = [&](const LatticeIndex& c) { return std::binary_search(marked.begin(), marked.end(), c); };
-    for (const LatticeIndex& c : levels.cells(level)) {
-      if (is_marked(c)) continue;
-      CellPoints corners;
-      for (const LatticeIndex& p : {c, LatticeIndex{c.i + 1, c.j}, LatticeIndex{c.i, c.j + 1}, LatticeIndex{c.i + 1, c.j + 1}})
-        corners.add(levels, level, p);
-      if (any_marks(r, value, corners)) wanted[level].push_back(c);
+void Marker::take_cell(const Levels& levels, int level, LatticeIndex c, const FieldValue& value) {
+  CellPoints corners;
+  for (const LatticeIndex& p : {c, LatticeIndex{c.i + 1, c.j}, LatticeIndex{c.i, c.j + 1}, LatticeIndex{c.i + 1, c.j + 1}})
+    corners.add(levels, level, p);
+  if (any_marks(rules_, value, corners)) by_corners_[static_cast<std::size_t>(level)].insert(c);
+}
+
+void Marker::take(const Levels& levels, int batch, const FieldValue& value) {
+  const std::size_t size = static_cast<std::size_t>(std::max(rules_.finest_level, 1));
+  by_corners_.resize(size);
+  by_edges_.resize(size);
+  const int f = levels.factor();
+  if (batch == 0) {
+    for (const LatticeIndex& c : levels.cells(0)) take_cell(levels, 0, c, value);
+    return;
+  }
+  const Batch& b = levels.batch(batch);
+  const int parent = b.level - 1;
+  for (const LatticeIndex& c : b.cells) {
+    by_corners_[static_cast<std::size_t>(parent)].erase(c);
+    by_edges_[static_cast<std::size_t>(parent)].erase(c);
+  }
+  // The new cells of the batch's level: their corners.
+  if (b.level < rules_.finest_level)
+    for (const LatticeIndex& m : b.cells)
+      for (int a = 0; a < f; ++a)
+        for (int k = 0; k < f; ++k) take_cell(levels, b.level, {m.i * f + a, m.j * f + k}, value);
+  if (!rules_.follow) return;
+  // The marked cells' edges with unmarked neighbours, on the finer lattice, corner to corner.
+  for (const LatticeIndex& c : b.cells) {
+    const LatticeIndex neighbours[4] = {{c.i - 1, c.j}, {c.i + 1, c.j}, {c.i, c.j - 1}, {c.i, c.j + 1}};
+    for (int side = 0; side < 4; ++side) {
+      const LatticeIndex n = neighbours[side];
+      if (n.i < 0 || n.j < 0 || n.i + 1 >= levels.size_a(parent) || n.j + 1 >= levels.size_b(parent) || is_marked(levels, parent, n))
+        continue;
+      CellPoints edge;
+      const bool across_i = side < 2;  // the edge runs along j
+      const long long fixed = across_i ? (side == 0 ? c.i : c.i + 1) * f : (side == 2 ? c.j : c.j + 1) * f;
+      for (int k = 0; k <= f; ++k)
+        edge.add(levels, b.level, across_i ? LatticeIndex{fixed, c.j * f + k} : LatticeIndex{c.i * f + k, fixed});
+      if (any_marks(rules_, value, edge)) by_edges_[static_cast<std::size_t>(parent)].insert(n);
     }
-    if (!r.follow) continue;
-    for (const LatticeIndex& c : marked) {
-      const LatticeIndex neighbours[4] = {{c.i - 1, c.j}, {c.i + 1, c.j}, {c.i, c.j - 1}, {c.i, c.j + 1}};
-      for (int side = 0; side < 4; ++side) {
-        const LatticeIndex n = neighbours[side];
-        if (n.i < 0 || n.j < 0 || n.i + 1 >= levels.size_a(level) || n.j + 1 >= levels.size_b(level) || is_marked(n)) continue;
-        // The shared edge's points on the finer lattice, corner to corner.
-        CellPoints edge;
-        const bool across_i = side < 2;  // the edge runs along j
-        const long long fixed = across_i ? (side == 0 ? c.i : c.i + 1) * f : (side == 2 ? c.j : c.j + 1) * f;
-        for (int k = 0; k <= f; ++k) edge.add(levels, level + 1, across_i ? LatticeIndex{fixed, c.j * f + k} : LatticeIndex{c.i * f + k, fixed});
-        if (!any_marks(r, value, edge)) continue;
-        // The neighbour, or the cell of the finest level that holds it.
-        int at = level;
-        LatticeIndex cell = n;
-        while (!levels.is_cell(at, cell)) {
-          cell = {cell.i / f, cell.j / f};
-          --at;
-        }
-        wanted[at].push_back(cell);
+  }
+}
+
+std::optional<NextBatch> Marker::next(const Levels& levels) const {
+  std::map<int, std::set<LatticeIndex>> wanted;  // by the level of the cells
+  const int f = levels.factor();
+  for (std::size_t level = 0; level < by_corners_.size(); ++level) {
+    if (!by_corners_[level].empty()) wanted[static_cast<int>(level)].insert(by_corners_[level].begin(), by_corners_[level].end());
+    // A neighbour the front reached, or the cell of the finest level that holds it.
+    for (LatticeIndex cell : by_edges_[level]) {
+      int at = static_cast<int>(level);
+      while (!levels.is_cell(at, cell)) {
+        cell = {cell.i / f, cell.j / f};
+        --at;
       }
+      wanted[at].insert(cell);
     }
   }
-  for (auto& [level, cells] : wanted) {
-    std::sort(cells.begin(), cells.end());
-    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
-    if (!cells.empty()) return NextBatch{level + 1, std::move(cells)};
-  }
-  return std::nullopt;
+  if (wanted.empty()) return std::nullopt;
+  const auto& [level, cells] = *wanted.begin();
+  return NextBatch{level + 1, std::vector<LatticeIndex>(cells.begin(), cells.end())};
+}
+
+std::optional<NextBatch> next_batch(const Levels& levels, const MarkRules& rules, const FieldValue& value) {
+  Marker marker(rules);
+  for (int b = 0; b <= levels.batch_count(); ++b) marker.take(levels, b, value);
+  return marker.next(levels);
 }
 
 }  // namespace odeatlas::refine

@@ -15,6 +15,7 @@
 
 #include <functional>
 #include <optional>
+#include <set>
 #include <vector>
 
 #include "src/refine/refinement_levels.hpp"
@@ -39,7 +40,28 @@ struct MarkRules {
   bool follow = true;    ///< follow the front past the cells marked by their corners
 };
 
-/// The next batch of `levels` (every batch's values known), or nothing when no cell is marked.
+/// The marks so far, kept up to date batch by batch: each cell's corners and each marked cell's
+/// edges are read once, when the batch that made them is taken in (a value never changes).
+class Marker {
+ public:
+  explicit Marker(MarkRules rules) : rules_(std::move(rules)) {}
+
+  /// Takes in batch `batch` of `levels` (0: level 0's grid; every batch in turn), whose values
+  /// `value` now holds.
+  void take(const Levels& levels, int batch, const FieldValue& value);
+  /// The next batch of `levels` (every batch taken in), or nothing when no cell is marked.
+  std::optional<NextBatch> next(const Levels& levels) const;
+
+ private:
+  void take_cell(const Levels& levels, int level, LatticeIndex c, const FieldValue& value);
+
+  MarkRules rules_;
+  /// Per level: its unmarked cells whose corners the rules mark; the unmarked neighbours across
+  /// an edge of a marked cell whose points the rules mark (not necessarily cells yet).
+  std::vector<std::set<LatticeIndex>> by_corners_, by_edges_;
+};
+
+/// The next batch of `levels` from scratch: a Marker that takes in every batch.
 std::optional<NextBatch> next_batch(const Levels& levels, const MarkRules& rules, const FieldValue& value);
 
 }  // namespace odeatlas::refine

@@ -17,13 +17,35 @@
 namespace odeatlas {
 namespace {
 
-/// What rank 0 decided about one level.
+/// What rank 0 decided about one batch.
 struct LevelDecision {
   enum Action : int { run = 0, stop = 1, refuse = 2, stopped = 3 } action = run;
   std::string message;
+  refine::NextBatch next;
   LevelPlane plane;
   std::vector<unsigned char> done;
   bool resumed = false;
+};
+
+/// Rank 0's refinement so far: the batches computed, their driving values, their marks.
+struct Refinement {
+  refine::Levels levels;
+  refine::DriverValues values;
+  refine::Marker marker;
+
+  explicit Refinement(const Job& job)
+      : levels(job.axes[static_cast<std::size_t>(job.refine.axis_a)].size(), job.axes[static_cast<std::size_t>(job.refine.axis_b)].size(),
+               job.refine.factor),
+        values(job),
+        marker(refine::mark_rules(job)) {}
+
+  /// Takes in batch `batch` (0: level 0; the batch `next` makes), complete in the atlas at `path`.
+  void take(const std::string& path, int batch, const refine::NextBatch* next) {
+    if (next) levels.add(next->level, next->cells);
+    h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+    values.read(file, levels, batch);
+    marker.take(levels, batch, [this](std::size_t rule, const refine::PointAt& at, long long slice) { return values(rule, at, slice); });
+  }
 };
 
 /// Whether the atlas's levels were made over the axes and with the factor the job asks for.
@@ -36,7 +58,7 @@ std::string refinement_mismatch(const refine::StoredRefinement& s, const Job& jo
   return "";
 }
 
-LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, long long& problems_so_far) {
+LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, const Refinement& state, long long& problems_so_far) {
   LevelDecision d;
   const auto refuse = [&](const std::string& why) {
     d.action = LevelDecision::refuse;
@@ -51,8 +73,8 @@ LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, lon
     if (stored > 0)
       if (const std::string m = refinement_mismatch(refine::stored_refinement(file), job); !m.empty())
         return refuse(a.out + " holds refined levels made otherwise (" + m + ")");
-    const refine::Levels levels = refine::stored_levels(file, job, batch - 1);
-    next = refine::next_batch_of(file, job, levels);
+    const refine::Levels& levels = state.levels;
+    next = state.marker.next(levels);
     if (!next) {
       d.action = LevelDecision::stop;
       d.message = levels.batch_count() == 0 ? "refinement complete: the [refine] rules mark no cell of level 0"
@@ -60,6 +82,7 @@ LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, lon
                                                           levels.batch_count());
       return d;
     }
+    d.next = *next;
     d.plane = refine::next_plane(job, levels, *next);
     if (batch <= stored) {
       const int level = refine::stored_level(file, batch);
@@ -104,11 +127,21 @@ LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, lon
 
 int run_levels(const RunArguments& a, const Ranks& r, const Job& job, std::vector<std::unique_ptr<Backend>>& backends) {
   long long problems_so_far = ScanSpace(job).problem_count();
+  std::optional<Refinement> state;             // rank 0's
+  std::optional<refine::NextBatch> computed;   // rank 0's: the batch just computed, to take in
   for (int batch = 1;; ++batch) {
     LevelDecision d;
     if (r.rank == 0) {
       try {
-        d = decide_batch(a, job, batch, problems_so_far);
+        if (!state) {
+          state.emplace(job);
+          state->take(a.out, 0, nullptr);
+        }
+        if (computed) {
+          state->take(a.out, batch - 1, &*computed);
+          computed.reset();
+        }
+        d = decide_batch(a, job, batch, *state, problems_so_far);
       } catch (const InputError& e) {
         d.action = LevelDecision::refuse;
         d.message = e.what();
@@ -147,6 +180,7 @@ int run_levels(const RunArguments& a, const Ranks& r, const Job& job, std::vecto
                                ScanPart{level_group(batch), level_log_offset(batch),
                                         fmt::format("level {} (batch {})", level, batch), resumed != 0});
     if (code != 0) return code;
+    if (r.rank == 0) computed = d.next;
   }
 }
 

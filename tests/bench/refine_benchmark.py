@@ -10,7 +10,8 @@ and the refined atlas's composite compared with the uniform scan of its finest l
 - km: km_dual_4_3_refined (64^2 + 3 levels) against km_dual_4_3_fine (505^2): where the
   composite's periods agree with the uniform map's.
 
-Usage: refine_benchmark.py PATH/TO/odeatlas OUTDIR [valve] [km]"""
+Usage: refine_benchmark.py PATH/TO/odeatlas OUTDIR [valve] [km] [--reuse-uniform]
+(--reuse-uniform: keep a complete uniform atlas already in OUTDIR, its wall time from its run log)"""
 import json
 import os
 import subprocess
@@ -21,7 +22,8 @@ import h5py
 import numpy as np
 
 BIN, OUT = sys.argv[1], sys.argv[2]
-PARTS = sys.argv[3:] or ["valve", "km"]
+REUSE = "--reuse-uniform" in sys.argv
+PARTS = [a for a in sys.argv[3:] if a != "--reuse-uniform"] or ["valve", "km"]
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 
@@ -34,16 +36,26 @@ def run(*args):
     return time.time() - t, p.stderr
 
 
-def scan(job):
+def scan(job, reuse=False):
     atlas = os.path.join(OUT, os.path.basename(job).replace(".toml", ".h5"))
-    for f in (atlas, atlas + ".runlog"):
+    if reuse and os.path.exists(atlas) and os.path.exists(atlas + ".times"):
+        with open(atlas + ".times") as f:
+            seconds = float(f.read())
+        with h5py.File(atlas) as f:
+            return atlas, seconds, [int(f.attrs["problem_count"])]
+    for f in (atlas, atlas + ".runlog", atlas + ".times"):
         if os.path.exists(f):
             os.remove(f)
     seconds, _ = run("run", os.path.join(ROOT, "jobs", "bench", job), "--out", atlas, "--progress-interval", "0", "--backend", "cpu")
     with h5py.File(atlas) as f:
-        problems = [int(f.attrs["problem_count"])]
-        for k in sorted(f["levels"], key=int) if "levels" in f else []:
-            problems.append(int(f[f"levels/{k}"].attrs["problem_count"]))
+        problems = [int(f.attrs["problem_count"])]  # per level, over its batches
+        batches = sorted(f["levels"], key=int) if "levels" in f else []
+        for k in batches:
+            level = int(f[f"levels/{k}"].attrs["level"])
+            problems += [0] * (level + 1 - len(problems))
+            problems[level] += int(f[f"levels/{k}"].attrs["problem_count"])
+    with open(atlas + ".times", "w") as f:
+        f.write(f"{seconds}\n")
     return atlas, seconds, problems
 
 
@@ -53,8 +65,8 @@ def composite(atlas, field, component=None):
     with h5py.File(atlas) as f:
         pick = (lambda d: d[..., 0]) if component is not None else (lambda d: d)
         root = pick(f[field][()])
-        levels = sorted(f["levels"], key=int)
-        scale = int(f[f"levels/{levels[-1]}"].attrs["scale"])
+        levels = sorted(f["levels"], key=int)  # the batches
+        scale = max(int(f[f"levels/{k}"].attrs["scale"]) for k in levels)
         n = [(s - 1) * scale + 1 for s in root.shape]
         fine = np.full(n, np.nan)
         fine[::scale, ::scale] = root
@@ -67,7 +79,10 @@ def composite(atlas, field, component=None):
 
 def report(name, uniform, refined):
     (ua, us, up), (ra, rs, rp) = uniform, refined
-    print(f"{name}: uniform {up[0]} problems in {us:.1f} s; refined {sum(rp)} problems ({' + '.join(map(str, rp))}) in {rs:.1f} s")
+    with h5py.File(ra) as f:
+        batches = len(f["levels"]) if "levels" in f else 0
+    print(f"{name}: uniform {up[0]} problems in {us:.1f} s; refined {sum(rp)} problems ({' + '.join(map(str, rp))} by level, "
+          f"{batches} batches) in {rs:.1f} s")
     print(f"{name}: problems {100 * sum(rp) / up[0]:.1f} % of the uniform scan's, wall time {100 * rs / us:.1f} %")
 
 
@@ -84,7 +99,7 @@ def hausdorff(a, b):
 
 
 def valve():
-    uniform = scan("prv_grazing_k2_fine.toml")
+    uniform = scan("prv_grazing_k2_fine.toml", REUSE)
     refined = scan("prv_grazing_k2_refined.toml")
     report("valve", uniform, refined)
     fine = composite(refined[0], "event_state", component=0)
@@ -116,7 +131,7 @@ def valve():
 
 
 def km():
-    uniform = scan("km_dual_4_3_fine.toml")
+    uniform = scan("km_dual_4_3_fine.toml", REUSE)
     refined = scan("km_dual_4_3_refined.toml")
     report("km", uniform, refined)
     fine = composite(refined[0], "period")
@@ -134,25 +149,22 @@ def km():
 
 
 def fill_nearest(atlas, fine):
-    """The composite at every lattice point: a point no level computed takes the nearest corner
+    """The composite at every lattice point: a point no batch computed takes the nearest corner
     of the finest cell around it (as `odeatlas render` draws it)."""
     with h5py.File(atlas) as f:
-        levels = sorted(f["levels"], key=int)
         factor = int(f["levels"].attrs["factor"])
-        top = int(f[f"levels/{levels[-1]}"].attrs["scale"])
-        cells = {0: None}
-        for k in levels:
-            c = f[f"levels/{k}/refined_cells"][()]
-            cells[int(k)] = c
+        batches = [(int(f[f"levels/{k}"].attrs["level"]), f[f"levels/{k}/refined_cells"][()]) for k in f["levels"]]
+    finest = max(level for level, _ in batches)
+    top = factor ** finest
     out = fine.copy()
     n = fine.shape
-    # Coverage per level: a refined cell of level k - 1 is a block of level k's cells.
+    # Coverage: a refined cell of level k - 1 is a block of level k's cells; finer levels last.
     cover = np.zeros(n, dtype=int)
-    for k in range(1, len(levels) + 1):
-        s_parent = top // factor ** (k - 1)
-        for ci, cj in cells[k]:
-            cover[ci * s_parent:(ci + 1) * s_parent + 1, cj * s_parent:(cj + 1) * s_parent + 1] = k
-    for k in range(len(levels) + 1):
+    for level, cells in sorted(batches, key=lambda b: b[0]):
+        s_parent = top // factor ** (level - 1)
+        for ci, cj in cells:
+            cover[ci * s_parent:(ci + 1) * s_parent + 1, cj * s_parent:(cj + 1) * s_parent + 1] = level
+    for k in range(finest + 1):
         s = top // factor ** k
         rows, cols = np.where(np.isnan(out) & (cover == k))
         ri = np.minimum(((rows + s // 2) // s) * s, n[0] - 1)

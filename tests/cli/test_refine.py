@@ -240,6 +240,14 @@ class Refine(unittest.TestCase):
         r = odeatlas("run", self.job("factor", levels=3, more="factor = 3"), "--out", twice, check=False)
         self.assertEqual(r.returncode, 2)
         self.assertIn("refine.factor", r.stderr)
+        # Not following the front over levels that followed it: refused too, the atlas unchanged.
+        r = odeatlas("run", self.job("nofollow", levels=2, more="follow = false"), "--out", twice, check=False)
+        self.assertEqual(r.returncode, 2, r.stderr)
+        self.assertIn("rules", r.stderr)
+        after = contents(twice)
+        import numpy as np
+        self.assertEqual(sorted(before), sorted(after))
+        self.assertTrue(all(np.array_equal(before[k], after[k]) for k in before))
 
     def test_ceiling(self):
         import h5py

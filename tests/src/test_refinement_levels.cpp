@@ -165,10 +165,23 @@ struct MapScan {
     }
   }
   double value(const PointAt& at) const { return values[std::size_t(at.batch)][std::size_t(at.index)]; }
+  /// Runs the batches to the end: a Marker takes in the batches there are (as a resumed run's
+  /// does), then each new one as it is computed; at every step it agrees with one made afresh.
   void run(int finest, bool follow) {
     const MarkRules rules{{{MarkRule::Kind::categorical, 0}}, 1, finest, follow};
     const FieldValue v = [&](std::size_t, const PointAt& at, long long) { return value(at); };
-    while (const std::optional<NextBatch> next = next_batch(levels, rules, v)) compute(levels.add(next->level, next->cells));
+    Marker marker(rules);
+    for (int b = 0; b <= levels.batch_count(); ++b) marker.take(levels, b, v);
+    while (const std::optional<NextBatch> next = marker.next(levels)) {
+      const std::optional<NextBatch> afresh = next_batch(levels, rules, v);
+      ASSERT_TRUE(afresh);
+      ASSERT_EQ(afresh->level, next->level);
+      ASSERT_EQ(afresh->cells, next->cells);
+      const int b = levels.add(next->level, next->cells);
+      compute(b);
+      marker.take(levels, b, v);
+    }
+    EXPECT_FALSE(next_batch(levels, rules, v));
   }
   long long problems() const {
     long long n = 0;
