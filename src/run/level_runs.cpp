@@ -18,7 +18,7 @@ namespace odeatlas {
 namespace {
 
 /// What rank 0 decided about one batch.
-struct LevelDecision {
+struct BatchDecision {
   enum Action : int { run = 0, stop = 1, refuse = 2, stopped = 3 } action = run;
   std::string message;
   refine::NextBatch next;
@@ -58,10 +58,10 @@ std::string refinement_mismatch(const refine::StoredRefinement& s, const Job& jo
   return "";
 }
 
-LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, const Refinement& state, long long& problems_so_far) {
-  LevelDecision d;
+BatchDecision decide_batch(const RunArguments& a, const Job& job, int batch, const Refinement& state, long long& problems_so_far) {
+  BatchDecision d;
   const auto refuse = [&](const std::string& why) {
-    d.action = LevelDecision::refuse;
+    d.action = BatchDecision::refuse;
     d.message = why + "; --restart replaces the atlas (its results are lost), or choose another --out";
     return d;
   };
@@ -76,7 +76,7 @@ LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, con
     const refine::Levels& levels = state.levels;
     next = state.marker.next(levels);
     if (!next) {
-      d.action = LevelDecision::stop;
+      d.action = BatchDecision::stop;
       d.message = levels.batch_count() == 0 ? "refinement complete: the [refine] rules mark no cell of level 0"
                                             : fmt::format("refinement complete after {} batches: the [refine] rules mark no more cells",
                                                           levels.batch_count());
@@ -105,7 +105,7 @@ LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, con
   }
   const long long added = space.problem_count();
   if (job.refine.max_problems > 0 && problems_so_far + added > job.refine.max_problems) {
-    d.action = LevelDecision::stop;
+    d.action = BatchDecision::stop;
     d.message = fmt::format("refinement stopped before batch {} (level {}): its {} problems would make {} in all, above "
                             "refine.max_problems = {}", batch, next->level, added, problems_so_far + added, job.refine.max_problems);
     return d;
@@ -113,7 +113,7 @@ LevelDecision decide_batch(const RunArguments& a, const Job& job, int batch, con
   try {
     add_level(a.out, job, space, next->cells, &stop_requested());
   } catch (const CreationStopped&) {
-    d.action = LevelDecision::stopped;
+    d.action = BatchDecision::stopped;
     return d;
   }
   spdlog::info("{}: batch {} added: {} cells of level {} marked, {} new points of level {}, {} problems in {} tiles", a.out, batch,
@@ -130,7 +130,7 @@ int run_levels(const RunArguments& a, const Ranks& r, const Job& job, std::vecto
   std::optional<Refinement> state;             // rank 0's
   std::optional<refine::NextBatch> computed;   // rank 0's: the batch just computed, to take in
   for (int batch = 1;; ++batch) {
-    LevelDecision d;
+    BatchDecision d;
     if (r.rank == 0) {
       try {
         if (!state) {
@@ -143,22 +143,22 @@ int run_levels(const RunArguments& a, const Ranks& r, const Job& job, std::vecto
         }
         d = decide_batch(a, job, batch, *state, problems_so_far);
       } catch (const InputError& e) {
-        d.action = LevelDecision::refuse;
+        d.action = BatchDecision::refuse;
         d.message = e.what();
       } catch (const std::exception& e) {
-        d.action = LevelDecision::refuse;
+        d.action = BatchDecision::refuse;
         d.message = fmt::format("{}: batch {} of the refined levels: {}", a.out, batch, e.what());
       }
     }
     int action = d.action;
     MPI_Bcast(&action, 1, MPI_INT, 0, r.world);
     broadcast_string(d.message, r.world);
-    if (action == LevelDecision::refuse) throw InputError(d.message);
-    if (action == LevelDecision::stopped) {
+    if (action == BatchDecision::refuse) throw InputError(d.message);
+    if (action == BatchDecision::stopped) {
       if (r.rank == 0) spdlog::info("stopped while adding batch {} to {}: the atlas is as it was (run again to go on)", batch, a.out);
       return exit_interrupted;
     }
-    if (action == LevelDecision::stop) {
+    if (action == BatchDecision::stop) {
       if (r.rank == 0) spdlog::info("{}: {}", a.out, d.message);
       return 0;
     }

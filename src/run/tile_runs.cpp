@@ -94,13 +94,13 @@ int run_tiles(const RunArguments& a, const Ranks& r, const Job& job, const ScanS
       pending.push_back(t);
       sizes.push_back(space.tile_box(t).size());
     }
+  if (pending.empty()) {  // a refined batch verified on the way to the next: one line at debug level
+    if (r.rank == 0) spdlog::log(part.name.empty() ? spdlog::level::info : spdlog::level::debug, "{} is complete; nothing to do", what);
+    return 0;
+  }
   if (r.rank == 0 && part.resumed)
     spdlog::info("resuming {}: {} of {} tiles done, {} to go", what, space.tile_count() - static_cast<long long>(pending.size()),
                  space.tile_count(), pending.size());
-  if (pending.empty()) {
-    if (r.rank == 0) spdlog::info("{} is complete; nothing to do", what);
-    return 0;
-  }
   spdlog::debug("backend {} on rank {} (local rank {} of {}), {} worker(s)", backends.front()->name(), r.rank, r.local_rank,
                 r.local_size, backends.size());
 
