@@ -9,7 +9,8 @@
 # tuning_runs.sh; other register budgets, or a change to measure against the bundle's own
 # build), --workers 1 against 2 (atlases identical), two ranks sharing the GPU with one killed and
 # resumed (ranks_one_gpu.sh: $OUT/ranks.txt, $OUT/atlases.tgz), PRV with other event probe counts,
-# and Nsight Compute's sections of the PRV kernel. The call's limit may cut the last parts:
+# Nsight Compute's sections of the PRV kernel, and the warp model's check (warps: the shortened
+# campaign sample with step counts). The call's limit may cut the last parts:
 # everything before them is packed.
 # usage: [PARTS="bench prv ..."] tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
 #   (PARTS: only the parts named, in this script's order, for a call with little device time,
@@ -75,3 +76,10 @@ export -f probes
 part probes timeout 25 bash -c probes >"$R/probes.txt" 2>&1
 part ncu_prv env KERNEL=PressureReliefValve DETAIL=1 timeout 40 bash "$here/ncu_fp64.sh" "$B" odeatlas \
   jobs/bench/prv_grazing_k1.toml >/dev/null 2>&1
+# The warp model's check (issue 32): the shortened campaign sample with its step counts; the
+# atlas comes back for tests/bench/warp_model.py, its run log for the tiles' measured times.
+warps() {
+  timed timeout 40 odeatlas run jobs/bench/km_campaign_warps.toml --out "$R/warps.h5" --backend cuda --progress-interval 0
+  cp "$R/warps.h5.runlog" "$R/warps_runlog.txt"
+}
+part warps warps >>"$R/warps.txt" 2>&1
