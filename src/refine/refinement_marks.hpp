@@ -8,9 +8,10 @@
 //   refined less), the cell of the finest level that holds it is, and the front goes on from
 //   there as the batches refine it.
 // Either marks a cell if any slice of the axes and ensemble members that are not refined does.
-// The next batch is the lowest level's marks: a coarse batch can make finer cells to mark, never
-// the other way. Read from the values alone, in the cells' order: the same values give the same
-// batches, and the batches end when nothing more is marked.
+// The next batch is the lowest level's marks, so that the cells a coarse batch makes are read
+// before the finer levels go on. Read from the values alone, in the cells' order: the same values
+// give the same batches, and the batches end when nothing more is marked (the least set of marks
+// the rules hold for, whatever the order of the batches).
 #pragma once
 
 #include <functional>
