@@ -67,7 +67,13 @@ std::vector<LatticeIndex> Levels::cells(int level) const {
       for (long long j = 0; j + 1 < nb_; ++j) out.push_back({i, j});
     return out;
   }
-  for (const LatticeIndex& m : marked(level - 1))
+  return blocks(marked(level - 1));
+}
+
+std::vector<LatticeIndex> Levels::blocks(const std::vector<LatticeIndex>& cells) const {
+  std::vector<LatticeIndex> out;
+  out.reserve(cells.size() * static_cast<std::size_t>(factor_ * factor_));
+  for (const LatticeIndex& m : cells)
     for (int a = 0; a < factor_; ++a)
       for (int b = 0; b < factor_; ++b) out.push_back({m.i * factor_ + a, m.j * factor_ + b});
   std::sort(out.begin(), out.end());

@@ -71,6 +71,8 @@ class Levels {
   bool is_cell(int level, LatticeIndex c) const;
   /// The cells of `level`, sorted.
   std::vector<LatticeIndex> cells(int level) const;
+  /// The cells of the next level in the blocks of these cells, sorted.
+  std::vector<LatticeIndex> blocks(const std::vector<LatticeIndex>& cells) const;
   /// The cells of `level` marked so far, sorted (none for a level without cells).
   const std::vector<LatticeIndex>& marked(int level) const;
 

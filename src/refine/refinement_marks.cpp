@@ -61,9 +61,7 @@ void Marker::take(const Levels& levels, int batch, const FieldValue& value) {
   }
   // The new cells of the batch's level: their corners.
   if (b.level < rules_.finest_level)
-    for (const LatticeIndex& m : b.cells)
-      for (int a = 0; a < f; ++a)
-        for (int k = 0; k < f; ++k) take_cell(levels, b.level, {m.i * f + a, m.j * f + k}, value);
+    for (const LatticeIndex& c : levels.blocks(b.cells)) take_cell(levels, b.level, c, value);
   if (!rules_.follow) return;
   // The marked cells' edges with unmarked neighbours, on the finer lattice, corner to corner.
   for (const LatticeIndex& c : b.cells) {

@@ -27,27 +27,6 @@ struct BatchDecision {
   bool resumed = false;
 };
 
-/// Rank 0's refinement so far: the batches computed, their driving values, their marks.
-struct Refinement {
-  refine::Levels levels;
-  refine::DriverValues values;
-  refine::Marker marker;
-
-  explicit Refinement(const Job& job)
-      : levels(job.axes[static_cast<std::size_t>(job.refine.axis_a)].size(), job.axes[static_cast<std::size_t>(job.refine.axis_b)].size(),
-               job.refine.factor),
-        values(job),
-        marker(refine::mark_rules(job)) {}
-
-  /// Takes in batch `batch` (0: level 0; the batch `next` makes), complete in the atlas at `path`.
-  void take(const std::string& path, int batch, const refine::NextBatch* next) {
-    if (next) levels.add(next->level, next->cells);
-    h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
-    values.read(file, levels, batch);
-    marker.take(levels, batch, [this](std::size_t rule, const refine::PointAt& at, long long slice) { return values(rule, at, slice); });
-  }
-};
-
 /// Whether the atlas's levels were made over the axes and with the factor the job asks for.
 std::string refinement_mismatch(const refine::StoredRefinement& s, const Job& job) {
   const std::string a = job.axes[static_cast<std::size_t>(job.refine.axis_a)].label, b = job.axes[static_cast<std::size_t>(job.refine.axis_b)].label;
@@ -58,6 +37,34 @@ std::string refinement_mismatch(const refine::StoredRefinement& s, const Job& jo
   return "";
 }
 
+/// Rank 0's refinement so far: the batches computed, their driving values, their marks; and
+/// what the atlas held when the run began.
+struct Refinement {
+  refine::Levels levels;
+  refine::DriverValues values;
+  refine::Marker marker;
+  int stored = 0;        ///< batches the atlas held (verified, then resumed, one by one)
+  std::string mismatch;  ///< how they were made otherwise than the job asks ("": as it asks)
+
+  Refinement(const Job& job, const std::string& path)
+      : levels(job.axes[static_cast<std::size_t>(job.refine.axis_a)].size(), job.axes[static_cast<std::size_t>(job.refine.axis_b)].size(),
+               job.refine.factor),
+        values(job),
+        marker(refine::mark_rules(job)) {
+    h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+    stored = refine::stored_batches(file);
+    if (stored > 0) mismatch = refinement_mismatch(refine::stored_refinement(file), job);
+  }
+
+  /// Takes in batch `batch` (0: level 0; the batch `next` makes), complete in the atlas at `path`.
+  void take(const std::string& path, int batch, const refine::NextBatch* next) {
+    if (next) levels.add(next->level, next->cells);
+    h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + path);
+    values.read(file, levels, batch);
+    marker.take(levels, batch, [this](std::size_t rule, const refine::PointAt& at, long long slice) { return values(rule, at, slice); });
+  }
+};
+
 BatchDecision decide_batch(const RunArguments& a, const Job& job, int batch, const Refinement& state, long long& problems_so_far) {
   BatchDecision d;
   const auto refuse = [&](const std::string& why) {
@@ -65,26 +72,22 @@ BatchDecision decide_batch(const RunArguments& a, const Job& job, int batch, con
     d.message = why + "; --restart replaces the atlas (its results are lost), or choose another --out";
     return d;
   };
-  std::optional<refine::NextBatch> next;
-  int stored = 0;
-  {
-    h5::Handle file(H5Fopen(a.out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + a.out);
-    stored = refine::stored_batches(file);
-    if (stored > 0)
-      if (const std::string m = refinement_mismatch(refine::stored_refinement(file), job); !m.empty())
-        return refuse(a.out + " holds refined levels made otherwise (" + m + ")");
-    const refine::Levels& levels = state.levels;
-    next = state.marker.next(levels);
-    if (!next) {
-      d.action = BatchDecision::stop;
-      d.message = levels.batch_count() == 0 ? "refinement complete: the [refine] rules mark no cell of level 0"
-                                            : fmt::format("refinement complete after {} batches: the [refine] rules mark no more cells",
-                                                          levels.batch_count());
-      return d;
-    }
-    d.next = *next;
-    d.plane = refine::next_plane(job, levels, *next);
-    if (batch <= stored) {
+  if (!state.mismatch.empty()) return refuse(a.out + " holds refined levels made otherwise (" + state.mismatch + ")");
+  const refine::Levels& levels = state.levels;
+  const std::optional<refine::NextBatch> next = state.marker.next(levels);
+  if (!next) {
+    d.action = BatchDecision::stop;
+    d.message = levels.batch_count() == 0 ? "refinement complete: the [refine] rules mark no cell of level 0"
+                                          : fmt::format("refinement complete after {} batches: the [refine] rules mark no more cells",
+                                                        levels.batch_count());
+    return d;
+  }
+  d.next = *next;
+  d.plane = refine::next_plane(job, levels, *next);
+  const ScanSpace space(job, d.plane);
+  if (batch <= state.stored) {  // the atlas's own: verified against what the marks make, then resumed
+    {
+      h5::Handle file(H5Fopen(a.out.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT), "open " + a.out);
       const int level = refine::stored_level(file, batch);
       const std::vector<refine::LatticeIndex> made_from = refine::stored_refined_cells(file, batch);
       if (level != next->level || made_from != next->cells)
@@ -93,9 +96,6 @@ BatchDecision decide_batch(const RunArguments& a, const Job& job, int batch, con
       if (refine::stored_plane(file, job, batch).points != d.plane.points)
         return refuse(fmt::format("{}: the points of batch {} are not those its cells make", a.out, batch));
     }
-  }
-  const ScanSpace space(job, d.plane);
-  if (batch <= stored) {
     const AtlasCheck check = check_level(a.out, job, space, true);
     if (!check.damage.empty()) return refuse(fmt::format("{} is damaged: batch {}: {}", a.out, batch, check.damage));
     d.done = check.complete;
@@ -134,7 +134,7 @@ int run_levels(const RunArguments& a, const Ranks& r, const Job& job, std::vecto
     if (r.rank == 0) {
       try {
         if (!state) {
-          state.emplace(job);
+          state.emplace(job, a.out);
           state->take(a.out, 0, nullptr);
         }
         if (computed) {

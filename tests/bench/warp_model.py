@@ -49,11 +49,11 @@ W = a.warp
 
 def tiles(cost):
     """The tiles of `cost` (an array shaped as the atlas's field), each as its boxes' values."""
-    if a.tile_problems:
-        flat = cost.reshape(-1, *cost.shape[len(cost.shape) - 1:]) if "member" in dims else cost.reshape(-1)
-        per = a.tile_problems // (cost.shape[-1] if "member" in dims else 1)
-        for s in range(0, len(flat), per):
-            yield flat[s:s + per]
+    if a.tile_problems:  # rows of the trailing member axis kept whole, so orders can move it
+        width = cost.shape[-1] if "member" in dims else 1
+        rows, per = cost.reshape(-1, width), max(1, a.tile_problems // width)
+        for s in range(0, len(rows), per):
+            yield rows[s:s + per]
         return
     ranges = [range(0, n, c) for n, c in zip(cost.shape, chunks)]
     for start in itertools.product(*ranges):
