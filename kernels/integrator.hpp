@@ -115,27 +115,6 @@ ODEATLAS_HD bool handle_events(const Model& m, ProblemState<Model>& s,
   return true;
 }
 
-/// One attempted step of size h from the problem's current point (its f as the first stage).
-template <class Method, class Model>
-ODEATLAS_HD void attempt_step(const Model& m, ProblemState<Model>& s, double h, Stages<Method, Model::dimension>& st,
-                              Vec<Model::dimension>& y_out, Vec<Model::dimension>& err) {
-  st.k[0] = s.f;
-  s.rhs_evaluations += rk_attempt<Method>(m, s.t, s.y, h, st, y_out, err);
-  ++s.attempts;
-}
-
-/// f(t, y) at the end (t, y) of the step just attempted: its last stage for FSAL methods.
-template <class Method, class Model>
-ODEATLAS_HD void derivative_after_step(const Model& m, ProblemState<Model>& s, const Stages<Method, Model::dimension>& st,
-                                       double t, const Vec<Model::dimension>& y, Vec<Model::dimension>& f) {
-  if constexpr (Method::fsal) {
-    f = st.k[Method::stages - 1];
-  } else {
-    m.rhs(t, y, f);
-    ++s.rhs_evaluations;
-  }
-}
-
 /// The problem has landed on a section time: count the sample, report it past the transient.
 template <class Model, class Observer>
 ODEATLAS_HD void take_sample(ProblemState<Model>& s, const Protocol& p, Observer& obs) {
@@ -163,80 +142,146 @@ struct Landing {
 /// Integrates a started problem until it ends: at p.t_end (completed, or time_limit when a
 /// stopping event was asked for), at the stopping event, or with a failure status. A problem
 /// that completed one phase continues from where it stopped, with its step size, when called
-/// again with a later t_end.
+/// again with a later t_end. Each turn of the loop makes one attempt of the method: a step of
+/// the problem, an event landing's, or a substep of a variational run's TangentPass.
 template <class Method, class Model, class Observer>
 ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protocol& p,
                            const SolverSettings<Model::dimension>& cfg, Observer& obs) {
   constexpr int N = Model::dimension;
   constexpr int NE = ProblemState<Model>::NE;
+  constexpr bool variational = is_tangent<Model>::value;
   constexpr bool adaptive_method = Method::adaptive;
   const bool adaptive = adaptive_method && !(cfg.fixed_step > 0);
   const StepControl& ctl = cfg.control;
   if (s.status == Status::completed) s.status = Status::running;
 
-  Stages<Method, N> st;
+  Stages<Method, N> st{};  // k[0] of a TangentPass's substeps carries over from turn to turn
   Landing<NE> landing;
+  TangentPassOf<Model> pass;
   while (s.status == Status::running) {
+    const bool substep = pass.active;
     const bool landing_now = NE > 0 && landing.phase != Landing<NE>::none;
-    if (!landing_now) {
-      if (!(s.t < p.t_end)) {
-        s.status = p.stop_event >= 0 ? Status::time_limit : Status::completed;
-        break;
-      }
-      if (s.attempts >= cfg.max_steps) {
-        s.status = Status::max_steps;
-        break;
-      }
-    }
-    // Where this step must stop: the end, or the next section sample.
     double target = p.t_end;
     bool sample_target = false;
-    if (p.section_period > 0) {
-      const double ts = p.section_time(s.samples + 1);
-      if (ts <= target) {
-        target = ts;
-        sample_target = true;
-      }
-    }
     const double h_proposed = s.h;
-    double h = landing_now ? landing.h : h_proposed;
-    // A step within a rounding error of the target lands on it (no sliver step after it).
-    const bool clipped = !landing_now && !(h * (1.0 + 1e-12) < target - s.t);
-    if (clipped) h = target - s.t;
+    double h = h_proposed, t_attempt = s.t;
+    bool clipped = false;
+    if (substep) {
+      if constexpr (variational) {
+        pass.last = clip_substep(pass.h, pass.tau, pass.sigma);
+        h = pass.sigma;
+        t_attempt = s.t + pass.tau;  // from s.y, where w has reached t + tau; k[0] set by the last
+      }
+    } else {
+      if (!landing_now) {
+        if (!(s.t < p.t_end)) {
+          s.status = p.stop_event >= 0 ? Status::time_limit : Status::completed;
+          break;
+        }
+        if (s.attempts >= cfg.max_steps) {
+          s.status = Status::max_steps;
+          break;
+        }
+      }
+      // Where this step must stop: the end, or the next section sample.
+      if (p.section_period > 0) {
+        const double ts = p.section_time(s.samples + 1);
+        if (ts <= target) {
+          target = ts;
+          sample_target = true;
+        }
+      }
+      if (landing_now) h = landing.h;
+      // A step within a rounding error of the target lands on it (no sliver step after it).
+      clipped = !landing_now && !(h * (1.0 + 1e-12) < target - s.t);
+      if (clipped) h = target - s.t;
+      st.k[0] = s.f;
+      ++s.attempts;
+    }
 
     Vec<N> y_new, err;
-    detail::attempt_step<Method>(m, s, h, st, y_new, err);
+    const LoopRhs<Model> loop_rhs{m, s, pass, substep};
+    s.rhs_evaluations += rk_attempt<Method>(loop_rhs, t_attempt, s.y, h, st, y_new, err);
 
-    double h_next = h_proposed;
-    if (!landing_now) {
-      if (adaptive) {
-        // The system's own components only: a variational run's steps are the plain run's.
-        const double norm = error_norm<N, system_dimension<Model>()>(s.y, y_new, err, cfg.tolerances);
-        const bool finite = all_finite(y_new) && is_finite(norm);
-        if (!finite || norm > 1.0) {
-          ++s.rejected;
-          s.h = h * (finite ? step_factor<Method::error_order>(norm, false, ctl) : ctl.min_growth);
-          if (s.h < ctl.min_step) s.status = finite ? Status::step_underflow : Status::non_finite;
+    // The attempt judged: rejected (the loop turns again), or the point where f is needed next.
+    double h_next = h_proposed, t_new = s.t + h, t_eval = t_new;
+    bool evaluate = !Method::fsal, eval_along = false;
+    if (substep) {
+      if constexpr (variational) {
+        const double es = tangent_error<Model>(s.y, y_new, err, tangent_tolerance<Model>(cfg.tolerances));
+        if (!substep_taken<Method>(es, pass.h, pass.sigma, ctl)) continue;
+        pass.take(y_new, s.y);
+        if (pass.last) {  // w has reached the step's end: f of the step's end, w's part new
+          y_new = pass.end_state(s.y);
+          t_eval = s.t + pass.h;
+          evaluate = true;
+        } else {  // the next substep's first stage
+          pass.tau += pass.sigma;
+          pass.sigma = min_value(pass.sigma * step_factor<Method::error_order>(es, true, ctl), pass.h);
+          t_eval = s.t + pass.tau;
+          eval_along = true;
+        }
+      }
+    } else {
+      if (!landing_now) {
+        if (adaptive) {
+          // The system's own components only: a variational run's steps are the plain run's.
+          const double norm = error_norm<N, system_dimension<Model>()>(s.y, y_new, err, cfg.tolerances);
+          const bool finite = all_finite(y_new) && is_finite(norm);
+          if (!finite || norm > 1.0) {
+            ++s.rejected;
+            s.h = h * (finite ? step_factor<Method::error_order>(norm, false, ctl) : ctl.min_growth);
+            if (s.h < ctl.min_step) s.status = finite ? Status::step_underflow : Status::non_finite;
+            continue;
+          }
+          const double grown = min_value(h * step_factor<Method::error_order>(norm, true, ctl), ctl.max_step);
+          h_next = clipped ? min_value(max_value(grown, h_proposed), ctl.max_step) : grown;
+        } else if (!all_finite(y_new)) {
+          s.status = Status::non_finite;
+          break;
+        }
+        if (!clipped && !(s.t + h > s.t)) {
+          s.status = Status::step_underflow;
+          break;
+        }
+      }
+      t_new = clipped ? target : s.t + h;
+      t_eval = t_new;
+    }
+    // One evaluation site for a step's end and a substep's: a warp's lanes share it.
+    Vec<N> f_new;
+    if (evaluate) {  // at y_new: the step's end, or the substep's
+      const LoopRhs<Model> eval_rhs{m, s, pass, eval_along};
+      eval_rhs.rhs(t_eval, y_new, f_new);
+      ++s.rhs_evaluations;
+    } else {
+      f_new = st.k[Method::stages - 1];
+    }
+    bool sample_reached = sample_target && clipped;
+    if constexpr (variational) {
+      if (substep) {
+        if (!pass.last) {
+          st.k[0] = f_new;
           continue;
         }
-        const double grown = min_value(h * step_factor<Method::error_order>(norm, true, ctl), ctl.max_step);
-        h_next = clipped ? min_value(max_value(grown, h_proposed), ctl.max_step) : grown;
-      } else if (!all_finite(y_new)) {
-        s.status = Status::non_finite;
-        break;
-      }
-      if (!clipped && !(s.t + h > s.t)) {
-        s.status = Status::step_underflow;
-        break;
+        f_new = pass.end_derivative(f_new);
+        t_new = pass.end_time(p, s.t, s.samples);
+        h_next = s.h;
+        sample_reached = pass.clipped && pass.sample_target;
+        pass.active = false;
+      } else if (adaptive) {
+        const double e = tangent_error<Model>(s.y, y_new, err, tangent_tolerance<Model>(cfg.tolerances));
+        if (e > 1.0) {  // w alone over this step again, in substeps
+          if (!cfg.nested_tangent_substeps) {
+            pass.template begin<Method>(h, s.f, y_new, f_new, clipped, sample_target, e, ctl, st);
+            s.h = h_next;
+            continue;
+          }
+          s.rhs_evaluations += integrate_tangent_in_substeps<Method>(m, s.t, h, s.y, y_new, s.f, f_new, e,
+                                                                     tangent_tolerance<Model>(cfg.tolerances), ctl, st);
+        }
       }
     }
-    const double t_new = clipped ? target : s.t + h;
-    Vec<N> f_new;
-    detail::derivative_after_step<Method>(m, s, st, t_new, y_new, f_new);
-    if constexpr (is_tangent<Model>::value)
-      if (adaptive)
-        s.rhs_evaluations += keep_tangent_accurate<Method>(m, s.t, h, s.y, y_new, s.f, f_new, err,
-                                                           tangent_tolerance<Model>(cfg.tolerances), ctl, st);
     const bool recording = p.section_period > 0 ? s.samples >= p.transient_periods : true;
 
     if constexpr (NE > 0) {
@@ -305,7 +350,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     s.h = h_next;
     ++s.accepted;
     obs.on_step(s.t, s.y, s.f, recording);
-    if (sample_target && clipped) detail::take_sample(s, p, obs);
+    if (sample_reached) detail::take_sample(s, p, obs);
   }
   obs.on_end(s.status, s.t, s.y);
 }

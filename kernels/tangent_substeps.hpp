@@ -10,38 +10,91 @@
 // system's own tolerance).
 #pragma once
 
+#include <type_traits>
+
 #include "kernels/hd.hpp"
+#include "kernels/problem_state.hpp"
 #include "kernels/rk_engine.hpp"
+#include "kernels/settings.hpp"
 #include "kernels/step_control.hpp"
 #include "kernels/tangent.hpp"
 #include "kernels/vec.hpp"
 
 namespace odeatlas {
 
+/// The system's own components of a variational run's vector (y of y, w, L).
+template <class Model>
+ODEATLAS_HD Vec<Model::inner_dimension> system_part(const Vec<Model::dimension>& v) {
+  Vec<Model::inner_dimension> out;
+  ODEATLAS_UNROLL
+  for (int i = 0; i < Model::inner_dimension; ++i) out[i] = v[i];
+  return out;
+}
+
 /// A variational model whose state part follows the cubic Hermite interpolant of one step
-/// (t0, y0, f0) -> (t0 + h, y1, f1): its right-hand side moves w (and L) only.
+/// (t0, y0, f0) -> (t0 + h, y1, f1) (y1, f1: the state part): its right-hand side moves w (and
+/// L) only.
 template <class Model>
 struct TangentAlongStep {
   static constexpr int N = Model::inner_dimension, D = Model::dimension;
   const Model& model;
   double t0, h;
   const Vec<D>& y0;
-  const Vec<D>& y1;
+  const Vec<N>& y1;
   const Vec<D>& f0;
-  const Vec<D>& f1;
-  ODEATLAS_HD void rhs(double t, const Vec<D>& v, Vec<D>& dv) const {
+  const Vec<N>& f1;
+  /// Puts the state part of `arg` on the interpolant at t.
+  ODEATLAS_HD void place_on_step(double t, Vec<D>& arg) const {
     const double theta = (t - t0) / h, u = 1.0 - theta;
-    Vec<D> arg = v;
     ODEATLAS_UNROLL
     for (int i = 0; i < N; ++i) {
       const double dy = y1[i] - y0[i], r3 = h * f0[i] - dy, r4 = dy - h * f1[i] - r3;
       arg[i] = y0[i] + theta * (dy + u * (r3 + theta * r4));
     }
-    model.rhs(t, arg, dv);
-    ODEATLAS_UNROLL
-    for (int i = 0; i < N; ++i) dv[i] = 0.0;
   }
+  /// The model's right-hand side at (t, v), or, `along` the step, at v with its state part
+  /// placed on the interpolant and that part's derivative zero. One evaluation of the model
+  /// either way: the step loop's attempts and a tangent pass's substeps share it (TangentPass).
+  ODEATLAS_HD void rhs(double t, const Vec<D>& v, Vec<D>& dv, bool along) const {
+    Vec<D> arg = v;
+    if (along) place_on_step(t, arg);
+    model.rhs(t, arg, dv);
+    if (along) {
+      ODEATLAS_UNROLL
+      for (int i = 0; i < N; ++i) dv[i] = 0.0;
+    }
+  }
+  ODEATLAS_HD void rhs(double t, const Vec<D>& v, Vec<D>& dv) const { rhs(t, v, dv, true); }
 };
+
+/// The first stage of w's substeps from the step's start (t, y, f): f itself with its state
+/// part zero (along the step at its start, the model's right-hand side is f).
+template <class Model>
+ODEATLAS_HD void first_substep_stage(const Vec<Model::dimension>& f, Vec<Model::dimension>& k0) {
+  k0 = f;
+  ODEATLAS_UNROLL
+  for (int i = 0; i < Model::inner_dimension; ++i) k0[i] = 0.0;
+}
+
+/// The smallest substep, relative to its step: below it a substep is accepted as it is.
+constexpr double smallest_substep = 1e-6;
+
+/// Whether a substep of w with error ratio `es` is taken; if not, shrinks sigma for the next try.
+template <class Method>
+ODEATLAS_HD bool substep_taken(double es, double h, double& sigma, const StepControl& ctl) {
+  if (es > 1.0 && sigma > smallest_substep * h && is_finite(es)) {
+    sigma *= step_factor<Method::error_order>(es, false, ctl);
+    return false;
+  }
+  return true;
+}
+
+/// The substep from t + tau: the rest of the step when sigma would reach its end (`last`).
+ODEATLAS_HD bool clip_substep(double h, double tau, double& sigma) {
+  const bool last = !(sigma * (1.0 + 1e-12) < h - tau);
+  if (last) sigma = h - tau;
+  return last;
+}
 
 /// The tolerance of the tangent vector relative to its size: the smallest of the larger of the
 /// relative and absolute tolerances of w's components (make_settings gives them the system's).
@@ -69,31 +122,28 @@ ODEATLAS_HD double tangent_error(const Vec<Model::dimension>& v, const Vec<Model
 }
 
 /// w alone over the step (t, y, f) -> (t + h, y_new, f_new) in adaptive substeps, starting from
-/// the step's own error ratio e > 1: replaces w in y_new and its derivative in f_new. Out of line
-/// on the GPU: the rarely taken substeps' registers stay out of the time loop's.
+/// the step's own error ratio e > 1: replaces w in y_new and its derivative in f_new. All of a
+/// step's substeps at once (solver.tangent_substeps_nested = 1): the step loop's TangentPass
+/// takes the same substeps one a turn, with the same arithmetic. Out of line on the GPU: the
+/// substeps' registers stay out of the time loop's.
 template <class Method, class Model>
 ODEATLAS_HD_OUT_OF_LINE long long integrate_tangent_in_substeps(const Model& m, double t, double h, const Vec<Model::dimension>& y,
                                                                Vec<Model::dimension>& y_new, const Vec<Model::dimension>& f,
                                                                Vec<Model::dimension>& f_new, double e, double tolerance,
                                                                const StepControl& ctl, Stages<Method, Model::dimension>& st) {
   constexpr int N = Model::inner_dimension, D = Model::dimension;
-  constexpr double smallest_substep = 1e-6;  ///< of the step: below it a substep is accepted as it is
-  const TangentAlongStep<Model> along{m, t, h, y, y_new, f, f_new};
+  const Vec<N> y1 = system_part<Model>(y_new), f1 = system_part<Model>(f_new);
+  const TangentAlongStep<Model> along{m, t, h, y, y1, f, f1};
   long long evaluations = 0;
   Vec<D> v = y;
-  along.rhs(t, v, st.k[0]);
-  ++evaluations;
+  first_substep_stage<Model>(f, st.k[0]);
   double tau = 0.0, sigma = h * step_factor<Method::error_order>(e, false, ctl);
   for (;;) {
-    const bool last = !(sigma * (1.0 + 1e-12) < h - tau);
-    if (last) sigma = h - tau;
+    const bool last = clip_substep(h, tau, sigma);
     Vec<D> v_new, e_sub;
     evaluations += rk_attempt<Method>(along, t + tau, v, sigma, st, v_new, e_sub);
     const double es = tangent_error<Model>(v, v_new, e_sub, tolerance);
-    if (es > 1.0 && sigma > smallest_substep * h && is_finite(es)) {
-      sigma *= step_factor<Method::error_order>(es, false, ctl);
-      continue;
-    }
+    if (!substep_taken<Method>(es, h, sigma, ctl)) continue;
     v = v_new;
     if (last) break;
     tau += sigma;
@@ -115,18 +165,98 @@ ODEATLAS_HD_OUT_OF_LINE long long integrate_tangent_in_substeps(const Model& m, 
   return evaluations;
 }
 
-/// After an accepted step (t, y, f) -> (t + h, y_new, f_new) with error estimate `err`: where
-/// w's error fails its test, replaces w in y_new (and its derivative in f_new) by w integrated
-/// over the step in substeps; the system's part of y_new and f_new is left as it is, bit for bit.
-/// `st` is work space. Returns the right-hand-side evaluations made (0: w was accurate enough).
-template <class Method, class Model>
-ODEATLAS_HD long long keep_tangent_accurate(const Model& m, double t, double h, const Vec<Model::dimension>& y,
-                                            Vec<Model::dimension>& y_new, const Vec<Model::dimension>& f,
-                                            Vec<Model::dimension>& f_new, const Vec<Model::dimension>& err,
-                                            double tolerance, const StepControl& ctl, Stages<Method, Model::dimension>& st) {
-  const double e = tangent_error<Model>(y, y_new, err, tolerance);
-  if (!(e > 1.0)) return 0;
-  return integrate_tangent_in_substeps<Method>(m, t, h, y, y_new, f, f_new, e, tolerance, ctl, st);
-}
+}  // namespace odeatlas
+
+namespace odeatlas {
+
+/// A step whose tangent vector failed its test, integrated again in substeps that take turns
+/// with the step loop's own attempts: each turn of the loop makes one attempt, a step or a
+/// substep, through one call of the method (LoopRhs). On the GPU a lane re-integrating w thus
+/// runs the same attempt as its warp's other lanes, instead of holding them at a branch while
+/// all of its substeps run (integrate_tangent_in_substeps, the same arithmetic). The problem's
+/// t, the state part of its y and its f stay the step's start until the pass ends, while w
+/// advances in its y; its h is already the step after this one. What else the step's end
+/// needs waits here, as little as can be (the time loop's registers are the kernel's scarcest
+/// resource): the state part of the step's end and of its derivative, and how its time was set.
+template <class Model>
+struct TangentPass {
+  static constexpr int N = Model::inner_dimension, D = Model::dimension;
+  bool active = false;
+  bool last = false;           ///< the substep in hand reaches the step's end
+  bool clipped = false;        ///< the step was cut to land on its target ...
+  bool sample_target = false;  ///< ... a section sample (else the end of the run)
+  double h = 0.0;              ///< the step, from the problem's t
+  double tau = 0.0;            ///< w has reached t + tau
+  double sigma = 0.0;          ///< the substep in hand
+  Vec<N> y1{}, f1{};           ///< the state part of the step's end and of its derivative
+
+  /// Starts the pass over the accepted step (t, y, f) -> (., y_end, f_end) of size `step`,
+  /// whose w failed its test with ratio e; k[0] becomes the first substep's first stage.
+  template <class Method>
+  ODEATLAS_HD void begin(double step, const Vec<D>& f, const Vec<D>& y_end, const Vec<D>& f_end, bool was_clipped,
+                         bool to_sample, double e, const StepControl& ctl, Stages<Method, D>& st) {
+    active = true;
+    h = step;
+    tau = 0.0;
+    sigma = step * step_factor<Method::error_order>(e, false, ctl);
+    clipped = was_clipped;
+    sample_target = to_sample;
+    y1 = system_part<Model>(y_end);
+    f1 = system_part<Model>(f_end);
+    first_substep_stage<Model>(f, st.k[0]);
+  }
+
+  /// A substep taken: w from its end v into the problem's y.
+  ODEATLAS_HD static void take(const Vec<D>& v, Vec<D>& y) {
+    ODEATLAS_UNROLL
+    for (int i = 0; i < N; ++i) y[N + i] = v[N + i];
+  }
+  /// The step's end, from the problem's y (w at the end, L, which the step left as it was).
+  ODEATLAS_HD Vec<D> end_state(const Vec<D>& y) const {
+    Vec<D> out = y;
+    ODEATLAS_UNROLL
+    for (int i = 0; i < N; ++i) out[i] = y1[i];
+    return out;
+  }
+  /// The step's end derivative from g, the right-hand side at end_state: the step's own for the
+  /// state part (the one evaluated with the step, as the plain run has it).
+  ODEATLAS_HD Vec<D> end_derivative(const Vec<D>& g) const {
+    Vec<D> out = g;
+    ODEATLAS_UNROLL
+    for (int i = 0; i < N; ++i) out[i] = f1[i];
+    return out;
+  }
+  /// The step's end time, as the step loop set it: its target, or t + h.
+  ODEATLAS_HD double end_time(const Protocol& p, double t, long long samples) const {
+    return clipped ? (sample_target ? p.section_time(samples + 1) : p.t_end) : t + h;
+  }
+};
+
+/// What a plain model's step loop carries instead of a TangentPass: nothing.
+struct NoTangentPass {
+  static constexpr bool active = false;
+};
+
+template <class Model>
+using TangentPassOf = std::conditional_t<is_tangent<Model>::value, TangentPass<Model>, NoTangentPass>;
+
+/// The right-hand side of the step loop's attempts and of its one evaluation after them: the
+/// model's own, or, during the problem's TangentPass (`along`), w's along the step being passed
+/// over. A plain model's is the model's, unchanged.
+template <class Model>
+struct LoopRhs {
+  const Model& m;
+  const ProblemState<Model>& s;
+  const TangentPassOf<Model>& pass;
+  bool along;
+  ODEATLAS_HD void rhs(double t, const Vec<Model::dimension>& v, Vec<Model::dimension>& dv) const {
+    if constexpr (is_tangent<Model>::value) {
+      const TangentAlongStep<Model> step{m, s.t, pass.h, s.y, pass.y1, s.f, pass.f1};
+      step.rhs(t, v, dv, along);
+    } else {
+      m.rhs(t, v, dv);
+    }
+  }
+};
 
 }  // namespace odeatlas

@@ -28,6 +28,9 @@ struct SolverOptions {
   /// The tangent vector's error tolerance relative to |w| (Lyapunov exponents; kernels/
   /// tangent_substeps.hpp); 0: ten times the smallest of the system's tolerances.
   double tangent_tolerance = 0.0;
+  /// SolverSettings::nested_tangent_substeps (`solver.tangent_substeps_nested`): how the GPU
+  /// schedules w's substeps; the results are the same either way.
+  bool nested_tangent_substeps = false;
 };
 
 /// The tangent vector's tolerance (SolverOptions::tangent_tolerance): ten times the smallest of

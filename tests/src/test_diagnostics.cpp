@@ -201,6 +201,48 @@ TEST(Lyapunov, AskingForItChangesNoOtherResult) {
   }
 }
 
+TEST(Lyapunov, SubstepsOneATurnAreTheNestedOnesBitForBit) {
+  // The tangent's substeps taking turns with the step loop's attempts (the default: on a GPU a
+  // warp's lanes share each attempt) are the same arithmetic as all of a step's substeps at
+  // once (solver.tangent_substeps_nested): every result equal, w and the exponent included.
+  // The decaying oscillator substeps on most steps, Lorenz at its own tolerance on many; both
+  // methods (FSAL and not).
+  struct Case {
+    std::string model, method;
+    std::vector<double> params, y0;
+    double t_end, period, tangent_tolerance;
+  };
+  const std::vector<Case> cases = {{"duffing", "dopri5", {0.2, 0.0, 0.0, 1.0}, {0.5, 0.0}, 20 * 2 * pi, 2 * pi, 0},
+                                   {"duffing", "rkck45", {0.2, 0.0, 0.0, 1.0}, {0.5, 0.0}, 20 * 2 * pi, 2 * pi, 0},
+                                   {"lorenz", "dopri5", {10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0}, 50.0, 1.0, 1e-10},
+                                   {"lorenz", "rkck45", {10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0}, 50.0, 1.0, 1e-10}};
+  for (const Case& c : cases) {
+    BatchRequest rq = sectioned_harmonic({0.0}, c.period, 2, static_cast<int>(c.t_end / c.period) - 2);
+    rq.model = c.model;
+    rq.solver.method = c.method;
+    rq.solver.rtol = {1e-10};
+    rq.solver.atol = {1e-10};
+    rq.solver.tangent_tolerance = c.tangent_tolerance;
+    rq.params = c.params;
+    rq.y0 = c.y0;
+    rq.outputs.add(Output::sections).add(Output::maxima);
+    const BatchResult plain = run_cpu(rq);
+    rq.outputs.add(Output::lyapunov);
+    const BatchResult turns = run_cpu(rq);
+    rq.solver.nested_tangent_substeps = true;
+    const BatchResult nested = run_cpu(rq);
+    const std::string what = c.model + " " + c.method;
+    // Substeps were taken: the variational run evaluated more than the plain one.
+    EXPECT_GT(turns.get<Output::rhs_evaluations>()[0], plain.get<Output::rhs_evaluations>()[0] + 100) << what;
+    EXPECT_EQ(turns.get<Output::rhs_evaluations>(), nested.get<Output::rhs_evaluations>()) << what;
+    EXPECT_EQ(turns.get<Output::accepted>(), nested.get<Output::accepted>()) << what;
+    EXPECT_EQ(turns.get<Output::final_state>(), nested.get<Output::final_state>()) << what;
+    EXPECT_EQ(turns.get<Output::sections>(), nested.get<Output::sections>()) << what;
+    EXPECT_EQ(turns.get<Output::lyapunov>(), nested.get<Output::lyapunov>()) << what;
+    EXPECT_EQ(turns.get<Output::accepted>(), plain.get<Output::accepted>()) << what;
+  }
+}
+
 TEST(Lyapunov, ModelsWithEventsAreRefused) {
   BatchRequest rq = sectioned_harmonic({1.0}, 0.5, 0, 2);
   rq.model = "bouncing_ball";
