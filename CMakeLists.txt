@@ -89,6 +89,11 @@ set(ODEATLAS_FP_BUILD "${CMAKE_CXX_COMPILER_ID}-${CMAKE_CXX_COMPILER_VERSION}:${
 # Models compiled at run time get the same compiler and flags as the built-in ones
 # (src/runtime/toolchain.hpp), and OpenMP's.
 string(STRIP "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_odeatlas_build_type}} ${OpenMP_CXX_FLAGS}" ODEATLAS_RUNTIME_FLAGS)
+# And what keeps each model's object to itself (src/runtime/toolchain.cpp.in says why).
+set(ODEATLAS_RUNTIME_OBJECT_FLAGS "-Wl,-Bsymbolic")
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  string(APPEND ODEATLAS_RUNTIME_OBJECT_FLAGS " -fno-gnu-unique")
+endif()
 # With CUDA, their CUDA entries too, against the toolkit's headers, and their kernels with NVRTC.
 set(ODEATLAS_CUDA_INCLUDE_DIR "")
 if(ODEATLAS_WITH_CUDA)

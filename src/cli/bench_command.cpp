@@ -32,7 +32,9 @@ CLI::App* add_bench_command(CLI::App& app, BenchArguments& a) {
   c->add_option("--check", a.check, "problems re-run on the CPU backend and compared (default 64; 0: none)")
       ->check(CLI::Range(0LL, 1000000000LL));
   c->add_flag("!--no-end-to-end", a.end_to_end, "skip timing `odeatlas run` with the atlas written");
-  c->add_flag("!--no-counters", a.counters, "do not read the GPU's FP64 counters (needed under Nsight Compute)");
+  c->add_flag("--counters,!--no-counters", a.counters,
+              "read the GPU's FP64 hardware counters for the FP64 columns (off by default: a counted kernel runs "
+              "far slower, 9 ms became 0.586 s on an H100; --no-counters keeps them off, as under Nsight Compute)");
   c->add_option("--gpus", a.gpus, "devices a projection ([bench] projects) also divides the time over (default 8)")
       ->check(CLI::Range(1, 1000000));
   return c;
@@ -258,9 +260,10 @@ int run_bench(const BenchArguments& a) {
              "second of kernel time; FP64 GF/s: FP64 operations (2 x FMA + add + mul, GPU hardware counters of\n"
              "the timed kernel) per second of kernel time; % peak: of the GPU's FP64 peak (multiprocessors x FP64\n"
              "lanes x 2 x peak clock); pipe %: FP64 pipe busy while the SMs were active (only when it fits in the\n"
-             "counters' one pass); \"-\": not counted (CPU, --no-counters, counters unavailable); vs CPU: worst\n"
-             "relative difference on a sample re-run on the CPU, over the problems whose CPU result moves by less\n"
-             "than 1e-5 at tolerances / 10 (the others, chaotic, compare statuses only).\n");
+             "counters' one pass); \"-\": not counted (the counters are read only with --counters, on a GPU,\n"
+             "where available); vs CPU: worst relative difference on a sample re-run on the CPU, over the problems\n"
+             "whose CPU result moves by less than 1e-5 at tolerances / 10 (the others, chaotic, compare statuses\n"
+             "only).\n");
   if (!projections.empty()) fmt::print("\n{}", projections);
   return rc;
 }

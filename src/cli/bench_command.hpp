@@ -1,7 +1,8 @@
 // `odeatlas bench JOB.toml ...`: fixed workloads (jobs/bench/) integrated as one batch each on a
 // backend, checked against the CPU backend on a sample, optionally timed end to end as
-// `odeatlas run` (atlas written), their FP64 rate counted on a GPU, and summarised in one table
-// (docs/performance.md); a sample job's `[bench] projects` gets its full job's time projected.
+// `odeatlas run` (atlas written), their FP64 rate counted on a GPU (--counters), and summarised
+// in one table (docs/performance.md); a sample job's `[bench] projects` gets its full job's time
+// projected.
 #pragma once
 
 #include <string>
@@ -19,9 +20,10 @@ struct BenchArguments {
   std::string backend = "auto";
   long long check = 64;           ///< problems re-run on the CPU backend and compared (0: none)
   bool end_to_end = true;         ///< also time `odeatlas run` writing the atlas
-  /// Count the FP64 operations of GPU kernels with the hardware counters (off under an outside
-  /// profiler such as Nsight Compute, which holds them).
-  bool counters = true;
+  /// Count the FP64 operations of GPU kernels with the hardware counters (--counters). Off by
+  /// default: the counted kernel runs many times slower (on an H100 a 9 ms kernel took 0.586 s),
+  /// and an outside profiler such as Nsight Compute holds them.
+  bool counters = false;
   int gpus = 8;  ///< a projection (a job's `[bench] projects`) also gives the time on this many devices
 };
 

@@ -13,6 +13,8 @@
 namespace odeatlas {
 
 /// The one model of this shared object: its C++ type's name, and where its kernels come from.
+/// Each model's object has its own (src/runtime/toolchain.cpp.in: g++ would otherwise make these
+/// one per process, and every run-time model would launch the last loaded one's kernels).
 struct RuntimeCudaModel {
   static inline std::string type;
   static inline CudaKernelSource* source = nullptr;

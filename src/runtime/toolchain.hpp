@@ -10,7 +10,7 @@ namespace odeatlas {
 
 struct Toolchain {
   std::string compiler;              ///< ODEATLAS_CXX, or the configure-time compiler
-  std::vector<std::string> flags;    ///< optimisation, OpenMP, -std, -fPIC -shared
+  std::vector<std::string> flags;    ///< optimisation, OpenMP, -std, -fPIC -shared, the object's own symbols
   std::string include_dir;           ///< ODEATLAS_INCLUDE_DIR, the install's, or the source tree's
   /// CUDA's headers (ODEATLAS_CUDA_INCLUDE_DIR, else the toolkit this binary was built with);
   /// empty in a build without CUDA. A model's CUDA entries are compiled against them, and its

@@ -39,11 +39,14 @@ class Bench(unittest.TestCase):
                 self.assertEqual(int(f["rhs_evaluations"][()].sum()), int(rhs))
 
     def test_header_names_the_fp64_columns(self):
-        p = subprocess.run([BIN, "bench", PRV, *SMALL, "--backend", "cpu", "--no-end-to-end", "--no-counters"],
-                           capture_output=True, text=True, timeout=300)
-        self.assertEqual(p.returncode, 0, p.stderr)
-        header = next(line for line in p.stdout.splitlines() if line.startswith("workload"))
-        self.assertRegex(header, r"prob-per/s +FP64 GF/s +% peak +pipe % +vs CPU$")
+        # --counters asks for them (the CPU has none to read), --no-counters (the default) is accepted.
+        for counters in ("--counters", "--no-counters"):
+            p = subprocess.run([BIN, "bench", PRV, *SMALL, "--backend", "cpu", "--no-end-to-end", counters],
+                               capture_output=True, text=True, timeout=300)
+            self.assertEqual(p.returncode, 0, p.stderr)
+            header = next(line for line in p.stdout.splitlines() if line.startswith("workload"))
+            self.assertRegex(header, r"prob-per/s +FP64 GF/s +% peak +pipe % +vs CPU$")
+            self.assertIn("read only with --counters", p.stdout)
 
     def pair_job(self, transient, recorded, members, extra=""):
         """A Keller-Miksis job over the pairs (4, 3) and (1, 1): global periods lcm(1, 4/3) = 4

@@ -183,6 +183,64 @@ class ModelFile(unittest.TestCase):
             self.assertIn("model_file", p.stderr)
             self.assertFalse(os.path.exists(out))
 
+    def harmonic_variant(self, file_name, factor, namespace="odeatlas::models", name="harmonic", parameter="omega"):
+        """models/harmonic.hpp with y2' = -FACTOR omega^2 y1, in another namespace, name and parameter
+        name if asked (the struct stays Harmonic), and a job over three values of its parameter."""
+        with open(os.path.join(ROOT, "models", "harmonic.hpp")) as f:
+            text = f.read()
+        for old, new in (("-omega * omega * y[0]", f"-{factor} * omega * omega * y[0]"),
+                         ("namespace odeatlas::models {", f"namespace {namespace} {{"),
+                         ('name = "harmonic"', f'name = "{name}"'), ('{"omega", 1.0', f'{{"{parameter}", 1.0')):
+            self.assertIn(old, text)
+            text = text.replace(old, new)
+        with open(os.path.join(self.dir, file_name), "w") as f:
+            f.write(text)
+        job = os.path.join(self.dir, file_name.replace(".hpp", ".toml"))
+        with open(job, "w") as f:
+            f.write(f'model_file = "{file_name}"\n[initial_state]\ny1 = 1.0\n[[axes]]\nname = "{parameter}"\n'
+                    'values = [1.0, 1.5, 2.0]\n[protocol]\nt_end = 3.0\n'
+                    '[output]\nfields = ["status", "y_end", "accepted_steps"]\n')
+        return job
+
+    def test_a_model_file_that_shares_a_built_in_type_runs_its_own_equations(self):
+        # Its type is the built-in's, odeatlas::models::Harmonic, whose code odeatlas exports to
+        # the models it loads: the model's own code runs (the built-in at 2 omega, bit for bit:
+        # 4 omega^2 rounds as (2 omega)^2 does), not the built-in's at omega.
+        import h5py
+        import numpy as np
+        job = self.harmonic_variant("four_omega_squared.hpp", 4)
+        built_in = os.path.join(self.dir, "harmonic_2w.toml")
+        with open(job) as f, open(built_in, "w") as g:
+            g.write(f.read().replace('model_file = "four_omega_squared.hpp"', 'model = "harmonic"')
+                    .replace("[1.0, 1.5, 2.0]", "[2.0, 3.0, 4.0]"))
+        ends = []
+        for path in (job, built_in):
+            out = path.replace(".toml", ".h5")
+            odeatlas("run", path, "--out", out, "--progress-interval", "0", env=self.env)
+            with h5py.File(out, "r") as f:
+                ends.append(f["y_end"][()])
+        self.assertTrue(np.array_equal(ends[0], ends[1]), ends)
+        self.assertAlmostEqual(ends[0][0][0], np.cos(2 * 3.0), delta=1e-6)  # y1 = cos(2 omega t) at omega = 1
+
+    def test_two_models_of_one_type_in_one_bench_each_its_own(self):
+        # A model file copied and edited (another name, its parameter renamed, 9 omega^2), its type
+        # kept: `bench` loads both into one process, where each keeps its own tables and code (g++
+        # makes static members one per process unless told otherwise: the second job's parameter
+        # was then not one of "its" model's, and on a GPU a run-time model's batches launched the
+        # last loaded model's kernels). Each row counts what `run` of its job counts.
+        import h5py
+        jobs = [self.harmonic_variant("osc_a.hpp", 1, "odeatlas::mine", "osc_a", "omega"),
+                self.harmonic_variant("osc_b.hpp", 9, "odeatlas::mine", "osc_b", "k")]
+        p = odeatlas("bench", *jobs, "--backend", "cpu", "--check", "0", "--no-end-to-end", env=self.env, check=False)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        accepted = {line.split()[0]: int(line.split()[2]) for line in p.stdout.splitlines() if line.startswith("osc_")}
+        for job in jobs:
+            out = job.replace(".toml", ".h5")
+            odeatlas("run", job, "--out", out, "--progress-interval", "0", env=self.env)
+            with h5py.File(out, "r") as f:
+                self.assertEqual(accepted[os.path.basename(job)[:-5]], int(f["accepted_steps"][()].sum()), job)
+        self.assertGreater(accepted["osc_b"], accepted["osc_a"])  # three times the frequency
+
     def test_resume_refuses_an_atlas_whose_model_changed(self):
         model = os.path.join(self.dir, "changing.hpp")
         shutil.copy(os.path.join(self.dir, "my_pressure_relief_valve.hpp"), model)

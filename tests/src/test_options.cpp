@@ -1,8 +1,10 @@
 // Command-line value parsing and solver settings: precise errors for bad input.
+#include <CLI/CLI.hpp>
 #include <gtest/gtest.h>
 
 #include <functional>
 
+#include "src/cli/bench_command.hpp"
 #include "src/model_catalog.hpp"
 #include "src/solver_keys.hpp"
 #include "src/util/errors.hpp"
@@ -73,6 +75,25 @@ TEST(SolverKeys, ValidateTolerances) {
   o.rtol = {1e-8, 1e-6};
   o.atol = {1e-10};
   EXPECT_NO_THROW(validate_solver_options(o, 2));
+}
+
+/// The arguments of `odeatlas bench job.toml OPTIONS` as the command line parses them.
+BenchArguments bench_arguments(const std::string& options) {
+  CLI::App app;
+  BenchArguments a;
+  add_bench_command(app, a);
+  app.parse("bench job.toml " + options, false);
+  return a;
+}
+
+TEST(BenchOptions, Fp64CountersOnlyWhenAskedFor) {
+  // Counting slows a GPU kernel down many times over: off unless --counters asks; --no-counters,
+  // which scripts gave before it was the default, is still accepted; the last one given counts.
+  EXPECT_FALSE(bench_arguments("").counters);
+  EXPECT_TRUE(bench_arguments("--counters").counters);
+  EXPECT_FALSE(bench_arguments("--no-counters").counters);
+  EXPECT_FALSE(bench_arguments("--counters --no-counters").counters);
+  EXPECT_TRUE(bench_arguments("--no-counters --counters").counters);
 }
 
 }  // namespace
