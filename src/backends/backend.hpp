@@ -26,24 +26,30 @@ struct SolverOptions {
   double fixed_step = 0.0;
   long long max_steps = 100000000;
   /// The tangent vector's error tolerance relative to |w| (Lyapunov exponents; kernels/
-  /// tangent_substeps.hpp); 0: ten times the smallest of the system's tolerances.
+  /// tangent_substeps.hpp); 0: resolved_tangent_tolerance's default.
   double tangent_tolerance = 0.0;
   /// SolverSettings::nested_tangent_substeps (`solver.tangent_substeps_nested`): how the GPU
   /// schedules w's substeps; the results are the same either way.
   bool nested_tangent_substeps = false;
 };
 
-/// The tangent vector's tolerance (SolverOptions::tangent_tolerance): ten times the smallest of
-/// the system's tolerances unless set. Ten: at the system's own tolerance w's test fails on
-/// about half of Lorenz's steps and the substeps double the work, while the exponents move by
-/// 1e-7 (docs/validation.md).
+/// The default tangent tolerance is never tighter than this (resolved_tangent_tolerance).
+constexpr double tightest_default_tangent_tolerance = 1e-6;
+
+/// The tangent vector's tolerance (SolverOptions::tangent_tolerance) unless set: ten times the
+/// smallest of the system's tolerances, and no tighter than 1e-6. Ten: at the system's own
+/// tolerance w's test fails on about half of Lorenz's steps and the substeps double the work,
+/// while the exponents move by 1e-7. 1e-6: on the paper campaign's problems at its 1e-10, w's
+/// substeps were a quarter of all evaluations at 1e-9 and are 1.2 % at 1e-6, while the
+/// exponents stay within 4e-5 of a 1e-12 reference on 90 % of them, as at 1e-9, far below the
+/// finite-time estimate's own error (docs/validation.md, "The tangent vector's tolerance").
 inline double resolved_tangent_tolerance(const SolverOptions& o, int system_dimension) {
   if (o.tangent_tolerance > 0) return o.tangent_tolerance;
   double smallest = HUGE_VAL;
   for (int i = 0; i < system_dimension; ++i)
     smallest = std::min(smallest, std::max(o.rtol[static_cast<std::size_t>(i) % o.rtol.size()],
                                            o.atol[static_cast<std::size_t>(i) % o.atol.size()]));
-  return 10 * smallest;
+  return std::max(tightest_default_tangent_tolerance, 10 * smallest);
 }
 
 /// A batch of problems of one model, in structure-of-arrays layout ([row * count + problem]).

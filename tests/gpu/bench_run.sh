@@ -10,4 +10,4 @@ nvidia-smi --query-gpu=name,clocks.max.sm --format=csv,noheader | tee "$out/gpu.
 jobs=("$@")
 [ ${#jobs[@]} -gt 0 ] || jobs=(jobs/bench/prv_grazing_k1.toml jobs/bench/km_single_frequency_filled.toml
   jobs/bench/km_single_frequency.toml jobs/bench/km_campaign_sample.toml jobs/bench/km_dual_4_3.toml)
-odeatlas bench "${jobs[@]}" --backend cuda --check "${CHECK:-64}" 2>&1 | grep -v pmix | tee "$out/bench.txt"
+odeatlas bench "${jobs[@]}" --backend cuda --check "${CHECK:-64}" 2>&1 | grep --line-buffered -v pmix | tee "$out/bench.txt"

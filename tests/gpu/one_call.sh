@@ -1,20 +1,30 @@
 #!/bin/bash
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
-# most wanted first: the benchmark table (bench_run.sh), PRV runs with phase timings (whole
-# process), the CUDA-vs-CPU suite, models compiled at run time on the GPU (runtime_models.sh:
-# NVRTC, the examples against the CPU, Keller-Miksis as equations), FP64 pipe utilisation of workload 2 (ncu), early stop at the
-# paper's 2048-period transient and the fixed protocol on the campaign sample (2 members), the
-# kernel times of the other builds in VARIANTS (bin/odeatlas_mb*, unpacked over the bundle:
-# tuning_runs.sh; other register budgets, or a change to measure against the bundle's own
-# build), --workers 1 against 2 (atlases identical), two ranks sharing the GPU with one killed and
-# resumed (ranks_one_gpu.sh: $OUT/ranks.txt, $OUT/atlases.tgz), PRV with other event probe counts,
-# Nsight Compute's sections of the PRV kernel, and the warp model's check (warps: the shortened
-# campaign sample with step counts). The call's limit may cut the last parts:
-# everything before them is packed.
-# usage: [PARTS="bench prv ..."] tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
-#   (PARTS: only the parts named, in this script's order, for a call with little device time,
-#   e.g. PARTS="bench prv tuning test_gpu")
+# most wanted first (issue 41's order):
+#   tangent   the variational kernels before and after: km_dual_4_3 and km_campaign_sample
+#             (bench, kernel times) at the default tangent tolerance with the substeps taking
+#             turns (HEAD's default) and nested, at the former default (1e-9 for these 1e-10
+#             jobs) both ways (nested: bb19494's path), and the variants' builds (VARIANTS:
+#             bin/odeatlas_mb*, e.g. d500e6d, the last build before the tangent's own test)
+#   test_gpu  the CUDA-vs-CPU suite (the new step loop on the GPU)
+#   bench     the benchmark table without FP64 counters (bench_run.sh), the valve, single
+#             frequency, the model as equations and as a model file, CPU check of 8
+#   prv       the valve's whole process (3 runs, kernel time from the debug log) and its kernel
+#             at 0, 1 and 3 event probes
+#   campaign  the paper campaign's (4, 3) slice, shortened to 4 + 4 periods, in tiles of 4,096
+#             (the job as written) against 65,536
+#   early     early stop at the paper's 2048-period transient on the demo campaign's problems
+#             at the campaign's tolerance (sized to finish in a minute; the CPU's atlas of the
+#             same job is in docs/validation.md's numbers)
+#   ncu       FP64 pipe utilisation of km_single_frequency_filled and of km_dual_4_3's tangent kernel
+#   then      models compiled at run time (runtime_models.sh), --workers 1 against 2, two ranks
+#             sharing the GPU with one killed (ranks_one_gpu.sh), Nsight Compute's sections of
+#             the valve's kernel, the warp model's check (warps).
+# Every part writes its output as it goes (line-buffered filters, unbuffered Python), so a part
+# cut by its limit, or a call cut by the device's, still leaves what it printed.
+# usage: [PARTS="tangent bench ..."] tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
+#   (PARTS: only the parts named, in this script's order)
 #   (BUNDLE: bundle-runtime of build-cuda/odeatlas and test_gpu; VARIANTS: its folder's
 #   bin/odeatlas_mb*, e.g. odeatlas_mbK built with -DODEATLAS_CUDA_MIN_BLOCKS=K)
 set -u
@@ -23,6 +33,7 @@ final=${OUT:-/tmp/out}
 R=/tmp/one_call/r  # packed into $final/results.tgz: a call brings back at most 8 files
 mkdir -p "$R" "$final"
 here=$(dirname "$0")
+export PYTHONUNBUFFERED=1
 timed() {
   local s=$(date +%s.%N)
   "$@"
@@ -33,6 +44,7 @@ part() {  # name, then the command: timed, logged in times.txt, results packed
   local name=$1 s=$(date +%s)
   shift
   case " ${PARTS:-all} " in *" all "* | *" $name "*) ;; *) return 0 ;; esac
+  echo "$name: started $(date +%T)" >>"$R/times.txt"
   "$@"
   echo "$name: exit $?, $(($(date +%s) - s)) s" >>"$R/times.txt"
   rm -f "$R"/*.tmp
@@ -42,22 +54,72 @@ part() {  # name, then the command: timed, logged in times.txt, results packed
 . "$here/bundle_env.sh" "$B"
 [ -z "${2:-}" ] || tar -xJf "$2" -C /tmp/odeatlas-bundle
 export OUT=$R
-part bench env CHECK=8 timeout 150 bash "$here/bench_run.sh" "$B" >"$R/bench_log.txt" 2>&1
+bench_rows() {  # exe, then bench arguments: the table's rows and the projection, as they come
+  local exe=$1
+  shift
+  "$exe" bench --backend cuda --check 0 --no-end-to-end --no-counters "$@" 2>&1 | grep --line-buffered -v pmix |
+    grep --line-buffered -E "^(km|prv)|projection|at the kernel|error"
+}
+tangent() {
+  local jobs=(jobs/bench/km_dual_4_3.toml jobs/bench/km_campaign_sample.toml)
+  echo "== HEAD, defaults (substeps one a turn)"; bench_rows odeatlas "${jobs[@]}"
+  echo "== HEAD, solver.tangent_substeps_nested=1"; bench_rows odeatlas "${jobs[@]}" --set solver.tangent_substeps_nested=1
+  for exe in $(cd "$(dirname "$(command -v odeatlas)")" && ls odeatlas_mb* 2>/dev/null); do
+    echo "== $exe"; bench_rows "$exe" "${jobs[@]}"
+  done
+  echo "== HEAD, solver.tangent_tolerance=1e-9 (the former default here)"
+  bench_rows odeatlas "${jobs[@]}" --set solver.tangent_tolerance=1e-9
+  echo "== HEAD, solver.tangent_tolerance=1e-9, nested (bb19494's path)"
+  bench_rows odeatlas "${jobs[@]}" --set solver.tangent_tolerance=1e-9 --set solver.tangent_substeps_nested=1
+}
+export -f bench_rows tangent
+part tangent timeout 200 bash -c tangent >"$R/tangent.txt" 2>&1
+part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
+part bench env CHECK=8 timeout 100 bash "$here/bench_run.sh" "$B" jobs/bench/prv_grazing_k1.toml \
+  jobs/bench/km_single_frequency_filled.toml jobs/bench/km_single_frequency.toml \
+  jobs/bench/km_single_frequency_equations.toml jobs/bench/km_single_frequency_model_file.toml >"$R/bench_log.txt" 2>&1
 prv() {
   for i in 1 2 3; do
     timed odeatlas run jobs/bench/prv_grazing_k1.toml --out /tmp/prv$i.h5 --backend cuda --progress-interval 0 \
-      --log-level debug
+      --log-level debug 2>&1 | grep --line-buffered -E "kernel|wall|scan complete|error"
+  done
+  for n in 0 1 3; do
+    echo "== event_probes $n (default 1)"
+    bench_rows odeatlas jobs/bench/prv_grazing_k1.toml --set solver.event_probes=$n
   done
 }
-export -f timed prv
-part prv timeout 25 bash -c prv >>"$R/prv_debug.txt" 2>&1
-part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
-part runtime timeout 150 bash "$here/runtime_models.sh" "$B" >"$R/runtime_models.txt" 2>&1
-part ncu timeout 50 bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
-  --set protocol.transient_periods=8 --set protocol.recorded_periods=4 >/dev/null 2>&1
-part early env RUNS=early timeout 110 bash "$here/early_stop_runs.sh" "$B" 2048 32 --set ensemble.count=2 >"$R/early_log.txt" 2>&1
-part fixed env RUNS=fixed timeout 40 bash "$here/early_stop_runs.sh" "$B" 256 32 --set ensemble.count=2 >>"$R/early_log.txt" 2>&1
-[ -z "${2:-}" ] || part tuning env SCHEDULES=queue timeout 90 bash "$here/tuning_runs.sh" "$B" >"$R/tuning_log.txt" 2>&1
+export -f prv
+part prv timeout 40 bash -c prv >"$R/prv.txt" 2>&1
+campaign() {
+  for tile in 4096 65536; do
+    echo "== the campaign's (4, 3) slice, 4 + 4 periods, tiles of $tile"
+    timed odeatlas run jobs/km_paper_campaign.toml --out /tmp/campaign_$tile.h5 --backend cuda --progress-interval 0 \
+      --set 'axes.0.values=[[4, 3]]' --set protocol.transient_periods=4 --set protocol.recorded_periods=4 \
+      --set output.tile_size=$tile 2>&1 | grep --line-buffered -E "scan complete|wall|error"
+    rm -f /tmp/campaign_$tile.h5*
+  done
+}
+export -f campaign
+part campaign timeout 120 bash -c campaign >"$R/campaign.txt" 2>&1
+early() {
+  timed odeatlas run jobs/km_paper_campaign_small.toml --out "$R/early_2048.h5" --backend cuda --progress-interval 0 \
+    --set solver.rtol=1e-10 --set solver.atol=1e-10 --set protocol.transient_periods=2048 \
+    --set protocol.recorded_periods=32 --set protocol.early_stop=true \
+    --set 'output.fields=["status","period","transient_length","accepted_steps","lyapunov"]' 2>&1 |
+    grep --line-buffered -E "scan complete|wall|error"
+}
+export -f early
+part early timeout 75 bash -c early >"$R/early.txt" 2>&1
+ncu_parts() {
+  bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_single_frequency_filled.toml \
+    --set protocol.transient_periods=16 --set protocol.recorded_periods=8
+  bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
+    --set protocol.transient_periods=8 --set protocol.recorded_periods=4
+}
+export -f ncu_parts
+export here B
+part ncu timeout 90 bash -c ncu_parts >/dev/null 2>&1
+part runtime timeout 120 bash "$here/runtime_models.sh" "$B" >"$R/runtime_models.txt" 2>&1
 workers() {
   for w in 1 2; do
     timed timeout 20 odeatlas run jobs/km_dual_4_3_demo.toml --out /tmp/w$w.h5 --backend cuda --workers $w --progress-interval 0
@@ -66,14 +128,6 @@ workers() {
 }
 part workers workers >>"$R/workers.txt" 2>&1
 part ranks env OUT="$final" timeout 60 bash "$here/ranks_one_gpu.sh" "$B" >/dev/null 2>&1
-probes() {
-  for n in 0 3; do
-    echo "== event_probes $n (default 1: the bench table)"
-    odeatlas bench jobs/bench/prv_grazing_k1.toml --backend cuda --check 8 --no-end-to-end --set solver.event_probes=$n
-  done
-}
-export -f probes
-part probes timeout 25 bash -c probes >"$R/probes.txt" 2>&1
 part ncu_prv env KERNEL=PressureReliefValve DETAIL=1 timeout 40 bash "$here/ncu_fp64.sh" "$B" odeatlas \
   jobs/bench/prv_grazing_k1.toml >/dev/null 2>&1
 # The warp model's check (issue 32): the shortened campaign sample with its step counts; the
