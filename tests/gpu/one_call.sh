@@ -54,10 +54,11 @@ part() {  # name, then the command: timed, logged in times.txt, results packed
 . "$here/bundle_env.sh" "$B"
 [ -z "${2:-}" ] || tar -xJf "$2" -C /tmp/odeatlas-bundle
 export OUT=$R
-bench_rows() {  # exe, then bench arguments: the table's rows and the projection, as they come
+bench_rows() {  # exe, then bench arguments: the table's rows and the projection, as they come (FP64
+  # counters: off by default since d79270a; d500e6d has none)
   local exe=$1
   shift
-  "$exe" bench --backend cuda --check 0 --no-end-to-end --no-counters "$@" 2>&1 | grep --line-buffered -v pmix |
+  "$exe" bench --backend cuda --check 0 --no-end-to-end "$@" 2>&1 | grep --line-buffered -v pmix |
     grep --line-buffered -E "^(km|prv)|projection|at the kernel|error"
 }
 tangent() {
@@ -65,7 +66,9 @@ tangent() {
   echo "== HEAD, defaults (substeps one a turn)"; bench_rows odeatlas "${jobs[@]}"
   echo "== HEAD, solver.tangent_substeps_nested=1"; bench_rows odeatlas "${jobs[@]}" --set solver.tangent_substeps_nested=1
   for exe in $(cd "$(dirname "$(command -v odeatlas)")" && ls odeatlas_mb* 2>/dev/null); do
-    echo "== $exe"; bench_rows "$exe" "${jobs[@]}"
+    for job in "${jobs[@]}"; do  # one job a run: an older build may refuse a newer job file
+      echo "== $exe $job"; bench_rows "$exe" "$job"
+    done
   done
   echo "== HEAD, solver.tangent_tolerance=1e-9 (the former default here)"
   bench_rows odeatlas "${jobs[@]}" --set solver.tangent_tolerance=1e-9
