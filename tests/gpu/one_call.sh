@@ -75,7 +75,7 @@ tangent() {
   echo "== HEAD, solver.tangent_tolerance=1e-9, nested (bb19494's path)"
   bench_rows odeatlas "${jobs[@]}" --set solver.tangent_tolerance=1e-9 --set solver.tangent_substeps_nested=1
 }
-export -f bench_rows tangent
+export -f timed bench_rows tangent
 part tangent timeout 200 bash -c tangent >"$R/tangent.txt" 2>&1
 part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
 part bench env CHECK=8 timeout 100 bash "$here/bench_run.sh" "$B" jobs/bench/prv_grazing_k1.toml \
