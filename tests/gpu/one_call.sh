@@ -23,8 +23,9 @@
 #             the valve's kernel, the warp model's check (warps).
 # Every part writes its output as it goes (line-buffered filters, unbuffered Python), so a part
 # cut by its limit, or a call cut by the device's, still leaves what it printed.
-# usage: [PARTS="tangent bench ..."] tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
-#   (PARTS: only the parts named, in this script's order)
+# usage: [PARTS="tangent bench ..."] [TANGENT_RUNS=...] tests/gpu/one_call.sh BUNDLE.tar.xz [VARIANTS.tar.xz]
+#   (PARTS: only the parts named, in this script's order; TANGENT_RUNS: lines "EXE|--set K=V ..."
+#   the tangent part runs instead of its own list, e.g. a variant at another tolerance)
 #   (BUNDLE: bundle-runtime of build-cuda/odeatlas and test_gpu; VARIANTS: its folder's
 #   bin/odeatlas_mb*, e.g. odeatlas_mbK built with -DODEATLAS_CUDA_MIN_BLOCKS=K)
 set -u
@@ -63,6 +64,16 @@ bench_rows() {  # exe, then bench arguments: the table's rows and the projection
 }
 tangent() {
   local jobs=(jobs/bench/km_dual_4_3.toml jobs/bench/km_campaign_sample.toml)
+  if [ -n "${TANGENT_RUNS:-}" ]; then  # lines "EXE|--set K=V ...": those runs alone, one job a run
+    while IFS='|' read -r exe sets; do
+      [ -n "$exe" ] || continue
+      for job in "${jobs[@]}"; do
+        echo "== $exe $job $sets"
+        bench_rows "$exe" "$job" $sets
+      done
+    done <<<"$TANGENT_RUNS"
+    return
+  fi
   echo "== HEAD, defaults (substeps one a turn)"; bench_rows odeatlas "${jobs[@]}"
   echo "== HEAD, solver.tangent_substeps_nested=1"; bench_rows odeatlas "${jobs[@]}" --set solver.tangent_substeps_nested=1
   for exe in $(cd "$(dirname "$(command -v odeatlas)")" && ls odeatlas_mb* 2>/dev/null); do
