@@ -12,12 +12,6 @@
 #include "kernels/tangent.hpp"
 #include "kernels/tangent_substeps.hpp"
 
-// ODEATLAS_NO_NESTED_TANGENT_SUBSTEPS=1 (a build flag) leaves solver.tangent_substeps_nested's
-// path out of the kernels, to time the step loop without its out-of-line call on a GPU.
-#ifndef ODEATLAS_NO_NESTED_TANGENT_SUBSTEPS
-#define ODEATLAS_NO_NESTED_TANGENT_SUBSTEPS 0
-#endif
-
 namespace odeatlas {
 
 /// Puts a problem at (t0, y0): evaluates f, sets the first step and classifies every event
@@ -277,14 +271,10 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
         pass.active = false;
       } else if (adaptive) {
         const double e = tangent_error<Model>(s.y, y_new, err, tangent_tolerance<Model>(cfg.tolerances));
-        if (e > 1.0) {  // w alone over this step again, in substeps
-          if (ODEATLAS_NO_NESTED_TANGENT_SUBSTEPS || !cfg.nested_tangent_substeps) {
-            pass.template begin<Method>(h, s.f, y_new, f_new, clipped, sample_target, e, ctl, st);
-            s.h = h_next;
-            continue;
-          }
-          s.rhs_evaluations += integrate_tangent_in_substeps<Method>(m, s.t, h, s.y, y_new, s.f, f_new, e,
-                                                                     tangent_tolerance<Model>(cfg.tolerances), ctl, st);
+        if (e > 1.0) {  // w alone over this step again, in substeps taking turns with the loop's
+          pass.template begin<Method>(h, s.f, y_new, f_new, clipped, sample_target, e, ctl, st);
+          s.h = h_next;
+          continue;
         }
       }
     }

@@ -32,10 +32,6 @@ struct SolverSettings {
   double fixed_step = 0.0;
   /// Attempted steps (accepted + rejected + event landings) before status max_steps.
   long long max_steps = 100000000;
-  /// A variational run's tangent substeps all at once inside their step (kernels/
-  /// tangent_substeps.hpp, integrate_tangent_in_substeps) instead of one a turn of the step loop
-  /// (TangentPass): the same arithmetic and results; kept to time the two on a GPU.
-  bool nested_tangent_substeps = false;
 };
 
 /// The opt-in early end of a section protocol's transient (kernels/early_stop.hpp): once the

@@ -64,7 +64,6 @@ struct TangentAlongStep {
       for (int i = 0; i < N; ++i) dv[i] = 0.0;
     }
   }
-  ODEATLAS_HD void rhs(double t, const Vec<D>& v, Vec<D>& dv) const { rhs(t, v, dv, true); }
 };
 
 /// The first stage of w's substeps from the step's start (t, y, f): f itself with its state
@@ -121,50 +120,6 @@ ODEATLAS_HD double tangent_error(const Vec<Model::dimension>& v, const Vec<Model
   return worst / (tolerance * size);
 }
 
-/// w alone over the step (t, y, f) -> (t + h, y_new, f_new) in adaptive substeps, starting from
-/// the step's own error ratio e > 1: replaces w in y_new and its derivative in f_new. All of a
-/// step's substeps at once (solver.tangent_substeps_nested = 1): the step loop's TangentPass
-/// takes the same substeps one a turn, with the same arithmetic. Out of line on the GPU: the
-/// substeps' registers stay out of the time loop's.
-template <class Method, class Model>
-ODEATLAS_HD_OUT_OF_LINE long long integrate_tangent_in_substeps(const Model& m, double t, double h, const Vec<Model::dimension>& y,
-                                                               Vec<Model::dimension>& y_new, const Vec<Model::dimension>& f,
-                                                               Vec<Model::dimension>& f_new, double e, double tolerance,
-                                                               const StepControl& ctl, Stages<Method, Model::dimension>& st) {
-  constexpr int N = Model::inner_dimension, D = Model::dimension;
-  const Vec<N> y1 = system_part<Model>(y_new), f1 = system_part<Model>(f_new);
-  const TangentAlongStep<Model> along{m, t, h, y, y1, f, f1};
-  long long evaluations = 0;
-  Vec<D> v = y;
-  first_substep_stage<Model>(f, st.k[0]);
-  double tau = 0.0, sigma = h * step_factor<Method::error_order>(e, false, ctl);
-  for (;;) {
-    const bool last = clip_substep(h, tau, sigma);
-    Vec<D> v_new, e_sub;
-    evaluations += rk_attempt<Method>(along, t + tau, v, sigma, st, v_new, e_sub);
-    const double es = tangent_error<Model>(v, v_new, e_sub, tolerance);
-    if (!substep_taken<Method>(es, h, sigma, ctl)) continue;
-    v = v_new;
-    if (last) break;
-    tau += sigma;
-    if constexpr (Method::fsal) {
-      st.k[0] = st.k[Method::stages - 1];
-    } else {
-      along.rhs(t + tau, v, st.k[0]);
-      ++evaluations;
-    }
-    sigma = min_value(sigma * step_factor<Method::error_order>(es, true, ctl), h);
-  }
-  Vec<D> g;
-  ODEATLAS_UNROLL
-  for (int i = 0; i < N; ++i) y_new[N + i] = v[N + i];
-  m.rhs(t + h, y_new, g);
-  ++evaluations;
-  ODEATLAS_UNROLL
-  for (int i = 0; i < N; ++i) f_new[N + i] = g[N + i];
-  return evaluations;
-}
-
 }  // namespace odeatlas
 
 namespace odeatlas {
@@ -173,7 +128,8 @@ namespace odeatlas {
 /// with the step loop's own attempts: each turn of the loop makes one attempt, a step or a
 /// substep, through one call of the method (LoopRhs). On the GPU a lane re-integrating w thus
 /// runs the same attempt as its warp's other lanes, instead of holding them at a branch while
-/// all of its substeps run (integrate_tangent_in_substeps, the same arithmetic). The problem's
+/// all of its substeps run (the nested form, an out-of-line call inside the step, measured
+/// 1.55x slower on an H100 at the same tolerance: docs/performance.md, 2026-12-22). The problem's
 /// t, the state part of its y and its f stay the step's start until the pass ends, while w
 /// advances in its y; its h is already the step after this one. What else the step's end
 /// needs waits here, as little as can be (the time loop's registers are the kernel's scarcest

@@ -34,7 +34,6 @@ const std::vector<KeyBinding>& bindings() {
       {{"chatter_count", "that many close recurrences in a row end the problem with status chatter (integer >= 1)"}, [](SolverOptions& o, double v) { o.events.chatter_count = static_cast<int>(v); }, 1, true, 1e9, true},
       {{"max_steps", "attempted steps before status max_steps (integer >= 1)"}, [](SolverOptions& o, double v) { o.max_steps = static_cast<long long>(v); }, 1, true, 1e18, true},
       {{"tangent_tolerance", "error tolerance of the tangent vector of a Lyapunov exponent, relative to its size (> 0; default 10 x the smallest of the system's tolerances, at least 1e-6)"}, [](SolverOptions& o, double v) { o.tangent_tolerance = v; }, 0, false, 1, false},
-      {{"tangent_substeps_nested", "1: a step's tangent substeps all at once inside it, 0 (default): one a turn of the step loop, beside the other problems' steps on a GPU (the same results; integer 0 or 1)"}, [](SolverOptions& o, double v) { o.nested_tangent_substeps = v != 0; }, 0, true, 1, true},
   };
   return b;
 }

@@ -28,9 +28,6 @@ struct SolverOptions {
   /// The tangent vector's error tolerance relative to |w| (Lyapunov exponents; kernels/
   /// tangent_substeps.hpp); 0: resolved_tangent_tolerance's default.
   double tangent_tolerance = 0.0;
-  /// SolverSettings::nested_tangent_substeps (`solver.tangent_substeps_nested`): how the GPU
-  /// schedules w's substeps; the results are the same either way.
-  bool nested_tangent_substeps = false;
 };
 
 /// The default tangent tolerance is never tighter than this (resolved_tangent_tolerance).

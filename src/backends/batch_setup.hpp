@@ -70,7 +70,6 @@ SolverSettings<Model::dimension> make_settings(const SolverOptions& o) {
   s.events = o.events;
   s.fixed_step = o.fixed_step;
   s.max_steps = o.max_steps;
-  s.nested_tangent_substeps = o.nested_tangent_substeps;
   return s;
 }
 

@@ -2,18 +2,17 @@
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
 # most wanted first (issue 41's order):
-#   tangent   the variational kernels before and after: km_dual_4_3 and km_campaign_sample
-#             (bench, kernel times) at the default tangent tolerance with the substeps taking
-#             turns (HEAD's default) and nested, at the former default (1e-9 for these 1e-10
-#             jobs) both ways (nested: bb19494's path), and the variants' builds (VARIANTS:
-#             bin/odeatlas_mb*, e.g. d500e6d, the last build before the tangent's own test)
+#   tangent   the variational kernels: km_dual_4_3 and km_campaign_sample (bench, kernel
+#             times) at the default tangent tolerance and at the former default (1e-9 for
+#             these 1e-10 jobs), and the variants' builds (VARIANTS: bin/odeatlas_mb*, e.g.
+#             d500e6d, the last build before the tangent's own test); TANGENT_RUNS for others
 #   test_gpu  the CUDA-vs-CPU suite (the new step loop on the GPU)
 #   bench     the benchmark table without FP64 counters (bench_run.sh), the valve, single
 #             frequency, the model as equations and as a model file, CPU check of 8
 #   prv       the valve's whole process (3 runs, kernel time from the debug log) and its kernel
 #             at 0, 1 and 3 event probes
 #   campaign  the paper campaign's (4, 3) slice, shortened to 4 + 4 periods, in tiles of 4,096
-#             (the job as written) against 65,536
+#             against 65,536 (the job as written since 2026-12-22)
 #   early     early stop at the paper's 2048-period transient on the demo campaign's problems
 #             at the campaign's tolerance (sized to finish in a minute; the CPU's atlas of the
 #             same job is in docs/validation.md's numbers)
@@ -54,7 +53,7 @@ part() {  # name, then the command: timed, logged in times.txt, results packed
 (nvidia-smi; lscpu | head -20) >"$R/machine.txt" 2>&1
 . "$here/bundle_env.sh" "$B"
 [ -z "${2:-}" ] || tar -xJf "$2" -C /tmp/odeatlas-bundle
-export OUT=$R
+export OUT=$R R
 bench_rows() {  # exe, then bench arguments: the table's rows and the projection, as they come (FP64
   # counters: off by default since d79270a; d500e6d has none)
   local exe=$1
@@ -74,8 +73,7 @@ tangent() {
     done <<<"$TANGENT_RUNS"
     return
   fi
-  echo "== HEAD, defaults (substeps one a turn)"; bench_rows odeatlas "${jobs[@]}"
-  echo "== HEAD, solver.tangent_substeps_nested=1"; bench_rows odeatlas "${jobs[@]}" --set solver.tangent_substeps_nested=1
+  echo "== HEAD, defaults"; bench_rows odeatlas "${jobs[@]}"
   for exe in $(cd "$(dirname "$(command -v odeatlas)")" && ls odeatlas_mb* 2>/dev/null); do
     for job in "${jobs[@]}"; do  # one job a run: an older build may refuse a newer job file
       echo "== $exe $job"; bench_rows "$exe" "$job"
@@ -83,8 +81,6 @@ tangent() {
   done
   echo "== HEAD, solver.tangent_tolerance=1e-9 (the former default here)"
   bench_rows odeatlas "${jobs[@]}" --set solver.tangent_tolerance=1e-9
-  echo "== HEAD, solver.tangent_tolerance=1e-9, nested (bb19494's path)"
-  bench_rows odeatlas "${jobs[@]}" --set solver.tangent_tolerance=1e-9 --set solver.tangent_substeps_nested=1
 }
 export -f timed bench_rows tangent
 part tangent timeout 200 bash -c tangent >"$R/tangent.txt" 2>&1

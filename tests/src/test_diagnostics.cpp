@@ -201,45 +201,32 @@ TEST(Lyapunov, AskingForItChangesNoOtherResult) {
   }
 }
 
-TEST(Lyapunov, SubstepsOneATurnAreTheNestedOnesBitForBit) {
-  // The tangent's substeps taking turns with the step loop's attempts (the default: on a GPU a
-  // warp's lanes share each attempt) are the same arithmetic as all of a step's substeps at
-  // once (solver.tangent_substeps_nested): every result equal, w and the exponent included.
-  // The decaying oscillator substeps on most steps, Lorenz at its own tolerance on many; both
-  // methods (FSAL and not).
-  struct Case {
-    std::string model, method;
-    std::vector<double> params, y0;
-    double t_end, period, tangent_tolerance;
-  };
-  const std::vector<Case> cases = {{"duffing", "dopri5", {0.2, 0.0, 0.0, 1.0}, {0.5, 0.0}, 20 * 2 * pi, 2 * pi, 0},
-                                   {"duffing", "rkck45", {0.2, 0.0, 0.0, 1.0}, {0.5, 0.0}, 20 * 2 * pi, 2 * pi, 0},
-                                   {"lorenz", "dopri5", {10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0}, 50.0, 1.0, 1e-10},
-                                   {"lorenz", "rkck45", {10.0, 28.0, 8.0 / 3.0}, {1.0, 1.0, 1.0}, 50.0, 1.0, 1e-10}};
-  for (const Case& c : cases) {
-    BatchRequest rq = sectioned_harmonic({0.0}, c.period, 2, static_cast<int>(c.t_end / c.period) - 2);
-    rq.model = c.model;
-    rq.solver.method = c.method;
+TEST(Lyapunov, TangentSubstepsHoldWToItsTolerance) {
+  // The unforced damped oscillator decays far below the state's tolerances, so its steps grow
+  // to the stability limit and w fails its test on most of them: w is then integrated again in
+  // substeps that take turns with the step loop's attempts (kernels/tangent_substeps.hpp). With
+  // both kinds of method (FSAL and not) the exponent at the default tangent tolerance is the
+  // tightly integrated one's, the substeps were taken, and the state's steps are the plain run's.
+  for (const std::string method : {"dopri5", "rkck45"}) {
+    BatchRequest rq = sectioned_harmonic({0.0}, 2 * pi, 2, 18);
+    rq.model = "duffing";
+    rq.solver.method = method;
     rq.solver.rtol = {1e-10};
     rq.solver.atol = {1e-10};
-    rq.solver.tangent_tolerance = c.tangent_tolerance;
-    rq.params = c.params;
-    rq.y0 = c.y0;
-    rq.outputs.add(Output::sections).add(Output::maxima);
+    rq.params = {0.2, 0.0, 0.0, 1.0};
+    rq.y0 = {0.5, 0.0};
     const BatchResult plain = run_cpu(rq);
     rq.outputs.add(Output::lyapunov);
-    const BatchResult turns = run_cpu(rq);
-    rq.solver.nested_tangent_substeps = true;
-    const BatchResult nested = run_cpu(rq);
-    const std::string what = c.model + " " + c.method;
-    // Substeps were taken: the variational run evaluated more than the plain one.
-    EXPECT_GT(turns.get<Output::rhs_evaluations>()[0], plain.get<Output::rhs_evaluations>()[0] + 100) << what;
-    EXPECT_EQ(turns.get<Output::rhs_evaluations>(), nested.get<Output::rhs_evaluations>()) << what;
-    EXPECT_EQ(turns.get<Output::accepted>(), nested.get<Output::accepted>()) << what;
-    EXPECT_EQ(turns.get<Output::final_state>(), nested.get<Output::final_state>()) << what;
-    EXPECT_EQ(turns.get<Output::sections>(), nested.get<Output::sections>()) << what;
-    EXPECT_EQ(turns.get<Output::lyapunov>(), nested.get<Output::lyapunov>()) << what;
-    EXPECT_EQ(turns.get<Output::accepted>(), plain.get<Output::accepted>()) << what;
+    const BatchResult by_default = run_cpu(rq);
+    rq.solver.tangent_tolerance = 1e-12;
+    const BatchResult tight = run_cpu(rq);
+    // Substeps taken: 7,638 evaluations against 6,337 (dopri5), 5,875 against 4,933 (rkck45).
+    EXPECT_GT(by_default.get<Output::rhs_evaluations>()[0], 1.1 * plain.get<Output::rhs_evaluations>()[0]) << method;
+    EXPECT_EQ(by_default.get<Output::accepted>(), plain.get<Output::accepted>()) << method;
+    EXPECT_EQ(tight.get<Output::accepted>(), plain.get<Output::accepted>()) << method;
+    const double exponent = by_default.get<Output::lyapunov>()[0], reference = tight.get<Output::lyapunov>()[0];
+    EXPECT_NEAR(exponent, reference, 1e-6) << method;  // 8.8e-8 and 1.1e-7 apart
+    EXPECT_NEAR(reference, -0.1, 1e-3) << method;
   }
 }
 
