@@ -120,16 +120,13 @@ ODEATLAS_HD double tangent_error(const Vec<Model::dimension>& v, const Vec<Model
   return worst / (tolerance * size);
 }
 
-}  // namespace odeatlas
-
-namespace odeatlas {
-
 /// A step whose tangent vector failed its test, integrated again in substeps that take turns
 /// with the step loop's own attempts: each turn of the loop makes one attempt, a step or a
 /// substep, through one call of the method (LoopRhs). On the GPU a lane re-integrating w thus
 /// runs the same attempt as its warp's other lanes, instead of holding them at a branch while
-/// all of its substeps run (the nested form, an out-of-line call inside the step, measured
-/// 1.55x slower on an H100 at the same tolerance: docs/performance.md, 2026-12-22). The problem's
+/// all of its substeps run (the nested form, an out-of-line call inside the step: on an H100
+/// 3.2x the kernel time at 1e-9, and, compiled in beside this one, 1.55x even where w hardly
+/// substeps: docs/performance.md, 2026-12-22). The problem's
 /// t, the state part of its y and its f stay the step's start until the pass ends, while w
 /// advances in its y; its h is already the step after this one. What else the step's end
 /// needs waits here, as little as can be (the time loop's registers are the kernel's scarcest
