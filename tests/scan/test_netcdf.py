@@ -284,9 +284,11 @@ class Upgrade(unittest.TestCase):
         before = open(self.old, "rb").read()
         p = odeatlas("run", FIXTURE_JOB, "--out", self.old, "--backend", "cpu", "--progress-interval", "0", expect=None)
         if p.returncode == 2:
-            # a later build whose numerical core differs from cc2913c's: resuming is refused, as it
-            # must be, and the atlas is left as it is
-            self.assertIn("was begun on another resolved problem", p.stderr)
+            # a later build whose numerical core, or whose resolved settings (a default such as
+            # the tangent tolerance's), differ from cc2913c's: resuming is refused, as it must be,
+            # and the atlas is left as it is
+            self.assertRegex(p.stderr, "was begun on another resolved problem|was begun by a build that resolves "
+                                       "this job to other settings")
             self.assertEqual(open(self.old, "rb").read(), before)
             return
         self.assertEqual(p.returncode, 0, p.stderr)
