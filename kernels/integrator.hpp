@@ -168,8 +168,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     bool clipped = false;
     if (substep) {
       if constexpr (variational) {
-        pass.last = clip_substep(pass.h, pass.tau, pass.sigma);
-        h = pass.sigma;
+        h = pass.next_substep();
         t_attempt = s.t + pass.tau;  // from s.y, where w has reached t + tau; k[0] set by the last
       }
     } else {
@@ -209,15 +208,13 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     if (substep) {
       if constexpr (variational) {
         const double es = tangent_error<Model>(s.y, y_new, err, tangent_tolerance<Model>(cfg.tolerances));
-        if (!substep_taken<Method>(es, pass.h, pass.sigma, ctl)) continue;
+        if (!pass.template judge<Method>(es, ctl)) continue;
         pass.take(y_new, s.y);
         if (pass.last) {  // w has reached the step's end: f of the step's end, w's part new
           y_new = pass.end_state(s.y);
           t_eval = s.t + pass.h;
           evaluate = true;
         } else {  // the next substep's first stage
-          pass.tau += pass.sigma;
-          pass.sigma = min_value(pass.sigma * step_factor<Method::error_order>(es, true, ctl), pass.h);
           t_eval = s.t + pass.tau;
           eval_along = true;
         }

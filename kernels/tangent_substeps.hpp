@@ -31,69 +31,8 @@ ODEATLAS_HD Vec<Model::inner_dimension> system_part(const Vec<Model::dimension>&
   return out;
 }
 
-/// A variational model whose state part follows the cubic Hermite interpolant of one step
-/// (t0, y0, f0) -> (t0 + h, y1, f1) (y1, f1: the state part): its right-hand side moves w (and
-/// L) only.
-template <class Model>
-struct TangentAlongStep {
-  static constexpr int N = Model::inner_dimension, D = Model::dimension;
-  const Model& model;
-  double t0, h;
-  const Vec<D>& y0;
-  const Vec<N>& y1;
-  const Vec<D>& f0;
-  const Vec<N>& f1;
-  /// Puts the state part of `arg` on the interpolant at t.
-  ODEATLAS_HD void place_on_step(double t, Vec<D>& arg) const {
-    const double theta = (t - t0) / h, u = 1.0 - theta;
-    ODEATLAS_UNROLL
-    for (int i = 0; i < N; ++i) {
-      const double dy = y1[i] - y0[i], r3 = h * f0[i] - dy, r4 = dy - h * f1[i] - r3;
-      arg[i] = y0[i] + theta * (dy + u * (r3 + theta * r4));
-    }
-  }
-  /// The model's right-hand side at (t, v), or, `along` the step, at v with its state part
-  /// placed on the interpolant and that part's derivative zero. One evaluation of the model
-  /// either way: the step loop's attempts and a tangent pass's substeps share it (TangentPass).
-  ODEATLAS_HD void rhs(double t, const Vec<D>& v, Vec<D>& dv, bool along) const {
-    Vec<D> arg = v;
-    if (along) place_on_step(t, arg);
-    model.rhs(t, arg, dv);
-    if (along) {
-      ODEATLAS_UNROLL
-      for (int i = 0; i < N; ++i) dv[i] = 0.0;
-    }
-  }
-};
-
-/// The first stage of w's substeps from the step's start (t, y, f): f itself with its state
-/// part zero (along the step at its start, the model's right-hand side is f).
-template <class Model>
-ODEATLAS_HD void first_substep_stage(const Vec<Model::dimension>& f, Vec<Model::dimension>& k0) {
-  k0 = f;
-  ODEATLAS_UNROLL
-  for (int i = 0; i < Model::inner_dimension; ++i) k0[i] = 0.0;
-}
-
 /// The smallest substep, relative to its step: below it a substep is accepted as it is.
 constexpr double smallest_substep = 1e-6;
-
-/// Whether a substep of w with error ratio `es` is taken; if not, shrinks sigma for the next try.
-template <class Method>
-ODEATLAS_HD bool substep_taken(double es, double h, double& sigma, const StepControl& ctl) {
-  if (es > 1.0 && sigma > smallest_substep * h && is_finite(es)) {
-    sigma *= step_factor<Method::error_order>(es, false, ctl);
-    return false;
-  }
-  return true;
-}
-
-/// The substep from t + tau: the rest of the step when sigma would reach its end (`last`).
-ODEATLAS_HD bool clip_substep(double h, double tau, double& sigma) {
-  const bool last = !(sigma * (1.0 + 1e-12) < h - tau);
-  if (last) sigma = h - tau;
-  return last;
-}
 
 /// The tolerance of the tangent vector relative to its size: the smallest of the larger of the
 /// relative and absolute tolerances of w's components (make_settings gives them the system's).
@@ -144,7 +83,8 @@ struct TangentPass {
   Vec<N> y1{}, f1{};           ///< the state part of the step's end and of its derivative
 
   /// Starts the pass over the accepted step (t, y, f) -> (., y_end, f_end) of size `step`,
-  /// whose w failed its test with ratio e; k[0] becomes the first substep's first stage.
+  /// whose w failed its test with ratio e; k[0] becomes the first substep's first stage: f with
+  /// its state part zero (along the step at its start, the model's right-hand side is f).
   template <class Method>
   ODEATLAS_HD void begin(double step, const Vec<D>& f, const Vec<D>& y_end, const Vec<D>& f_end, bool was_clipped,
                          bool to_sample, double e, const StepControl& ctl, Stages<Method, D>& st) {
@@ -156,7 +96,42 @@ struct TangentPass {
     sample_target = to_sample;
     y1 = system_part<Model>(y_end);
     f1 = system_part<Model>(f_end);
-    first_substep_stage<Model>(f, st.k[0]);
+    st.k[0] = f;
+    ODEATLAS_UNROLL
+    for (int i = 0; i < N; ++i) st.k[0][i] = 0.0;
+  }
+
+  /// The substep to attempt from t + tau: sigma, or the rest of the step when sigma would reach
+  /// its end (`last`).
+  ODEATLAS_HD double next_substep() {
+    last = !(sigma * (1.0 + 1e-12) < h - tau);
+    if (last) sigma = h - tau;
+    return sigma;
+  }
+  /// Whether the substep in hand, of error ratio es, is taken; if not, sigma shrinks for the next
+  /// try. A taken one moves tau on (unless it was the last) and chooses the next sigma.
+  template <class Method>
+  ODEATLAS_HD bool judge(double es, const StepControl& ctl) {
+    if (es > 1.0 && sigma > smallest_substep * h && is_finite(es)) {
+      sigma *= step_factor<Method::error_order>(es, false, ctl);
+      return false;
+    }
+    if (!last) {
+      tau += sigma;
+      sigma = min_value(sigma * step_factor<Method::error_order>(es, true, ctl), h);
+    }
+    return true;
+  }
+
+  /// Puts the state part of `arg` on the cubic Hermite interpolant of the step from the
+  /// problem's (t, y, f) to its end (y1, f1) at time tt.
+  ODEATLAS_HD void place_on_step(double tt, const ProblemState<Model>& s, Vec<D>& arg) const {
+    const double theta = (tt - s.t) / h, u = 1.0 - theta;
+    ODEATLAS_UNROLL
+    for (int i = 0; i < N; ++i) {
+      const double dy = y1[i] - s.y[i], r3 = h * s.f[i] - dy, r4 = dy - h * f1[i] - r3;
+      arg[i] = s.y[i] + theta * (dy + u * (r3 + theta * r4));
+    }
   }
 
   /// A substep taken: w from its end v into the problem's y.
@@ -195,7 +170,9 @@ using TangentPassOf = std::conditional_t<is_tangent<Model>::value, TangentPass<M
 
 /// The right-hand side of the step loop's attempts and of its one evaluation after them: the
 /// model's own, or, during the problem's TangentPass (`along`), w's along the step being passed
-/// over. A plain model's is the model's, unchanged.
+/// over: the state part of the argument on the step's interpolant and its derivative zero, so
+/// that only w (and L) move. One evaluation of the model either way, which a warp's lanes share.
+/// A plain model's is the model's, unchanged.
 template <class Model>
 struct LoopRhs {
   const Model& m;
@@ -204,8 +181,13 @@ struct LoopRhs {
   bool along;
   ODEATLAS_HD void rhs(double t, const Vec<Model::dimension>& v, Vec<Model::dimension>& dv) const {
     if constexpr (is_tangent<Model>::value) {
-      const TangentAlongStep<Model> step{m, s.t, pass.h, s.y, pass.y1, s.f, pass.f1};
-      step.rhs(t, v, dv, along);
+      Vec<Model::dimension> arg = v;
+      if (along) pass.place_on_step(t, s, arg);
+      m.rhs(t, arg, dv);
+      if (along) {
+        ODEATLAS_UNROLL
+        for (int i = 0; i < Model::inner_dimension; ++i) dv[i] = 0.0;
+      }
     } else {
       m.rhs(t, v, dv);
     }

@@ -13,9 +13,7 @@ reference tolerance, gives the finite-time estimate's own error for comparison: 
 tolerance matters only where it is not far below that.
 
 Usage: tangent_tolerance.py PATH/TO/odeatlas OUTDIR JOB [--set KEY=VALUE ...]
-       [--tolerances 1e-4,1e-6,...] [--reference 1e-13] [--long N] [--nested]
-(--nested: also run the reference tolerance's neighbour with solver.tangent_substeps_nested=1
-and check the atlas is the same bit for bit)"""
+       [--tolerances 1e-4,1e-6,...] [--reference 1e-13] [--long N]"""
 import os
 import subprocess
 import sys
@@ -29,7 +27,7 @@ if len(args) < 3:
     sys.exit(__doc__)
 BIN, OUT, JOB = args[0], args[1], args[2]
 rest = args[3:]
-sets, tolerances, long_periods, nested = [], [1e-3, 1e-4, 1e-5, 1e-6, 1e-8, 0.0], 0, False
+sets, tolerances, long_periods = [], [1e-3, 1e-4, 1e-5, 1e-6, 1e-8, 0.0], 0
 REFERENCE = 1e-13
 i = 0
 while i < len(rest):
@@ -45,9 +43,6 @@ while i < len(rest):
     elif rest[i] == "--reference":
         REFERENCE = float(rest[i + 1])
         i += 2
-    elif rest[i] == "--nested":
-        nested = True
-        i += 1
     else:
         sys.exit(f"unknown argument {rest[i]}\n{__doc__}")
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
@@ -98,14 +93,9 @@ def row(label, data, seconds):
 for tol in tolerances:
     label = f"{tol:g}" if tol > 0 else "default"
     extra = [f"output.fields={FIELDS}"] + ([f"solver.tangent_tolerance={tol}"] if tol > 0 else [])
-    atlas, seconds, data = run(f"tol_{label}", extra)
+    _, seconds, data = run(f"tol_{label}", extra)
     assert np.array_equal(plain["accepted_steps"], data["accepted_steps"])
     row(label, data, seconds)
-    if nested and tol == tolerances[-1]:
-        atlas_n, _, _ = run(f"tol_{label}_nested", extra + ["solver.tangent_substeps_nested=1"])
-        same = subprocess.run([sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "deploy",
-                                                            "atlas_same.py"), atlas, atlas_n], capture_output=True, text=True)
-        print(f"{'':>18} nested substeps: {'the same atlas bit for bit' if same.returncode == 0 else same.stdout.strip()}")
 
 if long_periods > 0:
     _, long_s, long = run("long", [f"output.fields={FIELDS}", f"solver.tangent_tolerance={REFERENCE}",
