@@ -214,10 +214,10 @@ if(ODEATLAS_WITH_CUDA)
   # of 128 threads per multiprocessor (__launch_bounds__), used for batches larger than the GPU
   # holds at once (docs/performance.md).
   set(ODEATLAS_CUDA_MIN_BLOCKS "4" CACHE STRING "Blocks of 128 threads per SM of the occupancy variant of the batch kernels")
-  set(model_cuda_units ${ODEATLAS_MODEL_SOURCES})
-  list(FILTER model_cuda_units INCLUDE REGEX "\\.cu$")
-  set_source_files_properties(${model_cuda_units} PROPERTIES
-                              COMPILE_DEFINITIONS "ODEATLAS_CUDA_MIN_BLOCKS=${ODEATLAS_CUDA_MIN_BLOCKS}")
+  set(ODEATLAS_CUDA_MIN_BLOCKS_VARIATIONAL "3" CACHE STRING "The same for the variational (Lyapunov) batch kernels")
+  # Every unit: the built-in models' kernels and the host side that compiles run-time models'.
+  target_compile_definitions(odeatlas_core PRIVATE ODEATLAS_CUDA_MIN_BLOCKS=${ODEATLAS_CUDA_MIN_BLOCKS}
+                             ODEATLAS_CUDA_MIN_BLOCKS_VARIATIONAL=${ODEATLAS_CUDA_MIN_BLOCKS_VARIATIONAL})
   target_link_libraries(odeatlas_core PUBLIC CUDA::cudart)
   # Models compiled at run time: their kernels through NVRTC (loaded when needed, so odeatlas
   # starts where it is not installed) and the runtime API's libraries.

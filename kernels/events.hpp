@@ -97,10 +97,11 @@ ODEATLAS_HD void cubic_extrema(double b0, double b1, double b2, double b3, doubl
 /// cubic in Bernstein form that equals g along the interpolant for events affine in (t, y)
 /// and follows it to first order otherwise. The cubic lies within the hull of its four
 /// values, so when they all share a sign no dip is possible (two evaluations a step); when
-/// not, its interior extrema become extra points to check (`extra`, 2 where none).
+/// not, its interior extrema become extra points to check (`extra`, 2 where none). Events not
+/// watched get none.
 template <class Model, int N>
 ODEATLAS_HD void dip_points(const Model& m, const ProblemState<Model>& s, const Vec<N>& y1, const Vec<N>& f1,
-                            double h, const FixedArray<double, event_count_v<Model>>& g1,
+                            double h, const EventControl& c, const FixedArray<double, event_count_v<Model>>& g1,
                             FixedArray<double, 2 * event_count_v<Model>>& extra) {
   constexpr int NE = event_count_v<Model>;
   Vec<N> c1, c2;
@@ -112,6 +113,7 @@ ODEATLAS_HD void dip_points(const Model& m, const ProblemState<Model>& s, const 
   ODEATLAS_UNROLL
   for (int e = 0; e < NE; ++e) {
     extra[2 * e] = extra[2 * e + 1] = 2.0;
+    if (!c.watches(e)) continue;
     const double b0 = s.event_value[e], b3 = g1[e];
     const double b1 = m.event(e, s.t + h / 3, c1), b2 = m.event(e, s.t + 2 * h / 3, c2);
     const bool one_sign = (b0 > 0 && b1 > 0 && b2 > 0 && b3 > 0) || (b0 < 0 && b1 < 0 && b2 < 0 && b3 < 0);
@@ -124,7 +126,7 @@ ODEATLAS_HD void dip_points(const Model& m, const ProblemState<Model>& s, const 
 /// through zero (dip_points), and at the end, up to the first interval that holds a
 /// triggering crossing (every event's crossing in that interval is located). Non-triggering
 /// crossings only flip the tracked side. g_end and side_end describe the end of the step
-/// when nothing triggered.
+/// when nothing triggered. Events not watched (EventControl::watched) are not looked at.
 template <class Method, class Model, int N>
 ODEATLAS_HD EventHits<event_count_v<Model>> scan_events(const Model& m, const ProblemState<Model>& s,
                                  const ContinuousExtension<Method, N>& ext, const Vec<N>& y1,
@@ -148,9 +150,9 @@ ODEATLAS_HD EventHits<event_count_v<Model>> scan_events(const Model& m, const Pr
   const double width = c.time_tolerance * max_value(1.0, abs_value(s.t)) / h;
   FixedArray<double, NE> g1;
   ODEATLAS_UNROLL
-  for (int e = 0; e < NE; ++e) g1[e] = m.event(e, s.t + h, y1);
+  for (int e = 0; e < NE; ++e) g1[e] = c.watches(e) ? m.event(e, s.t + h, y1) : 0.0;
   FixedArray<double, 2 * NE> extra;
-  dip_points(m, s, y1, ext.f1, h, g1, extra);
+  dip_points(m, s, y1, ext.f1, h, c, g1, extra);
   const int points = c.probes + 1;
   int j = 1;
   double theta_done = 0.0;
@@ -170,6 +172,7 @@ ODEATLAS_HD EventHits<event_count_v<Model>> scan_events(const Model& m, const Pr
     else ext.eval(theta, yj);
     ODEATLAS_UNROLL
     for (int e = 0; e < NE; ++e) {
+      if (!c.watches(e)) continue;  // its value and side stay as they were: never read
       const double g = last ? g1[e] : m.event(e, s.t + theta * h, yj);
       if (last) g_end[e] = g;
       const signed char side = side_end[e];

@@ -82,7 +82,7 @@ ODEATLAS_HD bool handle_events(const Model& m, ProblemState<Model>& s,
   ODEATLAS_UNROLL
   for (int k = 0; k < NE; ++k) {
     if (!fires[k]) {
-      classify_event(m, s, k, c, side_unknown);
+      if (c.watches(k)) classify_event(m, s, k, c, side_unknown);
     } else if (!changed) {
       s.event_value[k] = m.event(k, s.t, s.y);  // a pure detection: the crossing goes on
       s.event_side[k] = arrival[k];

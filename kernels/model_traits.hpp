@@ -40,6 +40,10 @@ struct EventSpec {
   const char* name;
   Direction direction;
   const char* description;
+  /// false: a pure detection, whose affect leaves the state as it is (a Poincare plane, a
+  /// turning point). A job that neither stops at nor records such an event does not look for it
+  /// (solver setting watch_all_events; watched_events in src/backends/batch_setup.hpp).
+  bool changes_state = true;
 };
 
 namespace detail {

@@ -88,6 +88,10 @@ ODEATLAS_HD T& observer(Observers<Head, Tail...>& obs) {
   else return observer<T>(obs.tail);
 }
 
+// The observers that work on every step (below, and SlowestPassage) have `enabled`: true when
+// used alone, and in a batch whether the job records their output (start). A job's other
+// observers then cost their steps nothing but one uniform branch.
+
 /// Running maximum and minimum of the first M components (the system's own: a variational
 /// run's tangent vector has no extrema worth keeping) over the recorded part of the run (every
 /// accepted step and section sample after the transient), and when each maximum was first
@@ -99,8 +103,9 @@ struct RunningExtrema : ObserverBase {
   Vec<M> min;
   Vec<M> time_of_max;
   bool seen = false;
+  bool enabled = true;
   ODEATLAS_HD void on_step(double t, const Vec<N>& y, const Vec<N>&, bool recording) {
-    if (!recording) return;
+    if (!enabled || !recording) return;
     ODEATLAS_UNROLL
     for (int i = 0; i < M; ++i) {
       const bool higher = !seen || y[i] > max[i];
@@ -109,6 +114,9 @@ struct RunningExtrema : ObserverBase {
       min[i] = (!seen || y[i] < min[i]) ? y[i] : min[i];
     }
     seen = true;
+  }
+  ODEATLAS_HD void start(const BatchView& v, long long, const Protocol&) {
+    enabled = v.get<Output::maxima>() || v.get<Output::minima>() || v.get<Output::time_of_max>();
   }
   template <class Model>
   ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<Model>&, const Protocol&) const {
@@ -191,8 +199,9 @@ template <int N>
 struct MaximumThenMinimum : ObserverBase {
   double max = 0, min_after = 0;
   bool seen = false;
+  bool enabled = true;
   ODEATLAS_HD void on_step(double, const Vec<N>& y, const Vec<N>&, bool recording) {
-    if (!recording) return;
+    if (!enabled || !recording) return;
     if (!seen || y[0] > max) {
       max = y[0];
       min_after = y[0];
@@ -201,6 +210,7 @@ struct MaximumThenMinimum : ObserverBase {
       min_after = y[0];
     }
   }
+  ODEATLAS_HD void start(const BatchView& v, long long, const Protocol&) { enabled = v.get<Output::collapse>() != nullptr; }
   template <class Model>
   ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<Model>&, const Protocol&) const {
     if (double* out = v.get<Output::collapse>()) {
@@ -222,8 +232,9 @@ struct TurnCounter : ObserverBase {
   double extreme = 0;
   int direction = 0;  ///< +1 rising, -1 falling, 0 not known yet (a maximum needs a rise first)
   bool seen = false;
+  bool enabled = true;
   ODEATLAS_HD void on_step(double, const Vec<N>& y, const Vec<N>&, bool recording) {
-    if (!recording) return;
+    if (!enabled || !recording) return;
     const double v = y[0];
     if (!seen) {
       extreme = v;
@@ -239,7 +250,10 @@ struct TurnCounter : ObserverBase {
       extreme = v;
     }
   }
-  ODEATLAS_HD void start(const BatchView& v, long long, const Protocol&) { hysteresis = v.winding_hysteresis; }
+  ODEATLAS_HD void start(const BatchView& v, long long, const Protocol&) {
+    hysteresis = v.winding_hysteresis;
+    enabled = v.get<Output::winding>() != nullptr;
+  }
   /// Turns per whole section period recorded (NaN: none recorded).
   template <class Model>
   ODEATLAS_HD void store(const BatchView& v, long long i, const ProblemState<Model>& s, const Protocol& p) const {

@@ -20,6 +20,10 @@ struct EventControl {
   double chatter_interval = 1e-9;
   /// ... this many times in a row end the problem with status chatter.
   int chatter_count = 3;
+  /// Bit e set: event e is looked for. An event not watched is never found, so never fires
+  /// (resolved for a batch by watched_events, src/backends/batch_setup.hpp).
+  unsigned watched = ~0u;
+  ODEATLAS_HD bool watches(int e) const { return (watched >> e) & 1u; }
 };
 
 template <int N>

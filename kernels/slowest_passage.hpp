@@ -16,7 +16,7 @@ namespace odeatlas {
 template <class Model>
 struct SlowestPassage : ObserverBase {
   static constexpr int N = Model::dimension;
-  bool enabled = false;  ///< false: not recorded
+  bool enabled = true;  ///< in a batch: min_speed is recorded (start)
   double speed = INFINITY;
   ODEATLAS_HD void on_step(double, const Vec<N>&, const Vec<N>& f, bool recording) {
     if (!enabled || !recording) return;

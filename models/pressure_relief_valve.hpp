@@ -23,7 +23,7 @@ struct PressureReliefValve {
   };
   static constexpr EventSpec events[] = {
       {"impact", Direction::falling, "y1 falls through 0 (the seat); affect y2 -> -r y2 (eq. 34)"},
-      {"turn", Direction::rising, "y2 rises through 0: a minimum of y1 (a grazing when y1 ~ 0); no affect"},
+      {"turn", Direction::rising, "y2 rises through 0: a minimum of y1 (a grazing when y1 ~ 0); no affect", false},
   };
 
   double kappa, delta, beta, q, r;

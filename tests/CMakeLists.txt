@@ -14,6 +14,7 @@ add_executable(test_kernels
   kernels/test_root_finder.cpp
   kernels/test_sections.cpp
   kernels/test_status.cpp
+  kernels/test_step_control.cpp
   kernels/test_tangent.cpp)
 target_link_libraries(test_kernels PRIVATE odeatlas_kernels GTest::gtest_main)
 target_compile_options(test_kernels PRIVATE -Wall -Wextra)

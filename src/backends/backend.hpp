@@ -28,6 +28,9 @@ struct SolverOptions {
   /// The tangent vector's error tolerance relative to |w| (Lyapunov exponents; kernels/
   /// tangent_substeps.hpp); 0: resolved_tangent_tolerance's default.
   double tangent_tolerance = 0.0;
+  /// Look for every event of the model, also the pure detections a batch neither stops at nor
+  /// records (watched_events, src/backends/batch_setup.hpp).
+  bool watch_all_events = false;
 };
 
 /// The default tangent tolerance is never tighter than this (resolved_tangent_tolerance).

@@ -9,6 +9,7 @@
 #include "kernels/batch.hpp"
 #include "kernels/tangent.hpp"
 #include "src/backends/backend.hpp"
+#include "src/backends/watched_events.hpp"
 #include "src/util/huge_pages.hpp"
 
 namespace odeatlas {
@@ -70,6 +71,15 @@ SolverSettings<Model::dimension> make_settings(const SolverOptions& o) {
   s.events = o.events;
   s.fixed_step = o.fixed_step;
   s.max_steps = o.max_steps;
+  return s;
+}
+
+/// A batch's settings: make_settings's, with the events it watches (watched_events.hpp).
+template <class Model>
+SolverSettings<Model::dimension> batch_settings(const BatchRequest& rq) {
+  SolverSettings<Model::dimension> s = make_settings<Model>(rq.solver);
+  if constexpr (event_count_v<Model> > 0)
+    s.events.watched = watched_events(Model::events, event_count_v<Model>, rq.solver, rq.outputs, rq.protocol);
   return s;
 }
 

@@ -17,7 +17,7 @@ namespace odeatlas {
 
 template <class Method, class Model>
 void cpu_batch(const BatchRequest& rq, BatchResult& r, int threads) {
-  const auto settings = make_settings<Model>(rq.solver);
+  const auto settings = batch_settings<Model>(rq);
   std::vector<double> y0_storage, coefficient_storage;
   const std::vector<double>& y0 = initial_states<Model>(rq, y0_storage);
   std::vector<double> work;

@@ -72,7 +72,7 @@ void cuda_batch_with(const Kernels& kernels, const BatchRequest& rq, BatchResult
     if (counters) counters->start();
     check_cuda(cudaEventRecord(begin, ctx.stream), "cudaEventRecord");
     Protocol protocol = rq.protocol;
-    SolverSettings<Model::dimension> settings = make_settings<Model>(rq.solver);
+    SolverSettings<Model::dimension> settings = batch_settings<Model>(rq);
     void* arguments[] = {&v, &protocol, &settings, &queue};
     check_cuda(cudaLaunchKernel(kernel, dim3(static_cast<unsigned>(blocks)), dim3(threads_per_block), arguments, 0, ctx.stream),
                "batch kernel launch");

@@ -12,12 +12,13 @@ namespace odeatlas {
 /// The kernels nvcc compiled for a built-in model.
 template <class Method, class Model>
 struct CompiledKernels {
+  static constexpr int occupancy = occupancy_blocks(is_tangent<Model>::value);
   BatchKernels batch(Transient t, int) const {
     if (t == Transient::early_stop)
       return {reinterpret_cast<const void*>(&batch_kernel<Method, Model, 1, Transient::early_stop>),
-              reinterpret_cast<const void*>(&batch_kernel<Method, Model, occupancy_min_blocks, Transient::early_stop>)};
+              reinterpret_cast<const void*>(&batch_kernel<Method, Model, occupancy, Transient::early_stop>)};
     return {reinterpret_cast<const void*>(&batch_kernel<Method, Model, 1, Transient::fixed>),
-            reinterpret_cast<const void*>(&batch_kernel<Method, Model, occupancy_min_blocks, Transient::fixed>)};
+            reinterpret_cast<const void*>(&batch_kernel<Method, Model, occupancy, Transient::fixed>)};
   }
   const void* trace(int) const { return reinterpret_cast<const void*>(&trace_kernel<Method, Model>); }
 };

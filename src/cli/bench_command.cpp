@@ -157,8 +157,8 @@ Work work_of(const Job& job, const ScanSpace& space) {
 
 /// `[bench] projects`: the full job's time at the rates its sample ran at, on one device and on
 /// `gpus` (linear scaling: tiles are independent).
-std::string projection(const std::string& sample_name, const Job& full, const Work& sample, double kernel_s, double run_s,
-                       int gpus) {
+std::string projection(const std::string& sample_name, const Job& sample_job, const Job& full, const Work& sample,
+                       double kernel_s, double run_s, int gpus) {
   const ScanSpace space(full);
   const Work w = work_of(full, space);
   std::string out = fmt::format("projection of {} from {}: {} problems, {:.3e} {}\n", full.source, sample_name,
@@ -172,9 +172,23 @@ std::string projection(const std::string& sample_name, const Job& full, const Wo
   };
   line("kernel", kernel_s);
   if (!std::isnan(run_s)) line("end-to-end (run s)", run_s);
-  if (full.protocol.early_stop.window > 0)
+  const Protocol &mine = sample_job.protocol, &theirs = full.protocol;
+  const bool sample_stops_early = mine.early_stop.window > 0;
+  if (theirs.early_stop.window > 0 && !sample_stops_early)
     out += "  the full job ends transients early (protocol.early_stop) and its sample does not measure that: the fixed "
            "protocol's time, an upper bound\n";
+  if (sample_stops_early) {
+    // The saving depends on the transient's length and on the mix of problems: a sample that
+    // stops early projects only at the full job's own periods.
+    if (mine.transient_periods == theirs.transient_periods && mine.recorded_periods == theirs.recorded_periods)
+      out += "  the sample ends transients early (protocol.early_stop) at the full job's periods: the full job's time "
+             "with early stop, at the sample's mix of problems (one batch: one tail of its slowest problems; the full "
+             "job's tiles have one each)\n";
+    else
+      out += fmt::format("  the sample ends transients early at {} + {} periods, the full job has {} + {}: the saving "
+                         "does not scale, the projection is not the full job's time\n",
+                         mine.transient_periods, mine.recorded_periods, theirs.transient_periods, theirs.recorded_periods);
+  }
   return out;
 }
 
@@ -253,7 +267,7 @@ int run_bench(const BenchArguments& a) {
                one_decimal(r.fp64_pipe_utilisation), check);
     std::fflush(stdout);
     if (!job.projects.empty())
-      projections += projection(std::filesystem::path(path).stem().string(), w.full, work, r.kernel_seconds, run, a.gpus);
+      projections += projection(std::filesystem::path(path).stem().string(), job, w.full, work, r.kernel_seconds, run, a.gpus);
   }
   fmt::print("\nkernel s: the integration (GPU: the kernel, transfers excluded); batch s: with transfers;\n"
              "run s: `odeatlas run` with the atlas written (whole process); prob-per/s: forcing periods per\n"

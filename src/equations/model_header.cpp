@@ -426,7 +426,8 @@ std::string model_header(const EquationModel& m, const Specialization& s) {
   if (!m.events.empty()) {
     h << "  static constexpr EventSpec events[] = {\n";
     for (const EquationEvent& e : m.events)
-      h << "      {" << quoted(e.name) << ", " << direction_name(e.direction) << ", " << quoted(e.description) << "},\n";
+      h << "      {" << quoted(e.name) << ", " << direction_name(e.direction) << ", " << quoted(e.description) << ", "
+        << (e.affect.empty() ? "false" : "true") << "},\n";
     h << "  };\n";
   }
   const std::vector<std::size_t> coefficients = w.coefficients();

@@ -117,6 +117,12 @@ const FieldSpec& field_spec(Field f) { return field_table()[static_cast<std::siz
 
 const char* field_name(Field f) { return field_spec(f).name; }
 
+OutputSet field_outputs(const std::vector<Field>& fields) {
+  OutputSet outputs = always_recorded;
+  for (Field f : fields) outputs.add(field_spec(f).outputs);
+  return outputs;
+}
+
 const FieldSpec* find_field(const std::string& name) {
   for (const FieldSpec& f : field_table())
     if (name == f.name) return &f;

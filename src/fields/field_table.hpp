@@ -66,6 +66,8 @@ struct FieldSpec {
 const std::vector<FieldSpec>& field_table();
 const FieldSpec& field_spec(Field f);
 const char* field_name(Field f);
+/// What a batch must record for these fields, always_recorded included.
+OutputSet field_outputs(const std::vector<Field>& fields);
 /// The field of that name; nullptr when there is none.
 const FieldSpec* find_field(const std::string& name);
 /// The names of a field's trailing dimensions (and of their coordinate variables), in order.

@@ -8,6 +8,8 @@
 #include <set>
 #include <sstream>
 
+#include "src/backends/watched_events.hpp"
+#include "src/fields/field_table.hpp"
 #include "src/model_catalog.hpp"
 #include "src/scan/counter_rng.hpp"
 #include "src/util/hash.hpp"
@@ -54,7 +56,9 @@ std::string solver_description(const SolverOptions& o, bool six_decimals) {
                 o.control.min_growth, o.control.max_growth, o.control.min_step, o.control.max_step,
                 o.control.initial_step, o.max_steps, o.events.time_tolerance, o.events.surface_tolerance,
                 o.events.probes, o.events.chatter_interval, o.events.chatter_count);
-  return buf;
+  // Named only when single (the default since 2026-12-22): an atlas of the double form, all
+  // before it, keeps the words it was made with.
+  return std::string(buf) + (o.control.double_precision_factor ? "" : " step_factor=single");
 }
 
 std::string resolved_settings(const Job& job) {
@@ -70,7 +74,7 @@ std::string resolved_settings(const Job& job) {
     << " event_time_tolerance=" << exact(o.events.time_tolerance)
     << " event_surface_tolerance=" << exact(o.events.surface_tolerance) << " event_probes=" << o.events.probes
     << " chatter_interval=" << exact(o.events.chatter_interval) << " chatter_count=" << o.events.chatter_count
-    << " t0=" << exact(p.t0) << " t_end=" << exact(p.t_end) << " section_period=" << exact(p.section_period)
+    << (o.control.double_precision_factor ? "" : " step_factor=single") << " t0=" << exact(p.t0) << " t_end=" << exact(p.t_end) << " section_period=" << exact(p.section_period)
     << " global_section=" << job.global_section << " transient_periods=" << p.transient_periods
     << " recorded_periods=" << p.recorded_periods << " stop_event=" << p.stop_event << " stop_count=" << p.stop_count
     << " early_stop_window=" << e.window << " early_stop_max_period=" << e.max_period
@@ -80,6 +84,14 @@ std::string resolved_settings(const Job& job) {
     << " winding_hysteresis=" << exact(job.winding_hysteresis);
   if (std::find(job.fields.begin(), job.fields.end(), Field::lyapunov) != job.fields.end())  // other jobs do not use it
     s << " tangent_tolerance=" << exact(resolved_tangent_tolerance(job.solver, static_cast<int>(job.initial_state.size())));
+  // Named only when some are left out: where every event is watched, the words (and so the
+  // resume of an atlas from a build before the choice existed) stay as they were.
+  const std::vector<EventSpec>& events = find_model(job.model).events;
+  const unsigned watched = watched_events(events.data(), static_cast<int>(events.size()), o, field_outputs(job.fields), p);
+  std::string unwatched;
+  for (std::size_t e = 0; e < events.size(); ++e)
+    if (!((watched >> e) & 1u)) unwatched += (unwatched.empty() ? "" : ",") + std::string(events[e].name);
+  if (!unwatched.empty()) s << " unwatched_events=" << unwatched;
   return s.str();
 }
 

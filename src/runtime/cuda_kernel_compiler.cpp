@@ -30,6 +30,7 @@ std::vector<std::string> options(const Toolchain& t) {
           "-default-device",
           "--ptxas-options=-v",
           "-DODEATLAS_CUDA_MIN_BLOCKS=" + std::to_string(occupancy_min_blocks),
+          "-DODEATLAS_CUDA_MIN_BLOCKS_VARIATIONAL=" + std::to_string(variational_occupancy_min_blocks),
           "-I" + t.include_dir + "/src/runtime/nvrtc_std",
           "-I" + t.cuda_include_dir + "/cccl",
           "-I" + t.cuda_include_dir,
@@ -105,10 +106,11 @@ std::vector<std::string> all_kernel_expressions(const std::string& type, bool va
   std::vector<std::string> out;
   AllMethods::for_each([&](auto method) {
     const std::string m = decltype(method)::type::cxx_type;
-    for (const std::string& model : variational ? std::vector<std::string>{type, "odeatlas::Tangent<" + type + ">"}
-                                                : std::vector<std::string>{type})
+    for (const bool tangent : variational ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
+      const std::string model = tangent ? "odeatlas::Tangent<" + type + ">" : type;
       for (const char* transient : {"fixed", "early_stop"})
-        for (const int blocks : {1, occupancy_min_blocks}) out.push_back(batch_kernel_expression(m, model, blocks, transient));
+        for (const int blocks : {1, occupancy_blocks(tangent)}) out.push_back(batch_kernel_expression(m, model, blocks, transient));
+    }
     out.push_back(trace_kernel_expression(m, type));
   });
   return out;

@@ -36,7 +36,7 @@ struct LoadedKernels {
     const std::string model = KernelTypeName<Model>::get(), transient = t == Transient::early_stop ? "early_stop" : "fixed";
     const std::vector<const void*> k = RuntimeCudaModel::source->kernels(
         device, {batch_kernel_expression(Method::cxx_type, model, 1, transient),
-                 batch_kernel_expression(Method::cxx_type, model, occupancy_min_blocks, transient)});
+                 batch_kernel_expression(Method::cxx_type, model, occupancy_blocks(is_tangent<Model>::value), transient)});
     return {k.at(0), k.at(1)};
   }
   const void* trace(int device) const {

@@ -8,8 +8,7 @@ BatchRequest batch_request(const Job& job) {
   rq.model = job.model;
   rq.solver = job.solver;
   rq.protocol = job.protocol;
-  rq.outputs = always_recorded;
-  for (Field f : job.fields) rq.outputs.add(field_spec(f).outputs);
+  rq.outputs = field_outputs(job.fields);
   rq.section_points = job.section_points;
   rq.max_period = job.max_period;
   rq.period_tolerance = job.period_tolerance;

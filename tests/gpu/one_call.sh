@@ -1,22 +1,25 @@
 #!/bin/bash
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
-# most wanted first (issue 41's order):
+# most wanted first (issue 41's remaining items, in its order):
+#   prv       the valve's kernel (bench) at the defaults and with each of the 2026-12-22 changes
+#             set back (the step factor's power in double, every event watched, both), at 0
+#             and 3 event probes, and the variants' builds (VARIANTS: bin/odeatlas_mb*, e.g.
+#             odeatlas_mb6_* with 6 blocks/SM); its whole process (3 runs)
+#   test_gpu  the CUDA-vs-CPU suite
 #   tangent   the variational kernels: km_dual_4_3 and km_campaign_sample (bench, kernel
-#             times) at the default tangent tolerance and at the former default (1e-9 for
-#             these 1e-10 jobs), and the variants' builds (VARIANTS: bin/odeatlas_mb*, e.g.
-#             d500e6d, the last build before the tangent's own test); TANGENT_RUNS for others
-#   test_gpu  the CUDA-vs-CPU suite (the new step loop on the GPU)
+#             times) at the defaults, with the step factor in double, and the variants whose
+#             name holds "var" (another variational register budget); TANGENT_RUNS for others
+#   early_campaign  km_campaign_sample at the paper's 2048 + 8192 periods with early stop, one
+#             batch: the campaign's projection with early stop
+#   ncu       FP64 pipe utilisation of km_single_frequency_filled and of km_dual_4_3's tangent kernel
 #   bench     the benchmark table without FP64 counters (bench_run.sh), the valve, single
 #             frequency, the model as equations and as a model file, CPU check of 8
-#   prv       the valve's whole process (3 runs, kernel time from the debug log) and its kernel
-#             at 0, 1 and 3 event probes
 #   campaign  the paper campaign's (4, 3) slice, shortened to 4 + 4 periods, in tiles of 4,096
 #             against 65,536 (the job as written since 2026-12-22)
 #   early     early stop at the paper's 2048-period transient on the demo campaign's problems
 #             at the campaign's tolerance (sized to finish in a minute; the CPU's atlas of the
 #             same job is in docs/validation.md's numbers)
-#   ncu       FP64 pipe utilisation of km_single_frequency_filled and of km_dual_4_3's tangent kernel
 #   then      models compiled at run time (runtime_models.sh), --workers 1 against 2, two ranks
 #             sharing the GPU with one killed (ranks_one_gpu.sh), Nsight Compute's sections of
 #             the valve's kernel, the warp model's check (warps).
@@ -74,32 +77,56 @@ tangent() {
     return
   fi
   echo "== HEAD, defaults"; bench_rows odeatlas "${jobs[@]}"
-  for exe in $(cd "$(dirname "$(command -v odeatlas)")" && ls odeatlas_mb* 2>/dev/null); do
+  echo "== HEAD, solver.double_precision_step_factor=1 (the step factor before 2026-12-22's afternoon)"
+  bench_rows odeatlas "${jobs[@]}" --set solver.double_precision_step_factor=1
+  for exe in $(cd "$(dirname "$(command -v odeatlas)")" && ls odeatlas_mb*var* 2>/dev/null); do
     for job in "${jobs[@]}"; do  # one job a run: an older build may refuse a newer job file
       echo "== $exe $job"; bench_rows "$exe" "$job"
     done
   done
-  echo "== HEAD, solver.tangent_tolerance=1e-9 (the former default here)"
-  bench_rows odeatlas "${jobs[@]}" --set solver.tangent_tolerance=1e-9
 }
 export -f timed bench_rows tangent
-part tangent timeout 200 bash -c tangent >"$R/tangent.txt" 2>&1
-part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
-part bench env CHECK=8 timeout 100 bash "$here/bench_run.sh" "$B" jobs/bench/prv_grazing_k1.toml \
-  jobs/bench/km_single_frequency_filled.toml jobs/bench/km_single_frequency.toml \
-  jobs/bench/km_single_frequency_equations.toml jobs/bench/km_single_frequency_model_file.toml >"$R/bench_log.txt" 2>&1
 prv() {
-  for i in 1 2 3; do
-    timed odeatlas run jobs/bench/prv_grazing_k1.toml --out /tmp/prv$i.h5 --backend cuda --progress-interval 0 \
-      --log-level debug 2>&1 | grep --line-buffered -E "kernel|wall|scan complete|error"
+  local job=jobs/bench/prv_grazing_k1.toml
+  echo "== HEAD, defaults (step factor in single, turn not watched, 1 probe)"; bench_rows odeatlas $job
+  echo "== solver.double_precision_step_factor=1"; bench_rows odeatlas $job --set solver.double_precision_step_factor=1
+  echo "== solver.watch_all_events=1"; bench_rows odeatlas $job --set solver.watch_all_events=1
+  echo "== both (the valve's path before 2026-12-22's afternoon)"
+  bench_rows odeatlas $job --set solver.double_precision_step_factor=1 --set solver.watch_all_events=1
+  for n in 0 3; do
+    echo "== event_probes $n (default 1)"; bench_rows odeatlas $job --set solver.event_probes=$n
   done
-  for n in 0 1 3; do
-    echo "== event_probes $n (default 1)"
-    bench_rows odeatlas jobs/bench/prv_grazing_k1.toml --set solver.event_probes=$n
+  for exe in $(cd "$(dirname "$(command -v odeatlas)")" && ls odeatlas_mb* 2>/dev/null | grep -v var); do
+    echo "== $exe defaults, then event_probes 0"; bench_rows "$exe" $job; bench_rows "$exe" $job --set solver.event_probes=0
+  done
+  echo "== HEAD again"; bench_rows odeatlas $job
+  for i in 1 2 3; do
+    timed odeatlas run $job --out /tmp/prv$i.h5 --backend cuda --progress-interval 0 \
+      --log-level debug 2>&1 | grep --line-buffered -E "kernel|wall|scan complete|error"
   done
 }
 export -f prv
-part prv timeout 40 bash -c prv >"$R/prv.txt" 2>&1
+part prv timeout 90 bash -c prv >"$R/prv.txt" 2>&1
+part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
+part tangent timeout 200 bash -c tangent >"$R/tangent.txt" 2>&1
+early_campaign() {  # about 2-3 minutes on an H100 (estimate: 10 % of problems run all 10,240 periods)
+  bench_rows odeatlas jobs/bench/km_campaign_sample.toml --set protocol.transient_periods=2048 \
+    --set protocol.recorded_periods=8192 --set protocol.early_stop=true
+}
+export -f early_campaign
+part early_campaign timeout 330 bash -c early_campaign >"$R/early_campaign.txt" 2>&1
+ncu_parts() {
+  bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_single_frequency_filled.toml \
+    --set protocol.transient_periods=16 --set protocol.recorded_periods=8
+  bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
+    --set protocol.transient_periods=8 --set protocol.recorded_periods=4
+}
+export -f ncu_parts
+export here B
+part ncu timeout 90 bash -c ncu_parts >/dev/null 2>&1
+part bench env CHECK=8 timeout 100 bash "$here/bench_run.sh" "$B" jobs/bench/prv_grazing_k1.toml \
+  jobs/bench/km_single_frequency_filled.toml jobs/bench/km_single_frequency.toml \
+  jobs/bench/km_single_frequency_equations.toml jobs/bench/km_single_frequency_model_file.toml >"$R/bench_log.txt" 2>&1
 campaign() {
   for tile in 4096 65536; do
     echo "== the campaign's (4, 3) slice, 4 + 4 periods, tiles of $tile"
@@ -120,15 +147,6 @@ early() {
 }
 export -f early
 part early timeout 75 bash -c early >"$R/early.txt" 2>&1
-ncu_parts() {
-  bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_single_frequency_filled.toml \
-    --set protocol.transient_periods=16 --set protocol.recorded_periods=8
-  bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
-    --set protocol.transient_periods=8 --set protocol.recorded_periods=4
-}
-export -f ncu_parts
-export here B
-part ncu timeout 90 bash -c ncu_parts >/dev/null 2>&1
 part runtime timeout 120 bash "$here/runtime_models.sh" "$B" >"$R/runtime_models.txt" 2>&1
 workers() {
   for w in 1 2; do

@@ -89,6 +89,28 @@ TEST(Events, DirectionFiltering) {
   for (const auto& row : any) EXPECT_NEAR(row.y[0], 0.3, 1e-9);
 }
 
+TEST(Events, AnEventNotWatchedIsNeverFound) {
+  // DirectionFiltering's orbit with only "up" watched: its crossings as there, none of the others.
+  Protocol p;
+  p.t_end = 20.0;
+  SolverSettings<2> cfg = tolerances<2>(1e-12, 1e-12);
+  cfg.events.watched = 1u << 1;
+  const auto r = run<CashKarp45, LevelCrossings>({0.3}, {1.0, 0.0}, p, cfg);
+  ASSERT_EQ(r.state.status, Status::completed);
+  EXPECT_TRUE(r.log.of_kind(0).empty());
+  EXPECT_TRUE(r.log.of_kind(2).empty());
+  const auto up = r.log.of_kind(1);
+  ASSERT_EQ(up.size(), 3u);
+  for (std::size_t k = 0; k < up.size(); ++k) EXPECT_NEAR(up[k].t, 2 * pi - std::acos(0.3) + 2 * pi * k, 1e-9);
+  EXPECT_EQ(r.state.event_count[0] + r.state.event_count[2], 0);
+  // Nothing watched: no landing splits a step, so the steps are those of the model without events.
+  cfg.events.watched = 0;
+  const auto none = run<CashKarp45, LevelCrossings>({0.3}, {1.0, 0.0}, p, cfg);
+  EXPECT_TRUE(none.log.of_kind(0).empty() && none.log.of_kind(1).empty() && none.log.of_kind(2).empty());
+  EXPECT_LT(none.state.accepted, r.state.accepted);
+  EXPECT_NEAR(none.state.y[0], std::cos(20.0), 1e-9);
+}
+
 TEST(Events, StopAfterTheNthOccurrence) {
   Protocol p;
   p.t_end = 100.0;

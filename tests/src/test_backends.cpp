@@ -9,9 +9,11 @@
 #include "kernels/methods/all_methods.hpp"
 #include "models/bouncing_ball.hpp"
 #include "models/lorenz.hpp"
+#include "models/pressure_relief_valve.hpp"
 #include "src/backends/model_entry.hpp"
 #include "src/model_description.hpp"
 #include "src/backends/backend.hpp"
+#include "src/backends/watched_events.hpp"
 #include "tests/kernels/test_support.hpp"
 
 namespace odeatlas {
@@ -113,6 +115,59 @@ TEST(CpuBackend, BatchEqualsDirectIntegrationAndCountsEvents) {
     EXPECT_EQ(r.get<Output::event_counts>()[i], direct.state.event_count[0]);
     EXPECT_GT(r.get<Output::event_counts>()[i], 1);
   }
+}
+
+TEST(Backends, WatchedEventsAreThoseTheBatchNeeds) {
+  const auto& events = models::PressureReliefValve::events;  // impact (an affect), turn (none)
+  auto mask = [&](OutputSet outputs, int stop_event, bool all = false) {
+    SolverOptions o;
+    o.watch_all_events = all;
+    Protocol p;
+    p.stop_event = stop_event;
+    return watched_events(events, 2, o, outputs, p);
+  };
+  EXPECT_EQ(mask({Output::status, Output::event_state}, 0), 1u);  // the grazing protocol
+  EXPECT_EQ(mask({Output::status}, -1), 1u);                     // the impact law is the dynamics
+  EXPECT_EQ(mask({Output::status}, 1), 3u);                      // stopping at a turn
+  EXPECT_EQ(mask({Output::status, Output::event_counts}, 0), ~0u);
+  EXPECT_EQ(mask({Output::status, Output::event_time}, -1), ~0u);  // the last of any event
+  EXPECT_EQ(mask({Output::status}, 0, true), ~0u);
+}
+
+TEST(CpuBackend, AnUnwatchedDetectionChangesOnlyWhereItsLandingsWere) {
+  // The grazing protocol over a few initial velocities: without "turn" the impact states are
+  // those with it to the tolerance, in fewer steps (no landings on turns).
+  BatchRequest rq;
+  rq.model = "pressure_relief_valve";
+  rq.solver.rtol = {1e-10};
+  rq.solver.atol = {1e-10};
+  rq.protocol.t_end = 200.0;
+  rq.protocol.stop_event = 0;
+  rq.protocol.stop_count = 2;
+  rq.outputs = {Output::status, Output::event_state};
+  const int n = 64;
+  rq.count = n;
+  for (double p : {1.25, 10.0, 20.0, 0.3, 0.8})
+    for (int i = 0; i < n; ++i) rq.params.push_back(p);
+  rq.y0.assign(3 * n, 0.0);
+  for (int i = 0; i < n; ++i) {
+    rq.y0[n + i] = double(i) / (n - 1);   // y2 in [0, 1]
+    rq.y0[2 * n + i] = 7.5 + 2.5 * i / n;  // y3 in [7.5, 10)
+  }
+  BatchResult lean, all;
+  make_cpu_backend()->run(rq, lean);
+  rq.solver.watch_all_events = true;
+  make_cpu_backend()->run(rq, all);
+  long long lean_steps = 0, all_steps = 0;
+  for (int i = 0; i < n; ++i) {
+    EXPECT_EQ(lean.get<Output::status>()[i], static_cast<int>(Status::event_limit));
+    EXPECT_EQ(lean.get<Output::status>()[i], all.get<Output::status>()[i]);
+    for (int c = 0; c < 3; ++c)
+      EXPECT_NEAR(lean.get<Output::event_state>()[c * n + i], all.get<Output::event_state>()[c * n + i], 1e-9) << i;
+    lean_steps += lean.get<Output::accepted>()[i];
+    all_steps += all.get<Output::accepted>()[i];
+  }
+  EXPECT_LT(lean_steps, all_steps);
 }
 
 TEST(CpuBackend, TraceRowsAndCut) {

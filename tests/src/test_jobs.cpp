@@ -177,6 +177,31 @@ TEST(ResolvedSettings, FillInDefaultsExactlyAndNameWhatDiffers) {
   EXPECT_EQ(settings_difference("method=dopri5", "method=dopri5 max_steps=5"), "max_steps: atlas (none), this build 5");
 }
 
+TEST(ResolvedSettings, NameTheEventsLeftOutAndTheStepFactorsPrecision) {
+  // The valve's grazing protocol: "turn" (a pure detection) is neither its stopping event nor
+  // recorded, so it is left out, and said so; event_counts records every event.
+  const std::string valve = R"(model = "pressure_relief_valve"
+[[axes]]
+name = "y2"
+linspace = [0.0, 1.0, 3]
+[protocol]
+t_end = 200.0
+stop_event = "impact"
+stop_count = 2
+[output]
+fields = ["status", "event_state"]
+)";
+  const Job job = parse_job(valve, "valve.toml");
+  const std::string mine = resolved_settings(job);
+  EXPECT_NE(mine.find(" unwatched_events=turn"), std::string::npos) << mine;
+  EXPECT_NE(mine.find(" step_factor=single "), std::string::npos) << mine;
+  for (const char* set : {"solver.watch_all_events=1", "output.fields=[\"status\", \"event_counts\"]"})
+    EXPECT_EQ(resolved_settings(parse_job(valve, "valve.toml", {set})).find("unwatched_events"), std::string::npos) << set;
+  const std::string exact = resolved_settings(parse_job(valve, "valve.toml", {"solver.double_precision_step_factor=1"}));
+  EXPECT_EQ(exact.find("step_factor="), std::string::npos) << exact;  // the words of atlases before the choice
+  EXPECT_EQ(settings_difference(exact, mine), "step_factor: atlas (none), this build single");
+}
+
 TEST(ScanSpace, TilesCoverEveryProblemOnce) {
   for (long long tile_size : {1LL, 4LL, 7LL, 15LL, 100LL}) {
     Job j = parse_job(base, "job.toml", {"output.tile_size=" + std::to_string(tile_size)});
