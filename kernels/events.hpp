@@ -147,7 +147,6 @@ ODEATLAS_HD EventHits<event_count_v<Model>> scan_events(const Model& m, const Pr
   EventHits<NE> hit;
   ODEATLAS_UNROLL
   for (int e = 0; e < NE; ++e) hit.theta[e] = 2.0;
-  const double width = c.time_tolerance * max_value(1.0, abs_value(s.t)) / h;
   FixedArray<double, NE> g1;
   ODEATLAS_UNROLL
   for (int e = 0; e < NE; ++e) g1[e] = c.watches(e) ? m.event(e, s.t + h, y1) : 0.0;
@@ -195,9 +194,11 @@ ODEATLAS_HD EventHits<event_count_v<Model>> scan_events(const Model& m, const Pr
         locate = triggers(directions[e], arrival);
         side_end[e] = arrival;
       }
-      if (locate)
+      if (locate) {  // the width in theta here, not on every step: a division
+        const double width = c.time_tolerance * max_value(1.0, abs_value(s.t)) / h;
         hit.theta[e] = locate_sign_change(EventAlongStep<Method, Model, N>{m, ext, s.t, h, e}, theta_left[e], theta,
                                           g_from, g, width);
+      }
       g_left[e] = g;
       theta_left[e] = theta;
     }
