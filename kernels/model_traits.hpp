@@ -44,6 +44,10 @@ struct EventSpec {
   /// turning point). A job that neither stops at nor records such an event does not look for it
   /// (solver setting watch_all_events; watched_events in src/backends/batch_setup.hpp).
   bool changes_state = true;
+  /// true: g is affine in (t, y) (a coordinate's level, a plane), so that the dip test alone
+  /// sees every double crossing of the step's cubic Hermite interpolant and the default takes
+  /// no event probes (solver setting event_probes; docs/solver.md).
+  bool affine = false;
 };
 
 namespace detail {

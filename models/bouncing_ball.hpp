@@ -15,7 +15,7 @@ struct BouncingBall {
       {"r", 0.8, "1", "coefficient of restitution", 0.0, 1.0},
   };
   static constexpr EventSpec events[] = {
-      {"impact", Direction::falling, "y1 falls through 0; affect y2 -> -r y2"},
+      {"impact", Direction::falling, "y1 falls through 0; affect y2 -> -r y2", true, true},
   };
 
   double g, r;

@@ -22,8 +22,8 @@ struct PressureReliefValve {
       {"r", 0.8, "1", "Newtonian coefficient of restitution", 0.0, 1.0},
   };
   static constexpr EventSpec events[] = {
-      {"impact", Direction::falling, "y1 falls through 0 (the seat); affect y2 -> -r y2 (eq. 34)"},
-      {"turn", Direction::rising, "y2 rises through 0: a minimum of y1 (a grazing when y1 ~ 0); no affect", false},
+      {"impact", Direction::falling, "y1 falls through 0 (the seat); affect y2 -> -r y2 (eq. 34)", true, true},
+      {"turn", Direction::rising, "y2 rises through 0: a minimum of y1 (a grazing when y1 ~ 0); no affect", false, true},
   };
 
   double kappa, delta, beta, q, r;

@@ -264,7 +264,7 @@ void write_empty_atlas(const std::string& tmp, const Job& job, const ScanSpace& 
     h5::write_attribute(file, "parameter_units", punits);
     h5::write_attribute(file, "parameter_values", job.parameters);
     h5::write_attribute(file, "initial_state", job.initial_state);
-    h5::write_attribute(file, "solver", solver_description(job.solver));
+    h5::write_attribute(file, "solver", solver_description(resolved_solver(job)));
     if (!origin.resolved_settings.empty()) h5::write_attribute(file, "resolved_settings", origin.resolved_settings);
     if (!origin.resolved_problem.empty()) h5::write_attribute(file, "resolved_problem", origin.resolved_problem);
     write_scan_group(file, job, space, cancel);
@@ -351,6 +351,17 @@ std::string level_group(int level) { return "/levels/" + std::to_string(level); 
 void add_level(const std::string& path, const Job& job, const ScanSpace& space, const std::vector<refine::LatticeIndex>& refined_cells,
                const std::atomic<bool>* cancel) {
   const LevelPlane& plane = *space.plane();
+  // The batch goes into a copy of the whole atlas (renamed over it once complete): the disk
+  // needs room for both, checked before any file work.
+  std::error_code ec;
+  const double atlas = static_cast<double>(std::filesystem::file_size(path, ec));
+  const double needed = (ec ? 0.0 : atlas) + atlas_budget(job, space, 1).atlas_bytes;
+  const FileSystemSpace fs = file_system_of(path);
+  if (fs.known && fs.free_bytes < needed)
+    throw std::runtime_error(fmt::format("no space left on {} to add batch {} to {}: it is written into a copy of the atlas "
+                                         "(about {} with the batch, {} free); nothing was written",
+                                         describe_file_system(fs, path), plane.batch, path, format_bytes(needed),
+                                         format_bytes(fs.free_bytes)));
   write_then_rename(path, job, space, [&](const std::string& tmp) {
     std::filesystem::copy_file(path, tmp, std::filesystem::copy_options::overwrite_existing);
     h5::Handle file(H5Fopen(tmp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + tmp);

@@ -22,7 +22,12 @@ struct SolverOptions {
   std::vector<double> rtol{1e-8};
   std::vector<double> atol{1e-8};
   StepControl control;
-  EventControl events;
+  /// events.probes < 0 (the default): resolved_event_probes's choice (watched_events.hpp).
+  EventControl events = [] {
+    EventControl c;
+    c.probes = -1;
+    return c;
+  }();
   double fixed_step = 0.0;
   long long max_steps = 100000000;
   /// The tangent vector's error tolerance relative to |w| (Lyapunov exponents; kernels/

@@ -55,11 +55,11 @@ const std::vector<double>& coefficient_rows(const std::vector<double>& params, l
   }
 }
 
-/// The compile-time settings of a model from the run-time options. A variational run's w and L
-/// get the tangent tolerance (they take no part in the step-size control: kernels/
-/// tangent_substeps.hpp).
+/// The compile-time settings of a model from the run-time options, looking for the events in
+/// `watched` at the probes resolved_event_probes gives. A variational run's w and L get the
+/// tangent tolerance (they take no part in the step-size control: kernels/tangent_substeps.hpp).
 template <class Model>
-SolverSettings<Model::dimension> make_settings(const SolverOptions& o) {
+SolverSettings<Model::dimension> make_settings(const SolverOptions& o, unsigned watched = ~0u) {
   constexpr int N = Model::dimension, own = system_dimension<Model>();
   SolverSettings<N> s;
   const double tangent = own < N ? resolved_tangent_tolerance(o, own) : 0.0;
@@ -69,6 +69,11 @@ SolverSettings<Model::dimension> make_settings(const SolverOptions& o) {
   }
   s.control = o.control;
   s.events = o.events;
+  s.events.watched = watched;
+  if constexpr (event_count_v<Model> > 0)
+    s.events.probes = resolved_event_probes(o, Model::events, event_count_v<Model>, watched);
+  else
+    s.events.probes = std::max(0, o.events.probes);
   s.fixed_step = o.fixed_step;
   s.max_steps = o.max_steps;
   return s;
@@ -77,10 +82,10 @@ SolverSettings<Model::dimension> make_settings(const SolverOptions& o) {
 /// A batch's settings: make_settings's, with the events it watches (watched_events.hpp).
 template <class Model>
 SolverSettings<Model::dimension> batch_settings(const BatchRequest& rq) {
-  SolverSettings<Model::dimension> s = make_settings<Model>(rq.solver);
   if constexpr (event_count_v<Model> > 0)
-    s.events.watched = watched_events(Model::events, event_count_v<Model>, rq.solver, rq.outputs, rq.protocol);
-  return s;
+    return make_settings<Model>(rq.solver, watched_events(Model::events, event_count_v<Model>, rq.solver, rq.outputs, rq.protocol));
+  else
+    return make_settings<Model>(rq.solver);
 }
 
 /// Rows of an output per problem, for a dimension-N model of M own components (N > M: a

@@ -29,7 +29,10 @@ const ModelInfo& describe_equations(const EquationModel& m) {
   for (const EquationParameter& p : d.model.parameters)
     info.parameters.push_back({p.name.c_str(), p.default_value, p.unit.c_str(), p.description.c_str(), p.lower, p.upper,
                                p.lower_exclusive, p.upper_exclusive});
-  for (const EquationEvent& e : d.model.events) info.events.push_back({e.name.c_str(), e.direction, e.description.c_str()});
+  const Scope scope = scope_of(d.model);
+  for (const EquationEvent& e : d.model.events)  // as model_header.cpp declares them to the kernels
+    info.events.push_back({e.name.c_str(), e.direction, e.description.c_str(), !e.affect.empty(),
+                           affine_in_time_and_states(e.surface, d.model, scope)});
   info.variational = d.model.events.empty();
   if (!info.variational) info.no_variational_reason = "a model with events";
   return info;

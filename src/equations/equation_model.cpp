@@ -107,4 +107,28 @@ Reads reads_of(const Expression& e, const EquationModel& m, const Scope& s) {
   return r;
 }
 
+bool affine_in_time_and_states(const Expression& e, const EquationModel& m, const Scope& s) {
+  const auto varies = [&](const Expression& x) {
+    const Reads r = reads_of(x, m, s);
+    return r.state || r.time;
+  };
+  const auto affine = [&](const Expression& x) { return affine_in_time_and_states(x, m, s); };
+  if (!varies(e)) return true;
+  using K = Expression::Kind;
+  switch (e.kind) {
+    case K::name: {
+      const Meaning* meaning = s.find(e.name);
+      return !(meaning && meaning->kind == Meaning::Kind::intermediate) ||
+             affine(m.intermediates[static_cast<std::size_t>(meaning->index)].value);
+    }
+    case K::negate: return affine(e.operands[0]);
+    case K::add:
+    case K::subtract: return affine(e.operands[0]) && affine(e.operands[1]);
+    case K::multiply:
+      return (!varies(e.operands[0]) && affine(e.operands[1])) || (!varies(e.operands[1]) && affine(e.operands[0]));
+    case K::divide: return !varies(e.operands[1]) && affine(e.operands[0]);
+    default: return false;  // a power or a function of what varies
+  }
+}
+
 }  // namespace odeatlas::equations

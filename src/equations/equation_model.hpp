@@ -84,4 +84,9 @@ struct Reads {
 };
 Reads reads_of(const Expression& e, const EquationModel& m, const Scope& s);
 
+/// Whether the expression is affine in t and the states (through its intermediates): sums,
+/// differences and negations of such, products with and quotients by factors that read neither.
+/// An event surface that is lets the default take no event probe (EventSpec::affine).
+bool affine_in_time_and_states(const Expression& e, const EquationModel& m, const Scope& s);
+
 }  // namespace odeatlas::equations

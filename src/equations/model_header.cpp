@@ -425,9 +425,10 @@ std::string model_header(const EquationModel& m, const Specialization& s) {
   h << "  };\n";
   if (!m.events.empty()) {
     h << "  static constexpr EventSpec events[] = {\n";
-    for (const EquationEvent& e : m.events)
+    for (const EquationEvent& e : m.events)  // as equation_info.cpp describes them to the host
       h << "      {" << quoted(e.name) << ", " << direction_name(e.direction) << ", " << quoted(e.description) << ", "
-        << (e.affect.empty() ? "false" : "true") << "},\n";
+        << (e.affect.empty() ? "false" : "true") << ", "
+        << (affine_in_time_and_states(e.surface, m, w.scope()) ? "true" : "false") << "},\n";
     h << "  };\n";
   }
   const std::vector<std::size_t> coefficients = w.coefficients();

@@ -61,8 +61,17 @@ std::string solver_description(const SolverOptions& o, bool six_decimals) {
   return std::string(buf) + (o.control.double_precision_factor ? "" : " step_factor=single");
 }
 
+SolverOptions resolved_solver(const Job& job) {
+  SolverOptions o = job.solver;
+  const std::vector<EventSpec>& events = find_model(job.model).events;
+  const int count = static_cast<int>(events.size());
+  o.events.probes = resolved_event_probes(o, events.data(), count,
+                                          watched_events(events.data(), count, o, field_outputs(job.fields), job.protocol));
+  return o;
+}
+
 std::string resolved_settings(const Job& job) {
-  const SolverOptions& o = job.solver;
+  const SolverOptions o = resolved_solver(job);
   const Protocol& p = job.protocol;
   const EarlyStop& e = p.early_stop;
   std::ostringstream s;

@@ -16,6 +16,10 @@ namespace odeatlas {
 /// (rtol=0.000000), to compare such an atlas's `solver` attribute.
 std::string solver_description(const SolverOptions& o, bool six_decimals = false);
 
+/// The job's solver options with what the build chooses filled in (event_probes' default,
+/// src/backends/watched_events.hpp): what its batches run and its atlas says.
+SolverOptions resolved_solver(const Job& job);
+
 /// Every resolved setting that changes what a problem's results are: the solver's (at full
 /// precision), the protocol's (early stop included) and the analysis settings (sections,
 /// periods, winding). Deterministic, one "key=value" word per setting.

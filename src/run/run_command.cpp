@@ -116,8 +116,8 @@ std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted,
 std::string settings_changed_since(const AtlasIdentity& id, const Job& job) {
   if (!id.resolved_settings.empty()) return settings_difference(id.resolved_settings, resolved_settings(job));
   if (!id.solver.empty()) {  // written with six decimals before it was exact: compared as then written
-    const std::string exact = settings_difference(id.solver, solver_description(job.solver));
-    return exact.empty() || settings_difference(id.solver, solver_description(job.solver, true)).empty() ? "" : exact;
+    const std::string exact = settings_difference(id.solver, solver_description(resolved_solver(job)));
+    return exact.empty() || settings_difference(id.solver, solver_description(resolved_solver(job), true)).empty() ? "" : exact;
   }
   return "";
 }

@@ -249,6 +249,35 @@ class Refine(unittest.TestCase):
         self.assertEqual(sorted(before), sorted(after))
         self.assertTrue(all(np.array_equal(before[k], after[k]) for k in before))
 
+    def test_a_disk_without_room_for_the_batch_copy_is_said_before_any_write(self):
+        """A batch is written into a copy of the atlas, renamed over it once complete: with room
+        for level 0 but not for the copy, the run says so before any file work and level 0 stays
+        as it was."""
+        plain = self.out("size_probe")
+        odeatlas("run", self.job("size_probe", refine=False), "--out", plain)
+        size = os.path.getsize(plain)
+        where = os.path.join(self.dir, "small_disk")
+        os.makedirs(where, exist_ok=True)
+        m = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={int(1.5 * size) // 4096 * 4096 + 8192}", "tmpfs", where],
+                           capture_output=True, text=True)
+        if m.returncode != 0:
+            self.skipTest("cannot mount a tmpfs here (not root?): " + m.stderr.strip())
+        try:
+            out = os.path.join(where, "refined.h5")
+            p = odeatlas("run", self.job("small_disk"), "--out", out, check=False)
+            self.assertNotEqual(p.returncode, 0, p.stderr)
+            self.assertIn("no space left on tmpfs (mounted at", p.stderr)
+            self.assertIn("to add batch 1 to " + out, p.stderr)
+            self.assertIn("nothing was written", p.stderr)
+            self.assertEqual(sorted(os.listdir(where)), ["refined.h5", "refined.h5.runlog"])
+            import h5py
+            import numpy as np
+            with h5py.File(out) as a, h5py.File(plain) as b:
+                self.assertNotIn("levels", a)
+                self.assertTrue(np.array_equal(a["event_state"][()], b["event_state"][()]))
+        finally:
+            subprocess.run(["umount", where])
+
     def test_ceiling(self):
         import h5py
         atlas = self.out("ceiling")

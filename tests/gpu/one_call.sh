@@ -3,8 +3,8 @@
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
 # most wanted first (issue 41's remaining items, in its order):
 #   prv       the valve's kernel (bench) at the defaults and with each of the 2026-12-22 changes
-#             set back (the step factor's power in double, every event watched, both), at 0
-#             and 3 event probes, and the variants' builds (VARIANTS: bin/odeatlas_mb*, e.g.
+#             set back (the step factor's power in double, every event watched, both), at 1
+#             and 3 event probes (the default 0 here since 2026-12-22), and the variants' builds (VARIANTS: bin/odeatlas_mb*, e.g.
 #             odeatlas_mb6_* with 6 blocks/SM); its whole process (3 runs)
 #   test_gpu  the CUDA-vs-CPU suite
 #   tangent   the variational kernels: km_dual_4_3 and km_campaign_sample (bench, kernel
@@ -88,13 +88,13 @@ tangent() {
 export -f timed bench_rows tangent
 prv() {
   local job=jobs/bench/prv_grazing_k1.toml
-  echo "== HEAD, defaults (step factor in single, turn not watched, 1 probe)"; bench_rows odeatlas $job
+  echo "== HEAD, defaults (step factor in single, turn not watched, no probe: both events affine)"; bench_rows odeatlas $job
   echo "== solver.double_precision_step_factor=1"; bench_rows odeatlas $job --set solver.double_precision_step_factor=1
   echo "== solver.watch_all_events=1"; bench_rows odeatlas $job --set solver.watch_all_events=1
   echo "== both (the valve's path before 2026-12-22's afternoon)"
   bench_rows odeatlas $job --set solver.double_precision_step_factor=1 --set solver.watch_all_events=1
-  for n in 0 3; do
-    echo "== event_probes $n (default 1)"; bench_rows odeatlas $job --set solver.event_probes=$n
+  for n in 1 3; do
+    echo "== event_probes $n (default 0 here)"; bench_rows odeatlas $job --set solver.event_probes=$n
   done
   for exe in $(cd "$(dirname "$(command -v odeatlas)")" && ls odeatlas_mb* 2>/dev/null | grep -v var); do
     echo "== $exe defaults, then event_probes 0"; bench_rows "$exe" $job; bench_rows "$exe" $job --set solver.event_probes=0

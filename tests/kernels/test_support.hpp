@@ -16,9 +16,9 @@ struct LevelCrossings {
   static constexpr int dimension = 2;
   static constexpr ParameterSpec parameters[] = {{"level", 0.0, "1", "the level c"}};
   static constexpr EventSpec events[] = {
-      {"down", Direction::falling, "x falls through c", false},
-      {"up", Direction::rising, "x rises through c", false},
-      {"any", Direction::both, "x crosses c", false},
+      {"down", Direction::falling, "x falls through c", false, true},
+      {"up", Direction::rising, "x rises through c", false, true},
+      {"any", Direction::both, "x crosses c", false, true},
   };
   double level;
   ODEATLAS_HD explicit LevelCrossings(const double* p) : level(p[0]) {}

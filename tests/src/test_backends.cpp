@@ -105,11 +105,11 @@ TEST(CpuBackend, BatchEqualsDirectIntegrationAndCountsEvents) {
   rq.y0 = {1, 1, 1, 1, 1, /**/ 0, 0, 0, 0, 0};
   BatchResult r;
   make_cpu_backend()->run(rq, r);
+  SolverSettings<2> cfg = testing::tolerances<2>(1e-10, 1e-10);
+  cfg.events.probes = 0;  // what the batch's default resolves to for the ball's affine impact (rkck45)
   for (int i = 0; i < 5; ++i) {
     const double params[2] = {9.81, rq.params[5 + i]};
-    const auto direct = testing::run<CashKarp45, models::BouncingBall>(
-        {params[0], params[1]}, {1.0, 0.0}, rq.protocol,
-        testing::tolerances<2>(1e-10, 1e-10));
+    const auto direct = testing::run<CashKarp45, models::BouncingBall>({params[0], params[1]}, {1.0, 0.0}, rq.protocol, cfg);
     EXPECT_EQ(r.get<Output::final_state>()[i], direct.state.y[0]);
     EXPECT_EQ(r.get<Output::final_state>()[5 + i], direct.state.y[1]);
     EXPECT_EQ(r.get<Output::event_counts>()[i], direct.state.event_count[0]);
@@ -132,6 +132,25 @@ TEST(Backends, WatchedEventsAreThoseTheBatchNeeds) {
   EXPECT_EQ(mask({Output::status, Output::event_counts}, 0), ~0u);
   EXPECT_EQ(mask({Output::status, Output::event_time}, -1), ~0u);  // the last of any event
   EXPECT_EQ(mask({Output::status}, 0, true), ~0u);
+}
+
+TEST(Backends, EventProbesByDefaultOnlyWhereTheDipTestIsNotEnough) {
+  const auto& valve = models::PressureReliefValve::events;  // both affine
+  auto probes = [](const char* method, const EventSpec* events, int count, unsigned watched, int set = -1) {
+    SolverOptions o;
+    o.method = method;
+    o.events.probes = set;
+    return resolved_event_probes(o, events, count, watched);
+  };
+  EXPECT_EQ(SolverOptions{}.events.probes, -1);  // the default is resolved, not 1
+  EXPECT_EQ(probes("rkck45", valve, 2, ~0u), 0);  // the Hermite cubic, affine events: the dip test sees all
+  EXPECT_EQ(probes("rk4", valve, 2, 1u), 0);
+  EXPECT_EQ(probes("dopri5", valve, 2, ~0u), 1);  // its own quartic extension
+  EXPECT_EQ(probes("rkck45", valve, 2, ~0u, 3), 3);  // as set
+  static constexpr EventSpec curved[] = {{"affine", Direction::both, "", true, true}, {"curved", Direction::both, "", true, false}};
+  EXPECT_EQ(probes("rkck45", curved, 2, ~0u), 1);
+  EXPECT_EQ(probes("rkck45", curved, 2, 1u), 0);  // the curved one not watched
+  EXPECT_EQ(probes("rkck45", nullptr, 0, ~0u), 1);  // no events: the words of atlases before
 }
 
 TEST(CpuBackend, AnUnwatchedDetectionChangesOnlyWhereItsLandingsWere) {

@@ -168,6 +168,23 @@ TEST(EquationHeader, IntermediatesInDependencyOrderCoefficientsOnTheHost) {
   EXPECT_NE(h.find("const auto v_force = (p_f * eqn::sin((p_w * t)));"), std::string::npos) << h;
 }
 
+TEST(EquationEvents, AffineSurfacesAreToldApart) {
+  // Affine in (t, x, v): no default event probe is needed for them (EventSpec::affine).
+  EquationModel m = oscillator();
+  m.intermediates.push_back({"shift", parse_expression("k4 * x - t")});  // affine through an intermediate
+  m.intermediates.push_back({"energy", parse_expression("v*v + k*x*x")});
+  const Scope s = scope_of(m);
+  for (const char* affine : {"x", "x - 0.5", "-(2*v + t)/k", "k4*x + sin(w)*v", "shift + 1", "x*k - v/(k+1)", "k*k"})
+    EXPECT_TRUE(affine_in_time_and_states(parse_expression(affine), m, s)) << affine;
+  for (const char* curved : {"x*v", "x^2", "sin(x)", "1/x", "energy", "force", "k/(x+1)", "t*t"})
+    EXPECT_FALSE(affine_in_time_and_states(parse_expression(curved), m, s)) << curved;
+  m.events.push_back({"level", "", Direction::falling, parse_expression("x - 0.5"), {}});
+  m.events.push_back({"kick", "", Direction::rising, parse_expression("x*v"), {{"v", parse_expression("-v")}}});
+  const std::string h = model_header(m);
+  EXPECT_NE(h.find("{\"level\", Direction::falling, \"\", false, true},"), std::string::npos) << h;
+  EXPECT_NE(h.find("{\"kick\", Direction::rising, \"\", true, false},"), std::string::npos) << h;
+}
+
 TEST(EquationHeader, SpecialisationFoldsTheFixedParameters) {
   const EquationModel m = oscillator();
   Specialization s;
