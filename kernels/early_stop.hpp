@@ -100,19 +100,22 @@ ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<
   const EarlyStop& e = p.early_stop;
   EarlyStopRun result{p};
   Protocol& run = result.protocol;
-  // One call of the time loop (on the GPU each inlined copy costs registers and spills): it runs
-  // one section period at a time while deciding, then the rest of `run`.
-  Protocol leg = p;
+  // One call of the time loop (on the GPU each inlined copy costs registers and spills), one
+  // section period a call, deciding or not: a warp's lanes then leave it together once a
+  // period. With the rest of the run in one call, a deciding lane waited at the call's end
+  // for its neighbours' whole recordings, every period (on an H100 the campaign sample's
+  // kernel took 4.2x the fixed protocol's time per step at 64 + 32 periods, docs/performance.md).
+  // The calls end where one call's steps land on section times anyway: the same steps.
   bool deciding = true;
   for (;;) {
     deciding = deciding && s.samples < p.transient_periods;
-    if (deciding)
-      leg.t_end = p.section_time(s.samples + 1);
-    else
-      leg = run;
+    Protocol leg = deciding ? p : run;
+    const long long end = static_cast<long long>(leg.transient_periods) + leg.recorded_periods;
+    if (!deciding && s.samples >= end) break;
+    leg.t_end = leg.section_time(s.samples + 1);
     integrate<Method>(m, s, leg, cfg, obs);
-    if (!deciding) break;
-    if (s.status != Status::completed) return result;  // failed in the transient: as the fixed protocol
+    if (s.status != Status::completed) return result;  // failed: as the fixed protocol
+    if (!deciding) continue;
     const int count = static_cast<int>(s.samples), k = count - 1;
     ODEATLAS_UNROLL
     for (int c = 0; c < M; ++c) ring.at(k, c) = s.y[c];
