@@ -1,7 +1,9 @@
 #!/bin/bash
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
-# most wanted first (issue 41's remaining items, in its order):
+# most wanted first (issue 41's remaining items):
+#   early_campaign  km_campaign_sample at the paper's 2048 + 8192 periods with early stop, one
+#             tile: the campaign's projection with early stop (item 4), written as it goes
 #   prv       the valve's kernel (bench) at the defaults and with each of the 2026-12-22 changes
 #             set back (the step factor's power in double, every event watched, both), at 1
 #             and 3 event probes (the default 0 here since 2026-12-22), and the variants' builds (VARIANTS: bin/odeatlas_mb*, e.g.
@@ -10,8 +12,6 @@
 #   tangent   the variational kernels: km_dual_4_3 and km_campaign_sample (bench, kernel
 #             times) at the defaults, with the step factor in double, and the variants whose
 #             name holds "var" (another variational register budget); TANGENT_RUNS for others
-#   early_campaign  km_campaign_sample at the paper's 2048 + 8192 periods with early stop, one
-#             batch: the campaign's projection with early stop
 #   ncu       FP64 pipe utilisation of km_single_frequency_filled and of km_dual_4_3's tangent kernel
 #   bench     the benchmark table without FP64 counters (bench_run.sh), the valve, single
 #             frequency, the model as equations and as a model file, CPU check of 8
@@ -86,6 +86,19 @@ tangent() {
   done
 }
 export -f timed bench_rows tangent
+# km_campaign_sample at the paper's 2048 + 8192 periods with early stop, in one tile (one tail):
+# the scan's time x 153,110,610 / 281,088 problems / 8 GPUs is the campaign's with early stop.
+# About 140 s of bulk expected (2026-12-22: 17 % of problems run all 10,240 periods) plus the
+# slowest problem's serial run; the tile's debug line and the progress lines come as they happen.
+early_campaign() {
+  timed odeatlas run jobs/bench/km_campaign_sample.toml --out /tmp/early_campaign.h5 --backend cuda --log-level debug \
+    --progress-interval 30 --set protocol.transient_periods=2048 --set protocol.recorded_periods=8192 \
+    --set protocol.early_stop=true --set output.tile_size=281088 \
+    --set 'output.fields=["status","period","transient_length","accepted_steps","lyapunov"]' 2>&1 |
+    grep --line-buffered -E "tile [0-9]+:|scan complete|progress|wall|error"
+}
+export -f early_campaign
+part early_campaign timeout 420 bash -c early_campaign >"$R/early_campaign.txt" 2>&1
 prv() {
   local job=jobs/bench/prv_grazing_k1.toml
   echo "== HEAD, defaults (step factor in single, turn not watched, no probe: both events affine)"; bench_rows odeatlas $job
@@ -109,12 +122,6 @@ export -f prv
 part prv timeout 90 bash -c prv >"$R/prv.txt" 2>&1
 part test_gpu bash -c "cd /tmp && GTEST_COLOR=no timeout 60 test_gpu >'$R/test_gpu.txt' 2>&1"
 part tangent timeout 200 bash -c tangent >"$R/tangent.txt" 2>&1
-early_campaign() {  # about 2-3 minutes on an H100 (estimate: 10 % of problems run all 10,240 periods)
-  bench_rows odeatlas jobs/bench/km_campaign_sample.toml --set protocol.transient_periods=2048 \
-    --set protocol.recorded_periods=8192 --set protocol.early_stop=true
-}
-export -f early_campaign
-part early_campaign timeout 330 bash -c early_campaign >"$R/early_campaign.txt" 2>&1
 ncu_parts() {
   bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_single_frequency_filled.toml \
     --set protocol.transient_periods=16 --set protocol.recorded_periods=8
