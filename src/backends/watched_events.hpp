@@ -34,10 +34,7 @@ inline unsigned watched_events(const EventSpec* events, int count, const SolverO
 /// without one of its own).
 inline bool hermite_extension(const std::string& method) {
   bool hermite = true;
-  AllMethods::for_each([&](auto m) {
-    using M = typename decltype(m)::type;
-    if (method == M::name) hermite = !M::native_dense_output;
-  });
+  AllMethods::visit(method.c_str(), [&](auto m) { hermite = !decltype(m)::type::native_dense_output; });
   return hermite;
 }
 

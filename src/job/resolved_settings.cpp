@@ -61,12 +61,20 @@ std::string solver_description(const SolverOptions& o, bool six_decimals) {
   return std::string(buf) + (o.control.double_precision_factor ? "" : " step_factor=single");
 }
 
+namespace {
+
+/// The events the job's batches look for (watched_events), bit e for event e of its model.
+unsigned job_watched_events(const Job& job) {
+  const std::vector<EventSpec>& events = find_model(job.model).events;
+  return watched_events(events.data(), static_cast<int>(events.size()), job.solver, field_outputs(job.fields), job.protocol);
+}
+
+}  // namespace
+
 SolverOptions resolved_solver(const Job& job) {
   SolverOptions o = job.solver;
   const std::vector<EventSpec>& events = find_model(job.model).events;
-  const int count = static_cast<int>(events.size());
-  o.events.probes = resolved_event_probes(o, events.data(), count,
-                                          watched_events(events.data(), count, o, field_outputs(job.fields), job.protocol));
+  o.events.probes = resolved_event_probes(o, events.data(), static_cast<int>(events.size()), job_watched_events(job));
   return o;
 }
 
@@ -96,7 +104,7 @@ std::string resolved_settings(const Job& job) {
   // Named only when some are left out: where every event is watched, the words (and so the
   // resume of an atlas from a build before the choice existed) stay as they were.
   const std::vector<EventSpec>& events = find_model(job.model).events;
-  const unsigned watched = watched_events(events.data(), static_cast<int>(events.size()), o, field_outputs(job.fields), p);
+  const unsigned watched = job_watched_events(job);
   std::string unwatched;
   for (std::size_t e = 0; e < events.size(); ++e)
     if (!((watched >> e) & 1u)) unwatched += (unwatched.empty() ? "" : ",") + std::string(events[e].name);
