@@ -2,8 +2,9 @@
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
 # most wanted first (issue 41's remaining items):
-#   early_campaign  km_campaign_sample at the paper's 2048 + 8192 periods with early stop, one
-#             tile: the campaign's projection with early stop (item 4), written as it goes
+#   early_campaign  km_campaign_sample at the paper's 2048 + 8192 periods with early stop, 8
+#             tiles on 8 workers (tails overlapped): the campaign's projection with early stop
+#             (item 4), written as it goes
 #   prv       the valve's kernel (bench) at the defaults and with each of the 2026-12-22 changes
 #             set back (the step factor's power in double, every event watched, both), at 1
 #             and 3 event probes (the default 0 here since 2026-12-22), and the variants' builds (VARIANTS: bin/odeatlas_mb*, e.g.
@@ -90,10 +91,12 @@ export -f timed bench_rows tangent
 # the scan's time x 153,110,610 / 281,088 problems / 8 GPUs is the campaign's with early stop.
 # About 140 s of bulk expected (2026-12-22: 17 % of problems run all 10,240 periods) plus the
 # slowest problem's serial run; the tile's debug line and the progress lines come as they happen.
-early_campaign() {
-  timed odeatlas run jobs/bench/km_campaign_sample.toml --out /tmp/early_campaign.h5 --backend cuda --log-level debug \
-    --progress-interval 30 --set protocol.transient_periods=2048 --set protocol.recorded_periods=8192 \
-    --set protocol.early_stop=true --set output.tile_size=281088 \
+early_campaign() {  # 8 tiles of 36,864 (8 pairs each) on 8 workers (streams): one tile's tail (its slowest problem's
+  # serial run) overlaps the other tiles' bulk, as in the campaign's 290 tiles a GPU; the atlas
+  # (accepted_steps: the bulk's steps) comes back in results.tgz
+  timed odeatlas run jobs/bench/km_campaign_sample.toml --out "$R/early_campaign.h5" --backend cuda --log-level debug \
+    --progress-interval 30 --workers 8 --set protocol.transient_periods=2048 --set protocol.recorded_periods=8192 \
+    --set protocol.early_stop=true --set output.tile_size=36864 \
     --set 'output.fields=["status","period","transient_length","accepted_steps","lyapunov"]' 2>&1 |
     grep --line-buffered -E "tile [0-9]+:|scan complete|progress|wall|error"
 }
