@@ -40,7 +40,7 @@ target_compile_definitions(test_host PRIVATE ODEATLAS_SOURCE_DIR="${CMAKE_SOURCE
 gtest_discover_tests(test_host TEST_PREFIX "host.")
 
 # The same cases on the CUDA backend, compared with the CPU; every test skips without a GPU.
-add_executable(test_gpu gpu/test_cuda_backend.cpp)
+add_executable(test_gpu gpu/test_cuda_backend.cpp gpu/test_cuda_tile_ring.cpp)
 target_link_libraries(test_gpu PRIVATE odeatlas_core GTest::gtest_main)
 gtest_discover_tests(test_gpu TEST_PREFIX "gpu." DISCOVERY_MODE PRE_TEST)
 

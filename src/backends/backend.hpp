@@ -140,19 +140,38 @@ struct TraceResult {
   long long accepted = 0, rejected = 0, rhs_evaluations = 0;
 };
 
+/// A sequence of batches of one kind (a scan's tiles: the same model, method, settings,
+/// protocol and outputs; only the problems differ), computed by Backend::run_stream, which may
+/// hold several at once and hand them back in any order.
+class BatchStream {
+ public:
+  virtual ~BatchStream() = default;
+  /// The problems of the largest batch the stream will hand out.
+  virtual long long largest_batch() const = 0;
+  /// Fills the next batch and its tag; false when none is left (or a stop was asked for).
+  virtual bool next(BatchRequest& request, long long& tag) = 0;
+  /// Batch `tag` is computed: `seconds` from its hand-over to the backend to its results.
+  virtual void done(long long tag, BatchRequest&& request, BatchResult&& result, double seconds) = 0;
+};
+
 class Backend {
  public:
   virtual ~Backend() = default;
   virtual std::string name() const = 0;
   virtual void run(const BatchRequest& request, BatchResult& result) = 0;
+  /// Computes the stream's batches until next() says none is left. By default one at a time
+  /// through run(); the CUDA backend can hold many tiles in one kernel's queue (`--kernel-tiles`),
+  /// so that one tile's slowest problems overlap the next tiles instead of idling the GPU.
+  virtual void run_stream(BatchStream& stream);
   virtual TraceResult trace(const TraceRequest& request) = 0;
 };
 
 /// `threads`: the OpenMP threads of its loop over problems (0: omp_get_max_threads()).
 std::unique_ptr<Backend> make_cpu_backend(int threads = 0);
 /// The CUDA backend on GPU `device`; throws std::runtime_error when the build has no CUDA or
-/// that GPU is not usable.
-std::unique_ptr<Backend> make_cuda_backend(int device = 0);
+/// that GPU is not usable. `kernel_tiles` > 0: run_stream holds up to that many tiles in one
+/// kernel's queue (cuda_tile_ring.hpp); 0: one kernel a tile.
+std::unique_ptr<Backend> make_cuda_backend(int device = 0, int kernel_tiles = 0);
 /// GPUs visible to this process (0 without CUDA).
 int cuda_device_count();
 /// The backend that `wanted` (auto, cpu, cuda) means for `model`: auto is the CPU for a model

@@ -53,7 +53,7 @@ int choice_from_environment(const char* variable, std::initializer_list<const ch
 /// class holds the GPU's state and calls the model's entry for the request's key.
 class CudaBackend final : public Backend {
  public:
-  explicit CudaBackend(int device) {
+  CudaBackend(int device, int kernel_tiles) {
     std::string why;
     if (!cuda_usable(&why)) throw std::runtime_error("CUDA backend unavailable: " + why);
     const int n = cuda_device_count();
@@ -70,6 +70,7 @@ class CudaBackend final : public Backend {
     ctx_.schedule = static_cast<CudaContext::Schedule>(choice_from_environment("ODEATLAS_CUDA_SCHEDULE", {"grid", "queue"}, 1));
     ctx_.variant = static_cast<CudaContext::Variant>(
         choice_from_environment("ODEATLAS_CUDA_VARIANT", {"auto", "latency", "occupancy"}, 0));
+    ctx_.kernel_tiles = kernel_tiles;
   }
   ~CudaBackend() override { cudaStreamDestroy(ctx_.stream); }
   CudaBackend(const CudaBackend&) = delete;
@@ -79,6 +80,15 @@ class CudaBackend final : public Backend {
   void run(const BatchRequest& rq, BatchResult& r) override {
     const ModelEntry& e = model_entry(rq.model);
     batch_entry(e, e.cuda_batch, rq)(rq, r, ctx_);
+  }
+
+  void run_stream(BatchStream& stream) override {
+    if (ctx_.kernel_tiles <= 0) return Backend::run_stream(stream);
+    BatchRequest first;
+    long long tag = 0;
+    if (!stream.next(first, tag)) return;
+    const ModelEntry& e = model_entry(first.model);
+    batch_entry(e, e.cuda_stream, first)(first, tag, stream, ctx_);
   }
 
   TraceResult trace(const TraceRequest& rq) override {
@@ -113,6 +123,8 @@ int cuda_device_count() {
   return cudaGetDeviceCount(&count) == cudaSuccess ? count : 0;
 }
 
-std::unique_ptr<Backend> make_cuda_backend(int device) { return std::make_unique<CudaBackend>(device); }
+std::unique_ptr<Backend> make_cuda_backend(int device, int kernel_tiles) {
+  return std::make_unique<CudaBackend>(device, kernel_tiles);
+}
 
 }  // namespace odeatlas

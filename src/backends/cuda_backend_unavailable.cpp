@@ -12,7 +12,7 @@ bool cuda_usable(std::string* why) {
 
 int cuda_device_count() { return 0; }
 
-std::unique_ptr<Backend> make_cuda_backend(int) {
+std::unique_ptr<Backend> make_cuda_backend(int, int) {
   std::string why;
   cuda_usable(&why);
   throw std::runtime_error("CUDA backend unavailable: " + why);

@@ -27,6 +27,8 @@ struct CudaContext {
   cudaStream_t stream = nullptr;  ///< this backend's work: backends of one GPU (run's workers) overlap
   Schedule schedule = Schedule::queue;
   Variant variant = Variant::automatic;
+  /// Tiles one kernel holds at once in run_stream (cuda_tile_stream.hpp); 0: one kernel a tile.
+  int kernel_tiles = 0;
 
   /// Blocks of `kernel` (of 128 threads) the whole GPU holds at once, worked out on its first
   /// batch. Its shared-memory carveout is set then to what those blocks need (their observers),

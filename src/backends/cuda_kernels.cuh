@@ -7,27 +7,35 @@
 #include "kernels/methods/all_methods.hpp"
 #include "kernels/observers.hpp"
 #include "src/backends/cuda_block.hpp"
+#include "src/backends/cuda_tile_ring.hpp"
 
 namespace odeatlas {
 
 /// One thread per problem. With a queue (`next` not null), a thread that finishes takes the next
 /// problem not yet started, so lanes whose problems end early (early stop, short transients,
-/// failures) refill instead of idling until the block's slowest problem ends. Each thread's
-/// observers live in shared memory (27-37 KB a block): their state, most of it unused by any
-/// one job, would otherwise hold registers through the whole time loop (docs/performance.md).
+/// failures) refill instead of idling until the block's slowest problem ends. With a tile ring
+/// (cuda_tile_ring.hpp), the problems come from the tiles the host publishes while the kernel
+/// runs. Each thread's observers live in shared memory (27-37 KB a block): their state, most of
+/// it unused by any one job, would otherwise hold registers through the whole time loop
+/// (docs/performance.md).
 template <class Method, class Model, int MinBlocks, Transient T>
 __global__ void __launch_bounds__(threads_per_block, MinBlocks)
-    batch_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, unsigned long long* next) {
+    batch_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, unsigned long long* next, TileRing ring) {
   using Recorders = BatchObservers<Model>;
   __shared__ __align__(16) unsigned char observer_storage[threads_per_block * sizeof(Recorders)];
   Recorders& obs = reinterpret_cast<Recorders*>(observer_storage)[threadIdx.x];
-  long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  long long i = ring.active() ? ring_take(ring) : static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   const long long resident = static_cast<long long>(gridDim.x) * blockDim.x;
-  while (i < v.count) {
+  while (i >= 0 && i < v.count) {
     obs = Recorders{};
     solve_problem<Method, Model, T>(i, v, p, cfg, obs);
-    if (!next) break;
-    i = resident + static_cast<long long>(atomicAdd(next, 1ULL));
+    if (ring.active()) {
+      ring_finish(ring, i);
+      i = ring_take(ring);
+    } else {
+      if (!next) break;
+      i = resident + static_cast<long long>(atomicAdd(next, 1ULL));
+    }
   }
 }
 

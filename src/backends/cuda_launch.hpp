@@ -14,6 +14,7 @@
 #include "src/backends/cuda_block.hpp"
 #include "src/backends/cuda_context.hpp"
 #include "src/backends/cuda_memory.hpp"
+#include "src/backends/cuda_tile_ring.hpp"
 #include "src/backends/fp64_counters.hpp"
 #include "src/backends/model_entry.hpp"
 
@@ -24,6 +25,19 @@ struct BatchKernels {
   const void* latency = nullptr;
   const void* occupancy = nullptr;
 };
+
+/// The register budget that runs `count` problems (the latency variant while they are all
+/// resident at once, else the occupancy one; ctx.variant may choose), and its resident blocks.
+inline const void* budget_for(const BatchKernels& pair, long long count, CudaContext& ctx, long long& resident) {
+  const void* kernel = pair.latency;
+  resident = ctx.resident_blocks(kernel);
+  using Variant = CudaContext::Variant;
+  if (ctx.variant == Variant::occupancy || (ctx.variant == Variant::automatic && count > resident * threads_per_block)) {
+    kernel = pair.occupancy;
+    resident = ctx.resident_blocks(kernel);
+  }
+  return kernel;
+}
 
 template <class Method, class Model, class Kernels>
 void cuda_batch_with(const Kernels& kernels, const BatchRequest& rq, BatchResult& r, CudaContext& ctx) {
@@ -45,15 +59,8 @@ void cuda_batch_with(const Kernels& kernels, const BatchRequest& rq, BatchResult
   if (v.count > 0) {
     // The latency variant while the whole batch is resident at once, else the occupancy one.
     const Transient transient = v.convergence ? Transient::early_stop : Transient::fixed;
-    const BatchKernels pair = kernels.batch(transient, ctx.device);
-    const void* kernel = pair.latency;
-    long long resident = ctx.resident_blocks(kernel);
-    using Variant = CudaContext::Variant;
-    if (ctx.variant == Variant::occupancy ||
-        (ctx.variant == Variant::automatic && v.count > resident * threads_per_block)) {
-      kernel = pair.occupancy;
-      resident = ctx.resident_blocks(kernel);
-    }
+    long long resident = 0;
+    const void* kernel = budget_for(kernels.batch(transient, ctx.device), v.count, ctx, resident);
     long long blocks = (v.count + threads_per_block - 1) / threads_per_block;
     DeviceArray<unsigned long long> next(1, ctx.stream);
     unsigned long long* queue = nullptr;
@@ -73,7 +80,8 @@ void cuda_batch_with(const Kernels& kernels, const BatchRequest& rq, BatchResult
     check_cuda(cudaEventRecord(begin, ctx.stream), "cudaEventRecord");
     Protocol protocol = rq.protocol;
     SolverSettings<Model::dimension> settings = batch_settings<Model>(rq);
-    void* arguments[] = {&v, &protocol, &settings, &queue};
+    TileRing no_ring;
+    void* arguments[] = {&v, &protocol, &settings, &queue, &no_ring};
     check_cuda(cudaLaunchKernel(kernel, dim3(static_cast<unsigned>(blocks)), dim3(threads_per_block), arguments, 0, ctx.stream),
                "batch kernel launch");
     check_cuda(cudaEventRecord(end, ctx.stream), "cudaEventRecord");

@@ -28,12 +28,16 @@ struct ModelEntry {
   using CpuTrace = void (*)(const TraceRequest&, TraceResult&);
   using CudaBatch = void (*)(const BatchRequest&, BatchResult&, CudaContext&);
   using CudaTrace = void (*)(const TraceRequest&, TraceResult&, CudaContext&);
+  /// A stream of batches like `first` (taken from the stream, tag `first_tag`), many tiles in
+  /// one kernel (src/backends/cuda_tile_stream.hpp).
+  using CudaStream = void (*)(BatchRequest& first, long long first_tag, BatchStream&, CudaContext&);
 
   ModelInfo info;
   CpuBatch cpu_batch[method_count][2] = {};  ///< [method][variational]; null: not available
   CpuTrace cpu_trace[method_count] = {};
   CudaBatch cuda_batch[method_count][2] = {};  ///< null also in a build without CUDA
   CudaTrace cuda_trace[method_count] = {};
+  CudaStream cuda_stream[method_count][2] = {};
 };
 
 /// Every built-in model (generated: build/generated/model_entries.cpp).

@@ -69,6 +69,10 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
   c->add_option("--workers", a.workers,
                 "tiles computed at once per rank, each by its own thread and backend (default 0: two on a GPU, one on the CPU)")
       ->check(CLI::Range(0, 16));
+  c->add_option("--kernel-tiles", a.kernel_tiles,
+                "on a GPU: tiles one kernel holds at once, taking each next tile's problems while the last tiles' slowest "
+                "ones finish (default 0: one kernel a tile, two workers)")
+      ->check(CLI::Range(0, 256));
   return c;
 }
 
@@ -87,20 +91,21 @@ bool gpu_bound_per_task(int gpus) {
 /// The backends of one rank, one per worker: a GPU per rank by node-local rank (or the one GPU
 /// the launcher bound to the task), or the CPU with this rank's share of the node's cores
 /// split among its workers.
-std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted, int workers, const Ranks& r) {
+std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted, int workers, int kernel_tiles, const Ranks& r) {
   std::vector<std::unique_ptr<Backend>> out;
   const int gpus = cuda_device_count();
   if (wanted == "cuda") require_cuda();
   if (wanted == "cuda" || (wanted == "auto" && gpus > 0)) {
     // Two tiles in flight per GPU by default: one tile's slowest problems overlap the next
-    // tile's start, transfers and writing (docs/performance.md: within 5 % of the kernel time).
-    if (workers == 0) workers = 2;
+    // tile's start, transfers and writing (docs/performance.md: within 5 % of the kernel time);
+    // with --kernel-tiles, one worker whose kernel holds the tiles.
+    if (workers == 0) workers = kernel_tiles > 0 ? 1 : 2;
     int device = r.local_rank;
     if (gpu_bound_per_task(gpus)) device = 0;
     else if (r.local_size > gpus)
       throw InputError(std::to_string(r.local_size) + " ranks on this node but " + std::to_string(gpus) +
                        " GPU(s) visible: start one rank per GPU, or choose --backend cpu");
-    for (int w = 0; w < workers; ++w) out.push_back(make_cuda_backend(device));
+    for (int w = 0; w < workers; ++w) out.push_back(make_cuda_backend(device, kernel_tiles));
     return out;
   }
   const int cores = std::getenv("OMP_NUM_THREADS") ? omp_get_max_threads() * r.local_size
@@ -160,7 +165,8 @@ AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& spa
     return d;
   };
   // Before anything else: the job must fit (nothing is allocated for a job that cannot).
-  const int workers = a.workers > 0 ? a.workers : 2;
+  // Tiles in flight on the host: each worker's, or those a kernel holds (--kernel-tiles).
+  const int workers = std::max(a.workers > 0 ? a.workers : 2, a.kernel_tiles);
   const AtlasBudget budget = atlas_budget(job, space, workers);
   if (space.problem_count() > max_problems || space.tile_count() > max_tiles)
     return refuse(budget_problem(job, space, budget, a.out, 0, r.local_size));
@@ -267,7 +273,7 @@ int scan(const RunArguments& a, const Ranks& r) {
   if (action == static_cast<int>(AtlasAction::refuse)) throw InputError(decision.refusal);
 
   phase = std::chrono::steady_clock::now();
-  auto backends = choose_backends(backend, a.workers, r);
+  auto backends = choose_backends(backend, a.workers, a.kernel_tiles, r);
   spdlog::debug("backend ready in {:.3f} s", seconds_since(phase));
 
   if (action == static_cast<int>(AtlasAction::create)) {

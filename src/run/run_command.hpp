@@ -18,6 +18,7 @@ struct RunArguments {
   bool restart = false;
   std::string max_atlas_size;  ///< "" for none: only the free space limits a new atlas
   double progress_seconds = 10;
+  int kernel_tiles = 0;  ///< on a GPU: tiles one kernel holds (cuda_tile_stream.hpp); 0: one kernel a tile
   int workers = 0;  ///< tiles in flight per rank, each on its own thread and backend (a GPU: its own stream); 0: 2 on a GPU, 1 on the CPU
 };
 

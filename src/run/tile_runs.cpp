@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -29,44 +30,87 @@ struct WorkerTally {
   std::string failure;
 };
 
-/// One worker: takes tiles from the scheduler, computes them on its backend and queues them
-/// for the writer, until none is left, a stop is asked for, or something fails.
+/// One worker's tiles as a stream for its backend: taken from the scheduler, filled, and
+/// queued for the writer as they are computed, until none is left, a stop is asked for, or
+/// something fails. A backend may hold several at once (Backend::run_stream).
+class TileStream final : public BatchStream {
+ public:
+  TileStream(Backend& backend, TileScheduler& scheduler, TileWriter& writer, const Job& job, const ScanSpace& space,
+             WorkerTally& tally)
+      : backend_(backend), scheduler_(scheduler), writer_(writer), job_(job), space_(space), tally_(tally) {}
+
+  long long largest_batch() const override {
+    long long largest = 0;
+    for (long long t = 0; t < space_.tile_count(); ++t) largest = std::max(largest, space_.tile_box(t).size());
+    return largest;
+  }
+
+  bool next(BatchRequest& rq, long long& tag) override {
+    if (asked_last_) return false;
+    const bool stopping = stop_requested().load();
+    const long long tile = scheduler_.next(finished_, stopping);
+    finished_ = 0;
+    if (tile < 0 || stopping) {
+      asked_last_ = true;
+      return false;
+    }
+    const auto filling = std::chrono::steady_clock::now();
+    rq = batch_request(job_);
+    rq.cancel = &stop_requested();
+    space_.fill(space_.tile_problems(tile), rq);
+    spdlog::debug("tile {}: {} problems set up in {:.3f} s", tile, rq.count, seconds_since(filling));
+    tag = tile;
+    return true;
+  }
+
+  void done(long long tile, BatchRequest&& rq, BatchResult&& batch, double seconds) override {
+    spdlog::debug("tile {}: {} problems computed in {:.3f} s (kernel {:.3f} s)", tile, rq.count, seconds, batch.kernel_seconds);
+    if (stop_requested().load()) {  // possibly cut short: recomputed on resume
+      ++tally_.abandoned;
+      return;
+    }
+    finished_ += rq.count;
+    ++tally_.tiles;
+    tally_.problems += rq.count;
+    tally_.compute_seconds += seconds;
+    TileResult result;
+    result.tile = tile;
+    result.seconds = seconds;
+    result.backend = backend_.name();
+    result.batch = std::move(batch);
+    result.y0 = std::move(rq.y0);
+    writer_.push(std::move(result));
+  }
+
+  /// Tells the scheduler this worker takes no more tiles, unless next() already has.
+  void stop() {
+    if (asked_last_) return;
+    asked_last_ = true;
+    scheduler_.next(0, true);
+  }
+
+ private:
+  Backend& backend_;
+  TileScheduler& scheduler_;
+  TileWriter& writer_;
+  const Job& job_;
+  const ScanSpace& space_;
+  WorkerTally& tally_;
+  long long finished_ = 0;   ///< problems computed since the scheduler was last asked
+  bool asked_last_ = false;  ///< the scheduler has been told this worker takes no more
+};
+
+/// One worker: its backend computes the tiles of a TileStream.
 void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& writer, const Job& job,
                    const ScanSpace& space, WorkerTally& tally) {
-  long long finished = 0;
+  TileStream stream(backend, scheduler, writer, job, space, tally);
   try {
-    while (true) {
-      const long long tile = scheduler.next(finished, stop_requested().load());
-      finished = 0;
-      if (tile < 0) break;
-      TileResult result;
-      result.tile = tile;
-      const auto filling = std::chrono::steady_clock::now();
-      BatchRequest rq = batch_request(job);
-      rq.cancel = &stop_requested();
-      space.fill(space.tile_problems(tile), rq);
-      const auto t0 = std::chrono::steady_clock::now();
-      backend.run(rq, result.batch);
-      result.seconds = seconds_since(t0);
-      result.backend = backend.name();
-      spdlog::debug("tile {}: {} problems set up in {:.3f} s, computed in {:.3f} s (kernel {:.3f} s)", tile, rq.count,
-                    std::chrono::duration<double>(t0 - filling).count(), result.seconds, result.batch.kernel_seconds);
-      if (stop_requested().load()) {  // possibly cut short: recomputed on resume
-        ++tally.abandoned;
-        scheduler.next(0, true);
-        break;
-      }
-      finished = rq.count;
-      ++tally.tiles;
-      tally.problems += rq.count;
-      tally.compute_seconds += result.seconds;
-      result.y0 = std::move(rq.y0);
-      writer.push(std::move(result));
-    }
+    backend.run_stream(stream);
+    stream.stop();
   } catch (const std::exception& e) {
     tally.failure = e.what();
     stop_requested() = true;
-    scheduler.next(0, true);
+    stream.stop();
   }
 }
 

@@ -14,6 +14,7 @@
 #include "src/runtime/toolchain.hpp"
 #include "src/util/errors.hpp"
 #include "src/util/hash.hpp"
+#include "src/util/source_hashes.hpp"
 
 namespace odeatlas {
 
@@ -78,7 +79,10 @@ CudaKernelObject cuda_kernels(const ModelSource& source, const std::string& mode
     throw InputError("CUDA kernels of a model compiled at run time need CUDA's headers: set ODEATLAS_CUDA_INCLUDE_DIR to the "
                      "toolkit's include folder");
   const std::vector<std::string> opts = options(t);
-  std::string key_text = model_key + "\nsm_" + std::to_string(arch) + "\n" + nvrtc_version() + "\n";
+  // The kernels' own sources are in the key (a cache shared by builds must not hand one build's
+  // kernels to another, whose launches pass other arguments).
+  std::string key_text = model_key + "\nsm_" + std::to_string(arch) + "\n" + nvrtc_version() + "\n" +
+                         cuda_kernel_source_hash() + "\n";
   for (const std::string& o : opts) key_text += o + "\n";
   for (const std::string& e : expressions) key_text += e + "\n";
   const std::string key = fnv1a_hex(key_text);

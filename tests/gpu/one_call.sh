@@ -2,6 +2,10 @@
 # Everything the GPU-speed work measures, in one device call (machines are scarce: one start,
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
 # most wanted first (issue 41's remaining items):
+#   ring_test many tiles in one kernel (--kernel-tiles) against one kernel a tile (test_gpu)
+#   early_short km_campaign_sample with early stop at 256 + 1024 periods, one pair a tile: 32
+#             tiles in one kernel against one kernel a tile on 2 workers (atlases come back)
+#   early_ring the same at the paper's 2048 + 8192 periods, 32 tiles in one kernel
 #   early_campaign  km_campaign_sample at the paper's 2048 + 8192 periods with early stop, 8
 #             tiles on 8 workers (tails overlapped): the campaign's projection with early stop
 #             (item 4), written as it goes
@@ -91,6 +95,33 @@ export -f timed bench_rows tangent
 # the scan's time x 153,110,610 / 281,088 problems / 8 GPUs is the campaign's with early stop.
 # About 140 s of bulk expected (2026-12-22: 17 % of problems run all 10,240 periods) plus the
 # slowest problem's serial run; the tile's debug line and the progress lines come as they happen.
+ring_test() {  # many tiles in one kernel (--kernel-tiles) against one kernel a tile, bit for bit
+  cd /tmp && GTEST_COLOR=no timeout 120 test_gpu --gtest_filter='CudaTileRing.*'
+}
+export -f ring_test
+part ring_test bash -c ring_test >"$R/ring_test.txt" 2>&1
+early_sample() {  # label, then run's arguments: km_campaign_sample with early stop, one pair a tile
+  local label=$1
+  shift
+  echo "== $label"
+  timed odeatlas run jobs/bench/km_campaign_sample.toml --out "$R/early_$label.h5" --backend cuda --log-level debug \
+    --progress-interval 30 --set protocol.early_stop=true --set output.tile_size=4608 \
+    --set 'output.fields=["status","period","transient_length","accepted_steps","lyapunov"]' "$@" 2>&1 |
+    grep --line-buffered -E "computed in|scan complete|progress|wall|error|warn"
+}
+export -f early_sample
+early_short() {  # 256 + 1024 periods: one kernel a tile (2 workers) against 32 tiles in one kernel
+  local short="--set protocol.transient_periods=256 --set protocol.recorded_periods=1024"
+  timeout 200 bash -c "early_sample ring32_short --kernel-tiles 32 $short"
+  timeout 200 bash -c "early_sample tile_short $short"
+}
+export -f early_short
+part early_short bash -c early_short >"$R/early_short.txt" 2>&1
+early_ring() {  # the paper's 2048 + 8192 periods, 61 tiles (one pair each) in one kernel of 32
+  early_sample ring32_paper --kernel-tiles 32 --set protocol.transient_periods=2048 --set protocol.recorded_periods=8192
+}
+export -f early_ring
+part early_ring timeout 420 bash -c early_ring >"$R/early_ring.txt" 2>&1
 early_campaign() {  # 8 tiles of 36,864 (8 pairs each) on 8 workers (streams): one tile's tail (its slowest problem's
   # serial run) overlaps the other tiles' bulk, as in the campaign's 290 tiles a GPU; the atlas
   # (accepted_steps: the bulk's steps) comes back in results.tgz

@@ -1,0 +1,288 @@
+// The CUDA backend's run_stream for one model: up to ctx.kernel_tiles tiles in one kernel's
+// queue (cuda_tile_ring.hpp). One kernel runs for the whole stream; this host loop publishes
+// each tile into a free slot of the ring (its inputs copied on a stream of its own while the
+// kernel runs), waits for tiles' completion flags, copies each complete tile's outputs back and
+// hands it to the stream, and publishes the next tile in its slot. Host code only, like
+// cuda_launch.hpp (g++ compiles it for models compiled at run time).
+#pragma once
+
+#include <cuda_runtime.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <list>
+#include <thread>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "src/backends/cuda_launch.hpp"
+#include "src/backends/cuda_tile_ring.hpp"
+#include "src/util/clock.hpp"
+
+namespace odeatlas {
+
+/// The kernel's shared state in mapped host memory: what the host publishes and the device's
+/// completion flags (laid out in one page-locked allocation; freed only once the kernel ended).
+class MappedRing {
+ public:
+  MappedRing(int slots, int table_size, cudaStream_t kernel_stream) : kernel_stream_(kernel_stream) {
+    bytes_ = sizeof(Head) + sizeof(RingTile) * static_cast<std::size_t>(table_size) + sizeof(int) * static_cast<std::size_t>(slots);
+    check_cuda(cudaHostAlloc(&host_, bytes_, cudaHostAllocMapped), "cudaHostAlloc (the tile ring's table)");
+    std::memset(host_, 0, bytes_);
+    check_cuda(cudaHostGetDevicePointer(&device_, host_, 0), "cudaHostGetDevicePointer");
+    table_size_ = table_size;
+  }
+  MappedRing(const MappedRing&) = delete;
+  MappedRing& operator=(const MappedRing&) = delete;
+  /// Stops the kernel from taking problems and waits for it before the memory goes.
+  ~MappedRing() {
+    cancel();
+    cudaStreamSynchronize(kernel_stream_);
+    cudaFreeHost(host_);
+  }
+
+  /// The device's view of it (with the device arrays the ring also needs).
+  void point(TileRing& r) const {
+    Head* d = static_cast<Head*>(device_);
+    r.state = &d->state;
+    r.table = reinterpret_cast<const RingTile*>(d + 1);
+    r.complete = reinterpret_cast<int*>(reinterpret_cast<RingTile*>(d + 1) + table_size_);
+    r.table_size = table_size_;
+  }
+  /// Publishes tile q (its entry first, then the count the device reads with acquire).
+  void publish(long long q, const RingTile& tile) {
+    table()[q % table_size_] = tile;
+    state_ = static_cast<unsigned long long>(q + 1) << 2 | (state_ & 3);
+    __atomic_store_n(&head()->state, state_, __ATOMIC_RELEASE);
+  }
+  void close() { __atomic_store_n(&head()->state, state_ |= ring_closed, __ATOMIC_RELEASE); }
+  void cancel() { __atomic_store_n(&head()->state, state_ |= ring_closed | ring_cancelled, __ATOMIC_RELEASE); }
+  /// Whether the tile in `slot` is complete; clears its flag when it is.
+  bool take_complete(long long slot) {
+    int* flag = complete() + slot;
+    if (!__atomic_load_n(flag, __ATOMIC_ACQUIRE)) return false;
+    __atomic_store_n(flag, 0, __ATOMIC_RELAXED);
+    return true;
+  }
+
+ private:
+  struct Head {
+    unsigned long long state;  ///< TileRing::state
+    unsigned long long padding;
+  };
+  Head* head() const { return static_cast<Head*>(host_); }
+  RingTile* table() const { return reinterpret_cast<RingTile*>(head() + 1); }
+  int* complete() const { return reinterpret_cast<int*>(table() + table_size_); }
+  void* host_ = nullptr;
+  void* device_ = nullptr;
+  std::size_t bytes_ = 0;
+  int table_size_ = 0;
+  unsigned long long state_ = 0;  ///< the host's copy of the word it alone writes
+  cudaStream_t kernel_stream_;
+};
+
+/// Copies `rows` rows of `count` elements of `bytes` each between a tile's own layout (row
+/// pitch count) and the ring's (row pitch ring_count, from problem `offset`), on `stream`.
+inline void copy_tile_rows(void* ring, long long ring_count, long long offset, const void* tile, long long count, long long rows,
+                           std::size_t bytes, bool to_ring, cudaStream_t stream) {
+  if (rows <= 0 || count <= 0) return;
+  char* r = static_cast<char*>(ring) + static_cast<std::size_t>(offset) * bytes;
+  const std::size_t ring_pitch = static_cast<std::size_t>(ring_count) * bytes, tile_pitch = static_cast<std::size_t>(count) * bytes;
+  if (to_ring)
+    check_cuda(cudaMemcpy2DAsync(r, ring_pitch, tile, tile_pitch, tile_pitch, static_cast<std::size_t>(rows), cudaMemcpyHostToDevice, stream),
+               "tile upload");
+  else
+    check_cuda(cudaMemcpy2DAsync(const_cast<void*>(tile), tile_pitch, r, ring_pitch, tile_pitch, static_cast<std::size_t>(rows),
+                                 cudaMemcpyDeviceToHost, stream),
+               "tile download");
+}
+
+/// Bytes of device memory one problem of `rq`'s kind takes in the ring: outputs, work space
+/// and inputs.
+template <class Model>
+std::size_t ring_bytes_per_problem(const BatchRequest& rq) {
+  BatchRequest one;
+  one.protocol = rq.protocol;
+  one.outputs = rq.outputs;
+  one.section_points = rq.section_points;
+  one.count = 1;
+  BatchResult ignored;
+  std::size_t bytes = 0;
+  layout_batch<Model>(
+      one, ignored,
+      [&](auto& vec, long long n) {
+        bytes += static_cast<std::size_t>(n) * sizeof(typename std::decay_t<decltype(vec)>::value_type);
+        return static_cast<typename std::decay_t<decltype(vec)>::value_type*>(nullptr);
+      },
+      [&](long long n) {
+        bytes += static_cast<std::size_t>(n) * sizeof(double);
+        return static_cast<double*>(nullptr);
+      });
+  return bytes + sizeof(double) * (Model::dimension + coefficient_count_v<Model> + 1);
+}
+
+template <class Method, class Model, class Kernels>
+void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long first_tag, BatchStream& stream, CudaContext& ctx) {
+  check_cuda(cudaSetDevice(ctx.device), "cudaSetDevice");
+  constexpr int NC = coefficient_count_v<Model>;
+  const long long capacity = std::max(stream.largest_batch(), first.count);
+  // The ring's slots: as many as asked for, within 3/4 of the GPU's free memory.
+  std::size_t free_bytes = 0, total_bytes = 0;
+  check_cuda(cudaMemGetInfo(&free_bytes, &total_bytes), "cudaMemGetInfo");
+  const double per_tile = static_cast<double>(ring_bytes_per_problem<Model>(first)) * static_cast<double>(capacity);
+  int slots = std::max(1, std::min(ctx.kernel_tiles, static_cast<int>(0.75 * static_cast<double>(free_bytes) / per_tile)));
+  if (slots < ctx.kernel_tiles)
+    spdlog::warn("--kernel-tiles {}: {} tiles of {} problems fit this GPU's free memory; holding {}", ctx.kernel_tiles, slots, capacity, slots);
+  const int table_size = 2 * slots;
+  const long long ring_count = capacity * slots;
+
+  // The ring's storage: one BatchView over slots x capacity problems.
+  BatchRequest shape;
+  shape.protocol = first.protocol;
+  shape.outputs = first.outputs;
+  shape.section_points = first.section_points;
+  shape.max_period = first.max_period;
+  shape.period_tolerance = first.period_tolerance;
+  shape.winding_hysteresis = first.winding_hysteresis;
+  shape.count = ring_count;
+  BatchResult ring_outputs;  // host mirrors never filled: tiles are copied back one by one
+  DeviceOutputs out{ctx.stream};
+  BatchView v = layout_batch<Model>(
+      shape, ring_outputs, [&](auto& vec, long long n) { return out.alloc(vec, n); }, [&](long long n) { return out.scratch(n); });
+  DeviceArray<double> y0(static_cast<std::size_t>(Model::dimension * ring_count), ctx.stream),
+      params(static_cast<std::size_t>(NC * ring_count), ctx.stream),
+      periods(first.section_periods.empty() ? 0 : static_cast<std::size_t>(ring_count), ctx.stream);
+  v.y0 = y0.get();
+  v.params = params.get();
+  v.section_periods = first.section_periods.empty() ? nullptr : periods.get();
+  DeviceArray<unsigned long long> next(1, ctx.stream), finished(static_cast<std::size_t>(slots), ctx.stream);
+  DeviceArray<RingSlot> slot_tiles(static_cast<std::size_t>(slots), ctx.stream);
+  check_cuda(cudaMemsetAsync(next.get(), 0, sizeof(unsigned long long), ctx.stream), "cudaMemsetAsync");
+  check_cuda(cudaMemsetAsync(finished.get(), 0, sizeof(unsigned long long) * static_cast<std::size_t>(slots), ctx.stream), "cudaMemsetAsync");
+  check_cuda(cudaStreamSynchronize(ctx.stream), "tile ring set-up");
+
+  cudaStream_t copies = nullptr;
+  check_cuda(cudaStreamCreateWithFlags(&copies, cudaStreamNonBlocking), "cudaStreamCreate");
+  struct StreamGuard {
+    cudaStream_t s;
+    ~StreamGuard() { cudaStreamDestroy(s); }
+  } copies_guard{copies};
+  MappedRing mapped(slots, table_size, ctx.stream);  // declared after the storage: destroyed (kernel awaited) first
+  TileRing ring;
+  mapped.point(ring);
+  ring.next = next.get();
+  ring.finished = finished.get();
+  ring.slot_tiles = slot_tiles.get();
+  ring.slot_capacity = capacity;
+  ring.slots = slots;
+
+  // One kernel for the whole stream: as many blocks as the GPU holds.
+  const Transient transient = v.convergence ? Transient::early_stop : Transient::fixed;
+  long long resident = 0;
+  const void* kernel = budget_for(kernels.batch(transient, ctx.device), ring_count, ctx, resident);
+  Protocol protocol = first.protocol;
+  SolverSettings<Model::dimension> settings = batch_settings<Model>(first);
+  unsigned long long* no_queue = nullptr;
+  void* arguments[] = {&v, &protocol, &settings, &no_queue, &ring};
+  check_cuda(cudaLaunchKernel(kernel, dim3(static_cast<unsigned>(resident)), dim3(threads_per_block), arguments, 0, ctx.stream),
+             "batch kernel launch (tile ring)");
+
+  struct Flight {
+    long long slot, tag;
+    BatchRequest rq;
+    std::chrono::steady_clock::time_point published;
+  };
+  std::list<Flight> flights;
+  std::vector<long long> free_slots;
+  for (long long s = slots - 1; s >= 0; --s) free_slots.push_back(s);
+  long long tiles = 0, sequence = 0;
+  std::vector<double> y0_storage, coefficient_storage;
+  const std::atomic<bool>* cancel = first.cancel;
+  bool closed = false, cancelled = false;
+  auto publish = [&](BatchRequest&& rq, long long tag) {
+    const long long slot = free_slots.back();
+    free_slots.pop_back();
+    const std::vector<double>& y0_host = initial_states<Model>(rq, y0_storage);
+    const std::vector<double>& coefficients = coefficient_rows<Model>(rq.params, rq.count, coefficient_storage);
+    const long long offset = slot * capacity;
+    copy_tile_rows(y0.get(), ring_count, offset, y0_host.data(), rq.count, Model::dimension, sizeof(double), true, copies);
+    copy_tile_rows(params.get(), ring_count, offset, coefficients.data(), rq.count, NC, sizeof(double), true, copies);
+    if (v.section_periods)
+      copy_tile_rows(periods.get(), ring_count, offset, rq.section_periods.data(), rq.count, 1, sizeof(double), true, copies);
+    const RingSlot info{rq.count};
+    check_cuda(cudaMemcpyAsync(slot_tiles.get() + slot, &info, sizeof info, cudaMemcpyHostToDevice, copies), "tile upload");
+    check_cuda(cudaStreamSynchronize(copies), "tile upload");
+    mapped.publish(tiles++, RingTile{sequence, rq.count, slot, 0});
+    sequence += rq.count;
+    flights.push_back(Flight{slot, tag, std::move(rq), std::chrono::steady_clock::now()});
+  };
+  auto refill = [&] {
+    while (!closed && !free_slots.empty()) {
+      BatchRequest rq;
+      long long tag = 0;
+      if (!stream.next(rq, tag)) {
+        closed = true;
+        mapped.close();
+      } else if (rq.count > capacity) {
+        throw std::runtime_error("tile ring: a batch of " + std::to_string(rq.count) + " problems, more than the stream's largest (" +
+                                 std::to_string(capacity) + ")");
+      } else {
+        publish(std::move(rq), tag);
+      }
+    }
+  };
+  publish(std::move(first), first_tag);
+  refill();
+
+  while (!flights.empty()) {
+    bool progressed = false;
+    for (auto it = flights.begin(); it != flights.end();) {
+      if (!mapped.take_complete(it->slot)) {
+        ++it;
+        continue;
+      }
+      BatchResult r;
+      const BatchView host = layout_batch<Model>(
+          it->rq, r,
+          [](auto& vec, long long n) {
+            assign_in_huge_pages(vec, static_cast<std::size_t>(n));
+            return vec.data();
+          },
+          [](long long) { return static_cast<double*>(nullptr); });
+      for (const OutputSpec& o : output_table) {
+        const int k = static_cast<int>(o.output);
+        if (!v.out.pointers[k] || !host.out.pointers[k]) continue;
+        const std::size_t bytes = o.element == Element::i32 ? sizeof(int) : sizeof(double);
+        const long long rows = static_cast<long long>(r.size(o.output)) / std::max(1LL, it->rq.count);
+        copy_tile_rows(v.out.pointers[k], ring_count, it->slot * capacity, host.out.pointers[k], it->rq.count, rows, bytes, false, copies);
+      }
+      check_cuda(cudaStreamSynchronize(copies), "tile download");
+      Flight f = std::move(*it);
+      it = flights.erase(it);
+      free_slots.push_back(f.slot);
+      r.kernel_seconds = seconds_since(f.published);
+      stream.done(f.tag, std::move(f.rq), std::move(r), r.kernel_seconds);
+      progressed = true;
+      refill();
+    }
+    if (progressed) continue;
+    const cudaError_t state = cudaStreamQuery(ctx.stream);
+    if (state != cudaErrorNotReady) {
+      check_cuda(state, "batch kernel (tile ring)");
+      if (!cancelled) throw std::runtime_error("tile ring: the kernel ended with " + std::to_string(flights.size()) + " tile(s) incomplete");
+      break;  // cancelled: the tiles in flight are abandoned
+    }
+    if (cancel && cancel->load() && !cancelled) {
+      cancelled = closed = true;
+      mapped.cancel();
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (!closed) mapped.close();
+  check_cuda(cudaStreamSynchronize(ctx.stream), "batch kernel (tile ring)");
+  for (Flight& f : flights) stream.done(f.tag, std::move(f.rq), BatchResult{}, seconds_since(f.published));
+}
+
+}  // namespace odeatlas
