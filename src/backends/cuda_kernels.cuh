@@ -24,15 +24,20 @@ __global__ void __launch_bounds__(threads_per_block, MinBlocks)
   using Recorders = BatchObservers<Model>;
   __shared__ __align__(16) unsigned char observer_storage[threads_per_block * sizeof(Recorders)];
   Recorders& obs = reinterpret_cast<Recorders*>(observer_storage)[threadIdx.x];
-  long long i = ring.active() ? ring_take(ring) : static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+  const bool from_ring = ring.active();
+  long long i = from_ring ? -1 : static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   const long long resident = static_cast<long long>(gridDim.x) * blockDim.x;
-  while (i >= 0 && i < v.count) {
+  for (;;) {
+    if (from_ring) {  // one call site each: the ring's code inlined once
+      if (i >= 0) ring_finish(ring, i);
+      i = ring_take(ring);
+      if (i < 0) break;
+    } else if (i >= v.count) {
+      break;
+    }
     obs = Recorders{};
     solve_problem<Method, Model, T>(i, v, p, cfg, obs);
-    if (ring.active()) {
-      ring_finish(ring, i);
-      i = ring_take(ring);
-    } else {
+    if (!from_ring) {
       if (!next) break;
       i = resident + static_cast<long long>(atomicAdd(next, 1ULL));
     }
