@@ -71,7 +71,7 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
       ->check(CLI::Range(0, 16));
   c->add_option("--kernel-tiles", a.kernel_tiles,
                 "on a GPU: tiles one kernel holds at once, taking each next tile's problems while the last tiles' slowest "
-                "ones finish (default 0: one kernel a tile, two workers)")
+                "ones finish (default " + std::to_string(default_kernel_tiles) + "; 0: one kernel a tile, two workers)")
       ->check(CLI::Range(0, 256));
   return c;
 }
@@ -92,6 +92,7 @@ bool gpu_bound_per_task(int gpus) {
 /// the launcher bound to the task), or the CPU with this rank's share of the node's cores
 /// split among its workers.
 std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted, int workers, int kernel_tiles, const Ranks& r) {
+  if (kernel_tiles < 0) kernel_tiles = default_kernel_tiles;
   std::vector<std::unique_ptr<Backend>> out;
   const int gpus = cuda_device_count();
   if (wanted == "cuda") require_cuda();
@@ -165,8 +166,10 @@ AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& spa
     return d;
   };
   // Before anything else: the job must fit (nothing is allocated for a job that cannot).
-  // Tiles in flight on the host: each worker's, or those a kernel holds (--kernel-tiles).
-  const int workers = std::max(a.workers > 0 ? a.workers : 2, a.kernel_tiles);
+  // Tiles in flight on the host: each worker's, or those a GPU's kernel holds (--kernel-tiles).
+  const bool gpu = a.backend == "cuda" || (a.backend == "auto" && cuda_device_count() > 0);
+  const int kernel_tiles = gpu ? (a.kernel_tiles < 0 ? default_kernel_tiles : a.kernel_tiles) : 0;
+  const int workers = std::max(a.workers > 0 ? a.workers : (kernel_tiles > 0 ? 1 : 2), kernel_tiles);
   const AtlasBudget budget = atlas_budget(job, space, workers);
   if (space.problem_count() > max_problems || space.tile_count() > max_tiles)
     return refuse(budget_problem(job, space, budget, a.out, 0, r.local_size));

@@ -10,6 +10,11 @@ class App;
 
 namespace odeatlas {
 
+/// Tiles one kernel holds on a GPU unless --kernel-tiles says otherwise: on an H100 the paper
+/// campaign's early-stop sample ran 4.4x faster in one kernel of 32 tiles than one kernel a tile
+/// on two workers, the same atlas bit for bit (docs/performance.md, 2026-12-22).
+constexpr int default_kernel_tiles = 32;
+
 struct RunArguments {
   std::string job;
   std::string out;
@@ -18,8 +23,10 @@ struct RunArguments {
   bool restart = false;
   std::string max_atlas_size;  ///< "" for none: only the free space limits a new atlas
   double progress_seconds = 10;
-  int kernel_tiles = 0;  ///< on a GPU: tiles one kernel holds (cuda_tile_stream.hpp); 0: one kernel a tile
-  int workers = 0;  ///< tiles in flight per rank, each on its own thread and backend (a GPU: its own stream); 0: 2 on a GPU, 1 on the CPU
+  /// On a GPU: tiles one kernel holds (cuda_tile_stream.hpp); 0: one kernel a tile; -1: the default
+  /// (default_kernel_tiles on a GPU).
+  int kernel_tiles = -1;
+  int workers = 0;  ///< tiles in flight per rank, each on its own thread and backend (a GPU: its own stream); 0: 1 on the CPU, on a GPU 1 with kernel tiles, else 2
 };
 
 CLI::App* add_run_command(CLI::App& app, RunArguments& args);

@@ -70,6 +70,10 @@ class TileStream final : public BatchStream {
       return;
     }
     finished_ += rq.count;
+    if (asked_last_) {  // no next() to carry the count: tiles finishing after the last was handed out
+      scheduler_.progress(finished_);
+      finished_ = 0;
+    }
     ++tally_.tiles;
     tally_.problems += rq.count;
     tally_.compute_seconds += seconds;

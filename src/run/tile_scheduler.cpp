@@ -9,6 +9,7 @@ namespace odeatlas {
 namespace {
 constexpr int tag_request = 4101;
 constexpr int tag_reply = 4102;
+constexpr long long report_only = 2;  ///< a request's second word: 0 asks, 1 asks and stops, 2 only reports
 
 std::string duration_text(double s) {
   if (!(s >= 0) || s > 1e9) return "?";
@@ -59,12 +60,28 @@ long long TileScheduler::next(long long finished, bool stopping) {
   return tile;
 }
 
+void TileScheduler::progress(long long finished) {
+  if (finished <= 0) return;
+  if (rank_ == 0) {
+    done_problems_ += finished;
+    return;
+  }
+  std::lock_guard<std::mutex> lock(request_mutex_);
+  if (told_done_) return;
+  long long request[2] = {finished, report_only};
+  MPI_Send(request, 2, MPI_LONG_LONG, 0, tag_request, comm_);
+}
+
 void TileScheduler::serve() {
   int remaining = size_ - 1;  // ranks not yet told that nothing is left
   while (remaining > 0) {
     long long request[2];
     MPI_Status st;
     MPI_Recv(request, 2, MPI_LONG_LONG, MPI_ANY_SOURCE, tag_request, comm_, &st);
+    if (request[1] == report_only) {  // progress(): no tile asked for, no reply
+      done_problems_ += request[0];
+      continue;
+    }
     long long tile;
     {
       std::lock_guard<std::mutex> lock(mutex_);

@@ -28,6 +28,12 @@ class TileScheduler {
   /// worker threads of a rank: their requests go to rank 0 one at a time.
   long long next(long long finished, bool stopping);
 
+  /// Counts problems this rank completed without asking for a tile (tiles finishing after the
+  /// last one was handed out, as many tiles in one kernel do). Rank 0 counts them at once; on
+  /// other ranks, only while they have not yet been told that nothing is left (rank 0 stops
+  /// listening then).
+  void progress(long long finished);
+
   /// Rank 0: waits until every rank has been told there is nothing left. Call before close.
   void finish();
 

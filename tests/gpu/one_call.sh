@@ -113,7 +113,7 @@ export -f early_sample
 early_short() {  # 256 + 1024 periods: one kernel a tile (2 workers) against 32 tiles in one kernel
   local short="--set protocol.transient_periods=256 --set protocol.recorded_periods=1024"
   timeout 200 bash -c "early_sample ring32_short --kernel-tiles 32 $short"
-  timeout 200 bash -c "early_sample tile_short $short"
+  timeout 200 bash -c "early_sample tile_short --kernel-tiles 0 $short"
 }
 export -f early_short
 part early_short bash -c early_short >"$R/early_short.txt" 2>&1
@@ -126,7 +126,7 @@ early_campaign() {  # 8 tiles of 36,864 (8 pairs each) on 8 workers (streams): o
   # serial run) overlaps the other tiles' bulk, as in the campaign's 290 tiles a GPU; the atlas
   # (accepted_steps: the bulk's steps) comes back in results.tgz
   timed odeatlas run jobs/bench/km_campaign_sample.toml --out "$R/early_campaign.h5" --backend cuda --log-level debug \
-    --progress-interval 30 --workers 8 --set protocol.transient_periods=2048 --set protocol.recorded_periods=8192 \
+    --progress-interval 30 --workers 8 --kernel-tiles 0 --set protocol.transient_periods=2048 --set protocol.recorded_periods=8192 \
     --set protocol.early_stop=true --set output.tile_size=36864 \
     --set 'output.fields=["status","period","transient_length","accepted_steps","lyapunov"]' 2>&1 |
     grep --line-buffered -E "tile [0-9]+:|scan complete|progress|wall|error"
@@ -191,7 +191,7 @@ part early timeout 75 bash -c early >"$R/early.txt" 2>&1
 part runtime timeout 120 bash "$here/runtime_models.sh" "$B" >"$R/runtime_models.txt" 2>&1
 workers() {
   for w in 1 2; do
-    timed timeout 20 odeatlas run jobs/km_dual_4_3_demo.toml --out /tmp/w$w.h5 --backend cuda --workers $w --progress-interval 0
+    timed timeout 20 odeatlas run jobs/km_dual_4_3_demo.toml --out /tmp/w$w.h5 --backend cuda --workers $w --kernel-tiles 0 --progress-interval 0
   done
   cp /tmp/w1.h5 /tmp/w2.h5 "$R/"  # compared here by tests/deploy/atlas_same.py (no h5py there)
 }

@@ -143,6 +143,11 @@ class Scans(unittest.TestCase):
         run(0, LONG, out, "--workers", "2")
         assert_same(self, self.clean, out)
         run(0, LONG, self.path("bad_workers.h5"), "--workers", "17", expect=2)
+        # --kernel-tiles: a GPU's; the CPU computes the same atlas whatever it says
+        out = self.path("kernel_tiles.h5")
+        run(0, LONG, out, "--kernel-tiles", "4")
+        assert_same(self, self.clean, out)
+        run(0, LONG, self.path("bad_kernel_tiles.h5"), "--kernel-tiles", "257", expect=2)
 
     def start_then_signal(self, out, np_, sig, delay, target="ranks"):
         p = subprocess.Popen(cmd(np_, LONG, out), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
