@@ -148,6 +148,8 @@ class BatchStream {
   virtual ~BatchStream() = default;
   /// The problems of the largest batch the stream will hand out.
   virtual long long largest_batch() const = 0;
+  /// At most this many batches will be handed out (a kernel holds no more tile slots).
+  virtual long long batch_count() const = 0;
   /// Fills the next batch and its tag; false when none is left (or a stop was asked for).
   virtual bool next(BatchRequest& request, long long& tag) = 0;
   /// Batch `tag` is computed: `seconds` from its hand-over to the backend to its results.

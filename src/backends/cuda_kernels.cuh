@@ -11,36 +11,43 @@
 
 namespace odeatlas {
 
+/// Each thread's observers live in shared memory (27-37 KB a block): their state, most of it
+/// unused by any one job, would otherwise hold registers through the whole time loop
+/// (docs/performance.md).
+#define ODEATLAS_THREAD_OBSERVERS(Model, obs)                                                       \
+  __shared__ __align__(16) unsigned char observer_storage[threads_per_block * sizeof(BatchObservers<Model>)]; \
+  BatchObservers<Model>& obs = reinterpret_cast<BatchObservers<Model>*>(observer_storage)[threadIdx.x]
+
 /// One thread per problem. With a queue (`next` not null), a thread that finishes takes the next
 /// problem not yet started, so lanes whose problems end early (early stop, short transients,
-/// failures) refill instead of idling until the block's slowest problem ends. With a tile ring
-/// (cuda_tile_ring.hpp), the problems come from the tiles the host publishes while the kernel
-/// runs. Each thread's observers live in shared memory (27-37 KB a block): their state, most of
-/// it unused by any one job, would otherwise hold registers through the whole time loop
-/// (docs/performance.md).
+/// failures) refill instead of idling until the block's slowest problem ends.
 template <class Method, class Model, int MinBlocks, Transient T>
 __global__ void __launch_bounds__(threads_per_block, MinBlocks)
-    batch_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, unsigned long long* next, TileRing ring) {
-  using Recorders = BatchObservers<Model>;
-  __shared__ __align__(16) unsigned char observer_storage[threads_per_block * sizeof(Recorders)];
-  Recorders& obs = reinterpret_cast<Recorders*>(observer_storage)[threadIdx.x];
-  const bool from_ring = ring.active();
-  long long i = from_ring ? -1 : static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
+    batch_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, unsigned long long* next) {
+  ODEATLAS_THREAD_OBSERVERS(Model, obs);
+  long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   const long long resident = static_cast<long long>(gridDim.x) * blockDim.x;
-  for (;;) {
-    if (from_ring) {  // one call site each: the ring's code inlined once
-      if (i >= 0) ring_finish(ring, i);
-      i = ring_take(ring);
-      if (i < 0) break;
-    } else if (i >= v.count) {
-      break;
-    }
-    obs = Recorders{};
+  while (i < v.count) {
+    obs = BatchObservers<Model>{};
     solve_problem<Method, Model, T>(i, v, p, cfg, obs);
-    if (!from_ring) {
-      if (!next) break;
-      i = resident + static_cast<long long>(atomicAdd(next, 1ULL));
-    }
+    if (!next) break;
+    i = resident + static_cast<long long>(atomicAdd(next, 1ULL));
+  }
+}
+
+/// The same problems taken from a tile ring (cuda_tile_ring.hpp): the tiles the host publishes
+/// while the kernel runs, `v` over all the ring's slots. A kernel of its own, so that
+/// batch_kernel carries none of the ring's code (on an H100 the variational kernel ran 3 % slower
+/// with it in: docs/performance.md). Compiled at the occupancy budget only: a ring holds more
+/// problems than the GPU at once.
+template <class Method, class Model, int MinBlocks, Transient T>
+__global__ void __launch_bounds__(threads_per_block, MinBlocks)
+    ring_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, TileRing ring) {
+  ODEATLAS_THREAD_OBSERVERS(Model, obs);
+  for (long long i = ring_take(ring); i >= 0; i = ring_take(ring)) {
+    obs = BatchObservers<Model>{};
+    solve_problem<Method, Model, T>(i, v, p, cfg, obs);
+    ring_finish(ring, i);
   }
 }
 

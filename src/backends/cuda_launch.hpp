@@ -14,13 +14,13 @@
 #include "src/backends/cuda_block.hpp"
 #include "src/backends/cuda_context.hpp"
 #include "src/backends/cuda_memory.hpp"
-#include "src/backends/cuda_tile_ring.hpp"
 #include "src/backends/fp64_counters.hpp"
 #include "src/backends/model_entry.hpp"
 
 namespace odeatlas {
 
 /// A batch kernel in its two register budgets (cuda_block.hpp), as the runtime API takes them.
+/// (`Kernels::ring` gives its tile-ring form, cuda_tile_stream.hpp.)
 struct BatchKernels {
   const void* latency = nullptr;
   const void* occupancy = nullptr;
@@ -80,8 +80,7 @@ void cuda_batch_with(const Kernels& kernels, const BatchRequest& rq, BatchResult
     check_cuda(cudaEventRecord(begin, ctx.stream), "cudaEventRecord");
     Protocol protocol = rq.protocol;
     SolverSettings<Model::dimension> settings = batch_settings<Model>(rq);
-    TileRing no_ring;
-    void* arguments[] = {&v, &protocol, &settings, &queue, &no_ring};
+    void* arguments[] = {&v, &protocol, &settings, &queue};
     check_cuda(cudaLaunchKernel(kernel, dim3(static_cast<unsigned>(blocks)), dim3(threads_per_block), arguments, 0, ctx.stream),
                "batch kernel launch");
     check_cuda(cudaEventRecord(end, ctx.stream), "cudaEventRecord");

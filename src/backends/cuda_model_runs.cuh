@@ -1,5 +1,5 @@
 // The CUDA backend's entry points for one built-in model: its batch kernels (each method, plain
-// and variational, fixed or early-stop transient, two register budgets) and trace kernels
+// and variational, fixed or early-stop transient, two register budgets, and the tile-ring form) and trace kernels
 // (cuda_kernels.cuh), launched by cuda_launch.hpp. Included by the model's generated CUDA unit
 // only, so each model's kernels are compiled in a unit of their own.
 #pragma once
@@ -19,6 +19,10 @@ struct CompiledKernels {
               reinterpret_cast<const void*>(&batch_kernel<Method, Model, occupancy, Transient::early_stop>)};
     return {reinterpret_cast<const void*>(&batch_kernel<Method, Model, 1, Transient::fixed>),
             reinterpret_cast<const void*>(&batch_kernel<Method, Model, occupancy, Transient::fixed>)};
+  }
+  const void* ring(Transient t, int) const {
+    if (t == Transient::early_stop) return reinterpret_cast<const void*>(&ring_kernel<Method, Model, occupancy, Transient::early_stop>);
+    return reinterpret_cast<const void*>(&ring_kernel<Method, Model, occupancy, Transient::fixed>);
   }
   const void* trace(int) const { return reinterpret_cast<const void*>(&trace_kernel<Method, Model>); }
 };

@@ -132,8 +132,9 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
   std::size_t free_bytes = 0, total_bytes = 0;
   check_cuda(cudaMemGetInfo(&free_bytes, &total_bytes), "cudaMemGetInfo");
   const double per_tile = static_cast<double>(ring_bytes_per_problem<Model>(first)) * static_cast<double>(capacity);
-  int slots = std::max(1, std::min(ctx.kernel_tiles, static_cast<int>(0.75 * static_cast<double>(free_bytes) / per_tile)));
-  if (slots < ctx.kernel_tiles)
+  const int wanted = static_cast<int>(std::min<long long>(ctx.kernel_tiles, std::max(1LL, stream.batch_count())));
+  const int slots = std::max(1, std::min(wanted, static_cast<int>(0.75 * static_cast<double>(free_bytes) / per_tile)));
+  if (slots < wanted)
     spdlog::warn("--kernel-tiles {}: {} tiles of {} problems fit this GPU's free memory; holding {}", ctx.kernel_tiles, slots, capacity, slots);
   const int table_size = 2 * slots;
   const long long ring_count = capacity * slots;
@@ -180,12 +181,11 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
 
   // One kernel for the whole stream: as many blocks as the GPU holds.
   const Transient transient = v.convergence ? Transient::early_stop : Transient::fixed;
-  long long resident = 0;
-  const void* kernel = budget_for(kernels.batch(transient, ctx.device), ring_count, ctx, resident);
+  const void* kernel = kernels.ring(transient, ctx.device);
+  const long long resident = ctx.resident_blocks(kernel);
   Protocol protocol = first.protocol;
   SolverSettings<Model::dimension> settings = batch_settings<Model>(first);
-  unsigned long long* no_queue = nullptr;
-  void* arguments[] = {&v, &protocol, &settings, &no_queue, &ring};
+  void* arguments[] = {&v, &protocol, &settings, &ring};
   check_cuda(cudaLaunchKernel(kernel, dim3(static_cast<unsigned>(resident)), dim3(threads_per_block), arguments, 0, ctx.stream),
              "batch kernel launch (tile ring)");
 
@@ -236,8 +236,14 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
   publish(std::move(first), first_tag);
   refill();
 
+  struct Ready {
+    Flight flight;
+    BatchResult result;
+  };
   while (!flights.empty()) {
-    bool progressed = false;
+    // The complete tiles' outputs first, their slots refilled, and only then handed on (the
+    // stream's done may wait for the writer): the GPU gets its next tiles without waiting.
+    std::vector<Ready> ready;
     for (auto it = flights.begin(); it != flights.end();) {
       if (!mapped.take_complete(it->slot)) {
         ++it;
@@ -259,15 +265,18 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
         copy_tile_rows(v.out.pointers[k], ring_count, it->slot * capacity, host.out.pointers[k], it->rq.count, rows, bytes, false, copies);
       }
       check_cuda(cudaStreamSynchronize(copies), "tile download");
-      Flight f = std::move(*it);
+      free_slots.push_back(it->slot);
+      ready.push_back(Ready{std::move(*it), std::move(r)});
       it = flights.erase(it);
-      free_slots.push_back(f.slot);
-      r.kernel_seconds = seconds_since(f.published);
-      stream.done(f.tag, std::move(f.rq), std::move(r), r.kernel_seconds);
-      progressed = true;
-      refill();
     }
-    if (progressed) continue;
+    if (!ready.empty()) {
+      refill();
+      for (Ready& d : ready) {
+        d.result.kernel_seconds = seconds_since(d.flight.published);
+        stream.done(d.flight.tag, std::move(d.flight.rq), std::move(d.result), d.result.kernel_seconds);
+      }
+      continue;
+    }
     const cudaError_t state = cudaStreamQuery(ctx.stream);
     if (state != cudaErrorNotReady) {
       check_cuda(state, "batch kernel (tile ring)");
@@ -278,7 +287,7 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
       cancelled = closed = true;
       mapped.cancel();
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    std::this_thread::sleep_for(std::chrono::microseconds(250));
   }
   if (!closed) mapped.close();
   check_cuda(cudaStreamSynchronize(ctx.stream), "batch kernel (tile ring)");

@@ -45,8 +45,8 @@ void print_cuda_kernels(std::ostream& out, const ModelSource& src, const ModelIn
     std::string name = expressions[i].substr(expressions[i].find('<'));
     for (const std::string& drop : {std::string("odeatlas::"), type + ", ", ", " + type})
       for (std::size_t at; (at = name.find(drop)) != std::string::npos;) name.erase(at, drop.size());
-    out << fmt::format("  {:<72} {}\n", (expressions[i].find("trace_kernel") != std::string::npos ? "trace" : "batch") + name,
-                       resources[i]);
+    const std::string kind = expressions[i].substr(expressions[i].find("::") + 2, expressions[i].find("_kernel") - expressions[i].find("::") - 2);
+    out << fmt::format("  {:<72} {}\n", kind + name, resources[i]);
   }
 #else
   (void)out, (void)src, (void)m, (void)arch;

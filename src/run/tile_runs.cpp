@@ -36,14 +36,16 @@ struct WorkerTally {
 class TileStream final : public BatchStream {
  public:
   TileStream(Backend& backend, TileScheduler& scheduler, TileWriter& writer, const Job& job, const ScanSpace& space,
-             WorkerTally& tally)
-      : backend_(backend), scheduler_(scheduler), writer_(writer), job_(job), space_(space), tally_(tally) {}
+             long long pending, WorkerTally& tally)
+      : backend_(backend), scheduler_(scheduler), writer_(writer), job_(job), space_(space), pending_(pending), tally_(tally) {}
 
   long long largest_batch() const override {
     long long largest = 0;
     for (long long t = 0; t < space_.tile_count(); ++t) largest = std::max(largest, space_.tile_box(t).size());
     return largest;
   }
+
+  long long batch_count() const override { return pending_; }
 
   bool next(BatchRequest& rq, long long& tag) override {
     if (asked_last_) return false;
@@ -99,6 +101,7 @@ class TileStream final : public BatchStream {
   TileWriter& writer_;
   const Job& job_;
   const ScanSpace& space_;
+  long long pending_;  ///< the run's tiles still to compute (over all ranks)
   WorkerTally& tally_;
   long long finished_ = 0;   ///< problems computed since the scheduler was last asked
   bool asked_last_ = false;  ///< the scheduler has been told this worker takes no more
@@ -106,8 +109,8 @@ class TileStream final : public BatchStream {
 
 /// One worker: its backend computes the tiles of a TileStream.
 void compute_tiles(Backend& backend, TileScheduler& scheduler, TileWriter& writer, const Job& job,
-                   const ScanSpace& space, WorkerTally& tally) {
-  TileStream stream(backend, scheduler, writer, job, space, tally);
+                   const ScanSpace& space, long long pending, WorkerTally& tally) {
+  TileStream stream(backend, scheduler, writer, job, space, pending, tally);
   try {
     backend.run_stream(stream);
     stream.stop();
@@ -166,8 +169,8 @@ int run_tiles(const RunArguments& a, const Ranks& r, const Job& job, const ScanS
     std::vector<std::thread> workers;
     for (std::size_t w = 1; w < backends.size(); ++w)
       workers.emplace_back(compute_tiles, std::ref(*backends[w]), std::ref(scheduler), std::ref(writer), std::cref(job),
-                           std::cref(space), std::ref(tallies[w]));
-    compute_tiles(*backends[0], scheduler, writer, job, space, tallies[0]);
+                           std::cref(space), static_cast<long long>(pending.size()), std::ref(tallies[w]));
+    compute_tiles(*backends[0], scheduler, writer, job, space, static_cast<long long>(pending.size()), tallies[0]);
     for (std::thread& t : workers) t.join();
     for (const WorkerTally& t : tallies) {
       abandoned += t.abandoned;

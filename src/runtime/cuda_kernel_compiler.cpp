@@ -112,8 +112,10 @@ std::vector<std::string> all_kernel_expressions(const std::string& type, bool va
     const std::string m = decltype(method)::type::cxx_type;
     for (const bool tangent : variational ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
       const std::string model = tangent ? "odeatlas::Tangent<" + type + ">" : type;
-      for (const char* transient : {"fixed", "early_stop"})
+      for (const char* transient : {"fixed", "early_stop"}) {
         for (const int blocks : {1, occupancy_blocks(tangent)}) out.push_back(batch_kernel_expression(m, model, blocks, transient));
+        out.push_back(ring_kernel_expression(m, model, occupancy_blocks(tangent), transient));
+      }
     }
     out.push_back(trace_kernel_expression(m, type));
   });

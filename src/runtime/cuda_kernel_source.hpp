@@ -18,12 +18,17 @@ class CudaKernelSource {
   virtual std::vector<const void*> kernels(int device, const std::vector<std::string>& expressions) = 0;
 };
 
-/// The name expressions of a model's kernels (cuda_kernels.cuh): a batch kernel of a method,
-/// model type (the model's, or odeatlas::Tangent<...> of it), register budget and transient
-/// ("fixed", "early_stop"), and a trace kernel.
+/// The name expressions of a model's kernels (cuda_kernels.cuh): a batch kernel (or its tile-ring
+/// form) of a method, model type (the model's, or odeatlas::Tangent<...> of it), register budget
+/// and transient ("fixed", "early_stop"), and a trace kernel.
 inline std::string batch_kernel_expression(const std::string& method, const std::string& model, int min_blocks,
                                            const std::string& transient) {
   return "&odeatlas::batch_kernel<" + method + ", " + model + ", " + std::to_string(min_blocks) + ", odeatlas::Transient::" +
+         transient + ">";
+}
+inline std::string ring_kernel_expression(const std::string& method, const std::string& model, int min_blocks,
+                                          const std::string& transient) {
+  return "&odeatlas::ring_kernel<" + method + ", " + model + ", " + std::to_string(min_blocks) + ", odeatlas::Transient::" +
          transient + ">";
 }
 inline std::string trace_kernel_expression(const std::string& method, const std::string& model) {

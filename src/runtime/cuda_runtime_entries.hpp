@@ -39,6 +39,13 @@ struct LoadedKernels {
                  batch_kernel_expression(Method::cxx_type, model, occupancy_blocks(is_tangent<Model>::value), transient)});
     return {k.at(0), k.at(1)};
   }
+  const void* ring(Transient t, int device) const {
+    return RuntimeCudaModel::source
+        ->kernels(device, {ring_kernel_expression(Method::cxx_type, KernelTypeName<Model>::get(),
+                                                  occupancy_blocks(is_tangent<Model>::value),
+                                                  t == Transient::early_stop ? "early_stop" : "fixed")})
+        .at(0);
+  }
   const void* trace(int device) const {
     return RuntimeCudaModel::source->kernels(device, {trace_kernel_expression(Method::cxx_type, KernelTypeName<Model>::get())}).at(0);
   }

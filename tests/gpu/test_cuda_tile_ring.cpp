@@ -18,6 +18,7 @@ class Slices final : public BatchStream {
  public:
   Slices(const BatchRequest& whole, long long size) : whole_(whole), size_(size) {}
   long long largest_batch() const override { return size_; }
+  long long batch_count() const override { return (whole_.count + size_ - 1) / size_; }
   bool next(BatchRequest& rq, long long& tag) override {
     const long long a = handed_ * size_, n = whole_.count;
     if (a >= n) return false;
