@@ -71,7 +71,8 @@ CLI::App* add_run_command(CLI::App& app, RunArguments& a) {
       ->check(CLI::Range(0, 16));
   c->add_option("--kernel-tiles", a.kernel_tiles,
                 "on a GPU: tiles one kernel holds at once, taking each next tile's problems while the last tiles' slowest "
-                "ones finish (default " + std::to_string(default_kernel_tiles) + "; 0: one kernel a tile, two workers)")
+                "ones finish, for scans of long problems such as early-stop campaigns (default " + std::to_string(default_kernel_tiles) +
+                    ": one kernel a tile, two workers)")
       ->check(CLI::Range(0, 256));
   return c;
 }

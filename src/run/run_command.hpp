@@ -10,10 +10,12 @@ class App;
 
 namespace odeatlas {
 
-/// Tiles one kernel holds on a GPU unless --kernel-tiles says otherwise: on an H100 the paper
-/// campaign's early-stop sample ran 4.4x faster in one kernel of 32 tiles than one kernel a tile
-/// on two workers, the same atlas bit for bit (docs/performance.md, 2026-12-22).
-constexpr int default_kernel_tiles = 32;
+/// Tiles one kernel holds on a GPU unless --kernel-tiles says otherwise: none (one kernel a tile)
+/// for now. On an H100 32 ran the paper campaign's early-stop sample 4.4x faster, the same atlas
+/// bit for bit, but short tiles slower (the valve's one tile 0.55 s against 0.04 s; the (4, 3)
+/// slice at 4 + 4 periods in tiles of 4,096 4x slower): each problem's reads of the ring's table
+/// in mapped host memory and each tile's host work (docs/performance.md, 2026-12-22).
+constexpr int default_kernel_tiles = 0;
 
 struct RunArguments {
   std::string job;
