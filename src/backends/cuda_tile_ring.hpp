@@ -6,10 +6,13 @@
 // instead of holding the GPU with a few lanes each (on an H100 the paper campaign's early-stop
 // sample spent most of its time so: docs/performance.md, 2026-12-22, third session).
 //
-// Host and device share: the sequence counter and per-slot counts in device memory; the tile
-// table, the published count, the closing flags and each slot's completion flag in mapped host memory,
-// read and written with system-scope acquire/release. A tile's outputs are copied back once
-// its last problem's thread has set its completion flag.
+// Host and device share: the sequence counter, per-slot counts, the tile table and the host's
+// word (tiles published, closed, cancelled) in device memory, the table and the word written by
+// the host's copies in stream order (a tile's inputs, its table entry, then the word) and read
+// with gpu-scope acquire (a read of host memory for every problem taken held the kernel: 0.55 s
+// for the valve's 7 ms tile on an H100); each slot's completion flag in mapped host memory,
+// written once a tile with system-scope release. A tile's outputs are copied back once its last
+// problem's thread has set its flag.
 #pragma once
 
 #include "kernels/hd.hpp"
@@ -28,15 +31,15 @@ struct RingSlot {
 };
 
 /// The host's word the device polls: (tiles published << 2) | closed << 1 | cancelled. One
-/// word, so a waiting thread reads host memory once a poll.
+/// word, so that one read tells a waiting thread all it waits for.
 constexpr unsigned long long ring_closed = 2, ring_cancelled = 1;
 
 struct TileRing {
   unsigned long long* next = nullptr;          ///< device: the next sequence index handed out
   unsigned long long* finished = nullptr;      ///< device [slots]: problems of the slot's tile finished
   const RingSlot* slot_tiles = nullptr;        ///< device [slots]
-  const RingTile* table = nullptr;             ///< mapped [table_size]: tile q at q % table_size
-  const unsigned long long* state = nullptr;   ///< mapped: published tiles, closed, cancelled
+  const RingTile* table = nullptr;             ///< device [table_size]: tile q at q % table_size
+  const unsigned long long* state = nullptr;   ///< device: published tiles, closed, cancelled
   int* complete = nullptr;                     ///< mapped [slots]: 1 once the slot's tile's outputs are written
   long long slot_capacity = 0;
   int slots = 0;
@@ -48,12 +51,12 @@ struct TileRing {
 #if defined(__CUDACC__)
 __device__ __forceinline__ unsigned long long ring_load_acquire(const unsigned long long* p) {
   unsigned long long v;
-  asm volatile("ld.acquire.sys.global.u64 %0, [%1];" : "=l"(v) : "l"(p) : "memory");
+  asm volatile("ld.acquire.gpu.global.u64 %0, [%1];" : "=l"(v) : "l"(p) : "memory");
   return v;
 }
 __device__ __forceinline__ long long ring_load_relaxed(const long long* p) {
   long long v;
-  asm volatile("ld.relaxed.sys.global.s64 %0, [%1];" : "=l"(v) : "l"(p) : "memory");
+  asm volatile("ld.relaxed.gpu.global.s64 %0, [%1];" : "=l"(v) : "l"(p) : "memory");
   return v;
 }
 __device__ __forceinline__ void ring_store_release(int* p, int v) {

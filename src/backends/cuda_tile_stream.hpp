@@ -1,8 +1,8 @@
 // The CUDA backend's run_stream for one model: up to ctx.kernel_tiles tiles in one kernel's
 // queue (cuda_tile_ring.hpp). One kernel runs for the whole stream; this host loop publishes
-// each tile into a free slot of the ring (its inputs copied on a stream of its own while the
-// kernel runs), waits for tiles' completion flags, copies each complete tile's outputs back and
-// hands it to the stream, and publishes the next tile in its slot. Host code only, like
+// each tile into a free slot of the ring (its inputs copied through pinned memory on a stream of
+// its own while the kernel runs), waits for tiles' completion flags, copies each complete
+// tile's outputs back, publishes the next tile in its slot and hands the finished one on. Host code only, like
 // cuda_launch.hpp (g++ compiles it for models compiled at run time).
 #pragma once
 
@@ -23,80 +23,118 @@
 
 namespace odeatlas {
 
-/// The kernel's shared state in mapped host memory: what the host publishes and the device's
-/// completion flags (laid out in one page-locked allocation; freed only once the kernel ended).
-class MappedRing {
+/// Page-locked host memory: the staging of a tile's copies (true DMA, no driver staging).
+class PinnedBytes {
  public:
-  MappedRing(int slots, int table_size, cudaStream_t kernel_stream) : kernel_stream_(kernel_stream) {
-    bytes_ = sizeof(Head) + sizeof(RingTile) * static_cast<std::size_t>(table_size) + sizeof(int) * static_cast<std::size_t>(slots);
-    check_cuda(cudaHostAlloc(&host_, bytes_, cudaHostAllocMapped), "cudaHostAlloc (the tile ring's table)");
-    std::memset(host_, 0, bytes_);
-    check_cuda(cudaHostGetDevicePointer(&device_, host_, 0), "cudaHostGetDevicePointer");
-    table_size_ = table_size;
+  explicit PinnedBytes(std::size_t bytes, unsigned flags = cudaHostAllocDefault) : bytes_(bytes) {
+    check_cuda(cudaHostAlloc(&p_, std::max<std::size_t>(bytes, 16), flags), "cudaHostAlloc (the tile ring's staging)");
   }
-  MappedRing(const MappedRing&) = delete;
-  MappedRing& operator=(const MappedRing&) = delete;
-  /// Stops the kernel from taking problems and waits for it before the memory goes.
-  ~MappedRing() {
-    cancel();
+  PinnedBytes(const PinnedBytes&) = delete;
+  PinnedBytes& operator=(const PinnedBytes&) = delete;
+  ~PinnedBytes() { cudaFreeHost(p_); }
+  char* get() const { return static_cast<char*>(p_); }
+  std::size_t size() const { return bytes_; }
+
+ private:
+  void* p_ = nullptr;
+  std::size_t bytes_;
+};
+
+/// What the host tells the kernel and hears back: the word and the tile table, kept here and
+/// copied to their device mirrors in stream order; each slot's completion flag in mapped host
+/// memory. Destroyed only once the kernel ended (the destructor cancels and waits for it).
+class RingControl {
+ public:
+  RingControl(int slots, int table_size, cudaStream_t kernel_stream, cudaStream_t copies)
+      : table_size_(table_size), kernel_stream_(kernel_stream), copies_(copies),
+        host_(sizeof(Word) + sizeof(RingTile) * static_cast<std::size_t>(table_size)),
+        flags_(sizeof(int) * static_cast<std::size_t>(slots), cudaHostAllocMapped),
+        device_word_(1, copies), device_table_(static_cast<std::size_t>(table_size), copies) {
+    std::memset(host_.get(), 0, host_.size());
+    std::memset(flags_.get(), 0, flags_.size());
+    check_cuda(cudaHostGetDevicePointer(&device_flags_, flags_.get(), 0), "cudaHostGetDevicePointer");
+    check_cuda(cudaMemsetAsync(device_word_.get(), 0, sizeof(Word), copies_), "cudaMemsetAsync");
+    check_cuda(cudaStreamSynchronize(copies_), "tile ring set-up");
+  }
+  RingControl(const RingControl&) = delete;
+  RingControl& operator=(const RingControl&) = delete;
+  ~RingControl() {
+    word() |= ring_closed | ring_cancelled;
+    cudaMemcpyAsync(device_word_.get(), &word(), sizeof(Word), cudaMemcpyHostToDevice, copies_);
+    cudaStreamSynchronize(copies_);
     cudaStreamSynchronize(kernel_stream_);
-    cudaFreeHost(host_);
   }
 
-  /// The device's view of it (with the device arrays the ring also needs).
+  /// The device's view of it.
   void point(TileRing& r) const {
-    Head* d = static_cast<Head*>(device_);
-    r.state = &d->state;
-    r.table = reinterpret_cast<const RingTile*>(d + 1);
-    r.complete = reinterpret_cast<int*>(reinterpret_cast<RingTile*>(d + 1) + table_size_);
+    r.state = device_word_.get();
+    r.table = device_table_.get();
+    r.complete = static_cast<int*>(device_flags_);
     r.table_size = table_size_;
   }
-  /// Publishes tile q (its entry first, then the count the device reads with acquire).
+  /// Publishes tile q: its entry, then the word (copied in this order, after its inputs).
   void publish(long long q, const RingTile& tile) {
-    table()[q % table_size_] = tile;
-    state_ = static_cast<unsigned long long>(q + 1) << 2 | (state_ & 3);
-    __atomic_store_n(&head()->state, state_, __ATOMIC_RELEASE);
+    const std::size_t at = static_cast<std::size_t>(q % table_size_);
+    table()[at] = tile;
+    check_cuda(cudaMemcpyAsync(device_table_.get() + at, table() + at, sizeof(RingTile), cudaMemcpyHostToDevice, copies_),
+               "tile ring table");
+    word() = static_cast<Word>(q + 1) << 2 | (word() & 3);
+    send_word();
   }
-  void close() { __atomic_store_n(&head()->state, state_ |= ring_closed, __ATOMIC_RELEASE); }
-  void cancel() { __atomic_store_n(&head()->state, state_ |= ring_closed | ring_cancelled, __ATOMIC_RELEASE); }
+  void close() {
+    word() |= ring_closed;
+    send_word();
+  }
+  void cancel() {
+    word() |= ring_closed | ring_cancelled;
+    send_word();
+  }
   /// Whether the tile in `slot` is complete; clears its flag when it is.
   bool take_complete(long long slot) {
-    int* flag = complete() + slot;
+    int* flag = reinterpret_cast<int*>(flags_.get()) + slot;
     if (!__atomic_load_n(flag, __ATOMIC_ACQUIRE)) return false;
     __atomic_store_n(flag, 0, __ATOMIC_RELAXED);
     return true;
   }
 
  private:
-  struct Head {
-    unsigned long long state;  ///< TileRing::state
-    unsigned long long padding;
-  };
-  Head* head() const { return static_cast<Head*>(host_); }
-  RingTile* table() const { return reinterpret_cast<RingTile*>(head() + 1); }
-  int* complete() const { return reinterpret_cast<int*>(table() + table_size_); }
-  void* host_ = nullptr;
-  void* device_ = nullptr;
-  std::size_t bytes_ = 0;
-  int table_size_ = 0;
-  unsigned long long state_ = 0;  ///< the host's copy of the word it alone writes
-  cudaStream_t kernel_stream_;
+  using Word = unsigned long long;
+  Word& word() const { return *reinterpret_cast<Word*>(host_.get()); }
+  RingTile* table() const { return reinterpret_cast<RingTile*>(host_.get() + sizeof(Word)); }
+  void send_word() {
+    check_cuda(cudaMemcpyAsync(device_word_.get(), &word(), sizeof(Word), cudaMemcpyHostToDevice, copies_), "tile ring word");
+    check_cuda(cudaStreamSynchronize(copies_), "tile ring word");
+  }
+  int table_size_;
+  cudaStream_t kernel_stream_, copies_;
+  PinnedBytes host_, flags_;
+  void* device_flags_ = nullptr;
+  DeviceArray<Word> device_word_;
+  DeviceArray<RingTile> device_table_;
 };
 
 /// Copies `rows` rows of `count` elements of `bytes` each between a tile's own layout (row
-/// pitch count) and the ring's (row pitch ring_count, from problem `offset`), on `stream`.
-inline void copy_tile_rows(void* ring, long long ring_count, long long offset, const void* tile, long long count, long long rows,
-                           std::size_t bytes, bool to_ring, cudaStream_t stream) {
+/// pitch count, at `tile`) and the ring's (row pitch ring_count, from problem `offset`), through
+/// the pinned `staging` (at least rows x count x bytes), on `stream`; a download is complete on
+/// return, an upload once the stream is synchronised.
+inline void copy_tile_rows(void* ring, long long ring_count, long long offset, void* tile, long long count, long long rows,
+                           std::size_t bytes, bool to_ring, char* staging, cudaStream_t stream) {
   if (rows <= 0 || count <= 0) return;
   char* r = static_cast<char*>(ring) + static_cast<std::size_t>(offset) * bytes;
   const std::size_t ring_pitch = static_cast<std::size_t>(ring_count) * bytes, tile_pitch = static_cast<std::size_t>(count) * bytes;
-  if (to_ring)
-    check_cuda(cudaMemcpy2DAsync(r, ring_pitch, tile, tile_pitch, tile_pitch, static_cast<std::size_t>(rows), cudaMemcpyHostToDevice, stream),
+  const std::size_t all = tile_pitch * static_cast<std::size_t>(rows);
+  if (to_ring) {
+    std::memcpy(staging, tile, all);
+    check_cuda(cudaMemcpy2DAsync(r, ring_pitch, staging, tile_pitch, tile_pitch, static_cast<std::size_t>(rows),
+                                 cudaMemcpyHostToDevice, stream),
                "tile upload");
-  else
-    check_cuda(cudaMemcpy2DAsync(const_cast<void*>(tile), tile_pitch, r, ring_pitch, tile_pitch, static_cast<std::size_t>(rows),
+  } else {
+    check_cuda(cudaMemcpy2DAsync(staging, tile_pitch, r, ring_pitch, tile_pitch, static_cast<std::size_t>(rows),
                                  cudaMemcpyDeviceToHost, stream),
                "tile download");
+    check_cuda(cudaStreamSynchronize(stream), "tile download");
+    std::memcpy(tile, staging, all);
+  }
 }
 
 /// Bytes of device memory one problem of `rq`'s kind takes in the ring: outputs, work space
@@ -170,9 +208,12 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     cudaStream_t s;
     ~StreamGuard() { cudaStreamDestroy(s); }
   } copies_guard{copies};
-  MappedRing mapped(slots, table_size, ctx.stream);  // declared after the storage: destroyed (kernel awaited) first
+  // One tile's inputs and outputs at a time, staged in pinned memory.
+  PinnedBytes inputs_staging(sizeof(double) * static_cast<std::size_t>(capacity) * (Model::dimension + NC + 1) + sizeof(RingSlot)),
+      outputs_staging(ring_bytes_per_problem<Model>(first) * static_cast<std::size_t>(capacity));
+  RingControl control(slots, table_size, ctx.stream, copies);  // declared after the storage: destroyed (kernel awaited) first
   TileRing ring;
-  mapped.point(ring);
+  control.point(ring);
   ring.next = next.get();
   ring.finished = finished.get();
   ring.slot_tiles = slot_tiles.get();
@@ -207,14 +248,19 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     const std::vector<double>& y0_host = initial_states<Model>(rq, y0_storage);
     const std::vector<double>& coefficients = coefficient_rows<Model>(rq.params, rq.count, coefficient_storage);
     const long long offset = slot * capacity;
-    copy_tile_rows(y0.get(), ring_count, offset, y0_host.data(), rq.count, Model::dimension, sizeof(double), true, copies);
-    copy_tile_rows(params.get(), ring_count, offset, coefficients.data(), rq.count, NC, sizeof(double), true, copies);
-    if (v.section_periods)
-      copy_tile_rows(periods.get(), ring_count, offset, rq.section_periods.data(), rq.count, 1, sizeof(double), true, copies);
+    char* staging = inputs_staging.get();
+    const auto upload = [&](double* ring_rows, const std::vector<double>& rows, long long n_rows) {
+      copy_tile_rows(ring_rows, ring_count, offset, const_cast<double*>(rows.data()), rq.count, n_rows, sizeof(double), true,
+                     staging, copies);
+      staging += sizeof(double) * static_cast<std::size_t>(rq.count * n_rows);
+    };
+    upload(y0.get(), y0_host, Model::dimension);
+    upload(params.get(), coefficients, NC);
+    if (v.section_periods) upload(periods.get(), rq.section_periods, 1);
     const RingSlot info{rq.count};
-    check_cuda(cudaMemcpyAsync(slot_tiles.get() + slot, &info, sizeof info, cudaMemcpyHostToDevice, copies), "tile upload");
-    check_cuda(cudaStreamSynchronize(copies), "tile upload");
-    mapped.publish(tiles++, RingTile{sequence, rq.count, slot, 0});
+    std::memcpy(staging, &info, sizeof info);
+    check_cuda(cudaMemcpyAsync(slot_tiles.get() + slot, staging, sizeof info, cudaMemcpyHostToDevice, copies), "tile upload");
+    control.publish(tiles++, RingTile{sequence, rq.count, slot, 0});  // after the inputs on `copies`; synchronises it
     sequence += rq.count;
     flights.push_back(Flight{slot, tag, std::move(rq), std::chrono::steady_clock::now()});
   };
@@ -224,7 +270,7 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
       long long tag = 0;
       if (!stream.next(rq, tag)) {
         closed = true;
-        mapped.close();
+        control.close();
       } else if (rq.count > capacity) {
         throw std::runtime_error("tile ring: a batch of " + std::to_string(rq.count) + " problems, more than the stream's largest (" +
                                  std::to_string(capacity) + ")");
@@ -245,7 +291,7 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     // stream's done may wait for the writer): the GPU gets its next tiles without waiting.
     std::vector<Ready> ready;
     for (auto it = flights.begin(); it != flights.end();) {
-      if (!mapped.take_complete(it->slot)) {
+      if (!control.take_complete(it->slot)) {
         ++it;
         continue;
       }
@@ -262,9 +308,9 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
         if (!v.out.pointers[k] || !host.out.pointers[k]) continue;
         const std::size_t bytes = o.element == Element::i32 ? sizeof(int) : sizeof(double);
         const long long rows = static_cast<long long>(r.size(o.output)) / std::max(1LL, it->rq.count);
-        copy_tile_rows(v.out.pointers[k], ring_count, it->slot * capacity, host.out.pointers[k], it->rq.count, rows, bytes, false, copies);
+        copy_tile_rows(v.out.pointers[k], ring_count, it->slot * capacity, host.out.pointers[k], it->rq.count, rows, bytes, false,
+                       outputs_staging.get(), copies);
       }
-      check_cuda(cudaStreamSynchronize(copies), "tile download");
       free_slots.push_back(it->slot);
       ready.push_back(Ready{std::move(*it), std::move(r)});
       it = flights.erase(it);
@@ -285,11 +331,11 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     }
     if (cancel && cancel->load() && !cancelled) {
       cancelled = closed = true;
-      mapped.cancel();
+      control.cancel();
     }
     std::this_thread::sleep_for(std::chrono::microseconds(250));
   }
-  if (!closed) mapped.close();
+  if (!closed) control.close();
   check_cuda(cudaStreamSynchronize(ctx.stream), "batch kernel (tile ring)");
   for (Flight& f : flights) stream.done(f.tag, std::move(f.rq), BatchResult{}, seconds_since(f.published));
 }

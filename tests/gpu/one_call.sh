@@ -3,6 +3,8 @@
 # each part under its own time limit, results packed into $OUT/results.tgz after every part),
 # most wanted first (issue 41's remaining items):
 #   ring_test many tiles in one kernel (--kernel-tiles) against one kernel a tile (test_gpu)
+#   ring_costs what kernel tiles cost short work: the valve's whole process and the (4, 3)
+#             slice at 4 + 4 periods in tiles of 4,096 and 65,536, --kernel-tiles 0 against 32
 #   early_short km_campaign_sample with early stop at 256 + 1024 periods, one pair a tile: 32
 #             tiles in one kernel against one kernel a tile on 2 workers (atlases come back)
 #   early_ring the same at the paper's 2048 + 8192 periods, 32 tiles in one kernel
@@ -100,6 +102,24 @@ ring_test() {  # many tiles in one kernel (--kernel-tiles) against one kernel a 
 }
 export -f ring_test
 part ring_test bash -c ring_test >"$R/ring_test.txt" 2>&1
+ring_costs() {  # what kernel tiles cost short work: the valve's one tile, the (4, 3) slice at 4 + 4 periods
+  for kt in 0 32; do
+    for i in 1 2; do
+      echo "== valve, --kernel-tiles $kt"
+      timed odeatlas run jobs/bench/prv_grazing_k1.toml --out /tmp/prv_kt$kt.$i.h5 --backend cuda --progress-interval 0 \
+        --kernel-tiles $kt --log-level debug 2>&1 | grep --line-buffered -E "computed in|wall|scan complete|error"
+    done
+    for tile in 4096 65536; do
+      echo "== the (4, 3) slice, 4 + 4 periods, tiles of $tile, --kernel-tiles $kt"
+      timed timeout 60 odeatlas run jobs/km_paper_campaign.toml --out /tmp/campaign_kt$kt.$tile.h5 --backend cuda \
+        --progress-interval 0 --kernel-tiles $kt --set 'axes.0.values=[[4, 3]]' --set protocol.transient_periods=4 \
+        --set protocol.recorded_periods=4 --set output.tile_size=$tile 2>&1 | grep --line-buffered -E "scan complete|wall|error"
+      rm -f /tmp/campaign_kt$kt.$tile.h5*
+    done
+  done
+}
+export -f ring_costs
+part ring_costs timeout 200 bash -c ring_costs >"$R/ring_costs.txt" 2>&1
 early_sample() {  # label, then run's arguments: km_campaign_sample with early stop, one pair a tile
   local label=$1
   shift
