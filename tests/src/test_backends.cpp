@@ -59,6 +59,45 @@ TEST(CpuBackend, BatchMatchesExactSolutionAndLayout) {
   }
 }
 
+TEST(CpuBackend, AStreamComputesEachBatchOnceAsRunWould) {
+  // Backend::run_stream by default: every batch the stream hands out, in turn, its result that
+  // of run(), handed back with its own tag; nothing asked after next() said none is left.
+  struct Batches final : BatchStream {
+    std::vector<BatchRequest> all;
+    std::size_t handed = 0, asked_after_end = 0;
+    std::vector<long long> tags;
+    std::vector<BatchResult> results;
+    long long largest_batch() const override { return 40; }
+    long long batch_count() const override { return static_cast<long long>(all.size()); }
+    bool next(BatchRequest& rq, long long& tag) override {
+      if (handed >= all.size()) {
+        ++asked_after_end;
+        return false;
+      }
+      rq = all[handed];
+      tag = 100 + static_cast<long long>(handed++);
+      return true;
+    }
+    void done(long long tag, BatchRequest&& rq, BatchResult&& r, double seconds) override {
+      EXPECT_EQ(rq.count, all[static_cast<std::size_t>(tag - 100)].count);
+      EXPECT_GE(seconds, 0.0);
+      tags.push_back(tag);
+      results.push_back(std::move(r));
+    }
+  } stream;
+  for (const long long n : {40, 17, 33}) stream.all.push_back(harmonic_batch(n));
+  make_cpu_backend()->run_stream(stream);
+  EXPECT_EQ(stream.tags, (std::vector<long long>{100, 101, 102}));
+  EXPECT_EQ(stream.asked_after_end, 1u);
+  ASSERT_EQ(stream.results.size(), 3u);
+  for (std::size_t b = 0; b < 3; ++b) {
+    BatchResult alone;
+    make_cpu_backend()->run(stream.all[b], alone);
+    EXPECT_EQ(stream.results[b].get<Output::final_state>(), alone.get<Output::final_state>());
+    EXPECT_EQ(stream.results[b].get<Output::sections>(), alone.get<Output::sections>());
+  }
+}
+
 TEST(CpuBackend, ResultDoesNotDependOnThreadCount) {
   const BatchRequest rq = harmonic_batch(97);
   BatchResult a, b;
