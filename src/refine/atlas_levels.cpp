@@ -25,18 +25,24 @@ long long other_count(const Job& job) {
 }
 
 /// One driving field's values on one level, in the order of its dataset without the trailing
-/// dimension (the driver's entry along it picked out).
+/// dimension: for a field with one (components, events, the collapse pair), only the driver's
+/// entry along it is read (a hyperslab), not the whole field.
 std::vector<double> driver_values(hid_t file, const std::string& group, const RefineDriver& d) {
   const std::string path = group + "/" + field_name(d.field);
-  std::vector<double> all = h5::read_all<double>(file, path, H5T_NATIVE_DOUBLE);
-  if (d.trailing_index < 0) return all;
+  if (d.trailing_index < 0) return h5::read_all<double>(file, path, H5T_NATIVE_DOUBLE);
   h5::Handle set(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "open " + path);
   h5::Handle space(H5Dget_space(set), "dataspace of " + path);
   std::vector<hsize_t> dims(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
   H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-  const std::size_t width = dims.back(), at = static_cast<std::size_t>(d.trailing_index);
-  std::vector<double> out(all.size() / width);
-  for (std::size_t k = 0; k < out.size(); ++k) out[k] = all[k * width + at];
+  std::vector<hsize_t> start(dims.size(), 0), count = dims;
+  start.back() = static_cast<hsize_t>(d.trailing_index);
+  count.back() = 1;
+  h5::check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select " + path);
+  hsize_t n = 1;
+  for (std::size_t k = 0; k + 1 < dims.size(); ++k) n *= dims[k];
+  std::vector<double> out(static_cast<std::size_t>(n));
+  h5::Handle memory = h5::simple_space({n});
+  h5::check(H5Dread(set, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, out.data()), "read " + path);
   return out;
 }
 
