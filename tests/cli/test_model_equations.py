@@ -196,9 +196,11 @@ class CudaKernels(unittest.TestCase):
             self.assertIn("for sm_90 (NVRTC", p.stdout)
             self.assertIn("compiled in", p.stdout)
             kernels = [line for line in p.stdout.split("\n") if line.startswith("  ")]
-            # Every method's batch kernels (both transients, both register budgets), plain and
-            # variational where the model has a variational equation, and its trace kernel.
-            self.assertEqual(len(kernels), 3 * (8 if variational else 4) + 3, p.stdout)
+            # Every method's batch kernels (both transients, both register budgets and the
+            # tile-ring form), plain and variational where the model has a variational equation,
+            # and its trace kernel.
+            self.assertEqual(len(kernels), 3 * (12 if variational else 6) + 3, p.stdout)
+            self.assertEqual(sum(line.startswith("  ring<") for line in kernels), 3 * (4 if variational else 2), p.stdout)
             for line in kernels:
                 self.assertRegex(line, r"\d+ registers, \d+ bytes stack frame", line)
             self.assertEqual("Tangent" in p.stdout, variational)
@@ -222,7 +224,7 @@ class CudaKernels(unittest.TestCase):
         self.assertEqual(sum("compiled in" in s for s in said), 1, said)
         self.assertEqual(sum("from the cache" in s for s in said), 1, said)
         kernels = [line for line in outs[0][0].split("\n") if line.startswith("  ")]
-        self.assertEqual(len(kernels), 3 * 4 + 3, outs[0][0])  # no variational kernels: a model with events
+        self.assertEqual(len(kernels), 3 * 6 + 3, outs[0][0])  # no variational kernels: a model with events
         self.assertNotIn("Tangent", outs[0][0])
         shutil.rmtree(d)
 
