@@ -142,6 +142,7 @@ add_library(odeatlas_core STATIC
   src/atlas/tile_io.cpp
   src/backends/backend_factory.cpp
   src/backends/batch_result.cpp
+  src/backends/batch_stream.cpp
   src/backends/model_entry.cpp
   src/backends/cpu_backend.cpp
   src/cli/bench_command.cpp

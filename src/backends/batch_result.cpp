@@ -1,8 +1,5 @@
-// The sizes of a batch's outputs (see BatchResult in backend.hpp), and a stream of batches
-// computed one at a time.
+// The sizes of a batch's outputs (see BatchResult in backend.hpp).
 #include "src/backends/backend.hpp"
-
-#include "src/util/clock.hpp"
 
 namespace odeatlas {
 
@@ -14,18 +11,6 @@ std::size_t BatchResult::size(Output o) const {
     case Element::i8: break;
   }
   return 0;
-}
-
-void Backend::run_stream(BatchStream& stream) {
-  BatchRequest rq;
-  long long tag = 0;
-  while (stream.next(rq, tag)) {
-    BatchResult r;
-    const auto t0 = std::chrono::steady_clock::now();
-    run(rq, r);
-    stream.done(tag, std::move(rq), std::move(r), seconds_since(t0));
-    rq = BatchRequest{};
-  }
 }
 
 }  // namespace odeatlas

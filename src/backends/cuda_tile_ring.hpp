@@ -15,14 +15,12 @@
 // problem's thread has set its flag.
 #pragma once
 
-#include "kernels/hd.hpp"
-
 namespace odeatlas {
 
-/// One published tile in the mapped table: its first problem's sequence index, its problems,
+/// One published tile in the table: its first problem's sequence index, its problems,
 /// and the slot that holds them.
 struct RingTile {
-  long long start = 0, count = 0, slot = 0, unused = 0;
+  long long start = 0, count = 0, slot = 0;
 };
 
 /// A slot's tile, in device memory: its problems.
@@ -44,8 +42,6 @@ struct TileRing {
   long long slot_capacity = 0;
   int slots = 0;
   int table_size = 0;
-
-  ODEATLAS_HD bool active() const { return next != nullptr; }
 };
 
 #if defined(__CUDACC__)

@@ -113,39 +113,57 @@ class RingControl {
   DeviceArray<RingTile> device_table_;
 };
 
-/// Copies `rows` rows of `count` elements of `bytes` each between a tile's own layout (row
-/// pitch count, at `tile`) and the ring's (row pitch ring_count, from problem `offset`), through
-/// the pinned `staging` (at least rows x count x bytes), on `stream`; a download is complete on
-/// return, an upload once the stream is synchronised.
-inline void copy_tile_rows(void* ring, long long ring_count, long long offset, void* tile, long long count, long long rows,
-                           std::size_t bytes, bool to_ring, char* staging, cudaStream_t stream) {
-  if (rows <= 0 || count <= 0) return;
-  char* r = static_cast<char*>(ring) + static_cast<std::size_t>(offset) * bytes;
-  const std::size_t ring_pitch = static_cast<std::size_t>(ring_count) * bytes, tile_pitch = static_cast<std::size_t>(count) * bytes;
-  const std::size_t all = tile_pitch * static_cast<std::size_t>(rows);
-  if (to_ring) {
-    std::memcpy(staging, tile, all);
-    check_cuda(cudaMemcpy2DAsync(r, ring_pitch, staging, tile_pitch, tile_pitch, static_cast<std::size_t>(rows),
-                                 cudaMemcpyHostToDevice, stream),
-               "tile upload");
-  } else {
-    check_cuda(cudaMemcpy2DAsync(staging, tile_pitch, r, ring_pitch, tile_pitch, static_cast<std::size_t>(rows),
-                                 cudaMemcpyDeviceToHost, stream),
-               "tile download");
-    check_cuda(cudaStreamSynchronize(stream), "tile download");
-    std::memcpy(tile, staging, all);
-  }
+/// The byte layout of `rows` rows of `count` elements of `bytes` each, in a tile's own layout
+/// (row pitch count) and in the ring's (row pitch ring_count, from problem `offset`).
+struct TileRows {
+  long long ring_count, offset, count, rows;
+  std::size_t bytes;
+  std::size_t ring_pitch() const { return static_cast<std::size_t>(ring_count) * bytes; }
+  std::size_t tile_pitch() const { return static_cast<std::size_t>(count) * bytes; }
+  std::size_t all() const { return tile_pitch() * static_cast<std::size_t>(rows); }
+  char* in_ring(void* ring) const { return static_cast<char*>(ring) + static_cast<std::size_t>(offset) * bytes; }
+  const char* in_ring(const void* ring) const { return static_cast<const char*>(ring) + static_cast<std::size_t>(offset) * bytes; }
+};
+
+/// Copies a tile's rows from `tile` into the ring through the pinned `staging` (at least
+/// l.all() bytes) on `stream`; complete once the stream is synchronised.
+inline void upload_rows(void* ring, const TileRows& l, const void* tile, char* staging, cudaStream_t stream) {
+  if (l.rows <= 0 || l.count <= 0) return;
+  std::memcpy(staging, tile, l.all());
+  check_cuda(cudaMemcpy2DAsync(l.in_ring(ring), l.ring_pitch(), staging, l.tile_pitch(), l.tile_pitch(),
+                               static_cast<std::size_t>(l.rows), cudaMemcpyHostToDevice, stream),
+             "tile upload");
+}
+
+/// Copies a tile's rows from the ring into `tile` through the pinned `staging`; complete on return.
+inline void download_rows(const void* ring, const TileRows& l, void* tile, char* staging, cudaStream_t stream) {
+  if (l.rows <= 0 || l.count <= 0) return;
+  check_cuda(cudaMemcpy2DAsync(staging, l.tile_pitch(), l.in_ring(ring), l.ring_pitch(), l.tile_pitch(),
+                               static_cast<std::size_t>(l.rows), cudaMemcpyDeviceToHost, stream),
+             "tile download");
+  check_cuda(cudaStreamSynchronize(stream), "tile download");
+  std::memcpy(tile, staging, l.all());
+}
+
+/// A request of `count` problems with `rq`'s outputs and settings but none of its problems: what
+/// layout_batch sizes the storage from.
+inline BatchRequest layout_request(const BatchRequest& rq, long long count) {
+  BatchRequest shape;
+  shape.protocol = rq.protocol;
+  shape.outputs = rq.outputs;
+  shape.section_points = rq.section_points;
+  shape.max_period = rq.max_period;
+  shape.period_tolerance = rq.period_tolerance;
+  shape.winding_hysteresis = rq.winding_hysteresis;
+  shape.count = count;
+  return shape;
 }
 
 /// Bytes of device memory one problem of `rq`'s kind takes in the ring: outputs, work space
 /// and inputs.
 template <class Model>
 std::size_t ring_bytes_per_problem(const BatchRequest& rq) {
-  BatchRequest one;
-  one.protocol = rq.protocol;
-  one.outputs = rq.outputs;
-  one.section_points = rq.section_points;
-  one.count = 1;
+  const BatchRequest one = layout_request(rq, 1);
   BatchResult ignored;
   std::size_t bytes = 0;
   layout_batch<Model>(
@@ -169,7 +187,8 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
   // The ring's slots: as many as asked for, within 3/4 of the GPU's free memory.
   std::size_t free_bytes = 0, total_bytes = 0;
   check_cuda(cudaMemGetInfo(&free_bytes, &total_bytes), "cudaMemGetInfo");
-  const double per_tile = static_cast<double>(ring_bytes_per_problem<Model>(first)) * static_cast<double>(capacity);
+  const std::size_t per_problem = ring_bytes_per_problem<Model>(first);
+  const double per_tile = static_cast<double>(per_problem) * static_cast<double>(capacity);
   const int wanted = static_cast<int>(std::min<long long>(ctx.kernel_tiles, std::max(1LL, stream.batch_count())));
   const int slots = std::max(1, std::min(wanted, static_cast<int>(0.75 * static_cast<double>(free_bytes) / per_tile)));
   if (slots < wanted)
@@ -178,14 +197,7 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
   const long long ring_count = capacity * slots;
 
   // The ring's storage: one BatchView over slots x capacity problems.
-  BatchRequest shape;
-  shape.protocol = first.protocol;
-  shape.outputs = first.outputs;
-  shape.section_points = first.section_points;
-  shape.max_period = first.max_period;
-  shape.period_tolerance = first.period_tolerance;
-  shape.winding_hysteresis = first.winding_hysteresis;
-  shape.count = ring_count;
+  const BatchRequest shape = layout_request(first, ring_count);
   BatchResult ring_outputs;  // host mirrors never filled: tiles are copied back one by one
   DeviceOutputs out{ctx.stream};
   BatchView v = layout_batch<Model>(
@@ -210,7 +222,7 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
   } copies_guard{copies};
   // One tile's inputs and outputs at a time, staged in pinned memory.
   PinnedBytes inputs_staging(sizeof(double) * static_cast<std::size_t>(capacity) * (Model::dimension + NC + 1) + sizeof(RingSlot)),
-      outputs_staging(ring_bytes_per_problem<Model>(first) * static_cast<std::size_t>(capacity));
+      outputs_staging(per_problem * static_cast<std::size_t>(capacity));
   RingControl control(slots, table_size, ctx.stream, copies);  // declared after the storage: destroyed (kernel awaited) first
   TileRing ring;
   control.point(ring);
@@ -250,9 +262,9 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     const long long offset = slot * capacity;
     char* staging = inputs_staging.get();
     const auto upload = [&](double* ring_rows, const std::vector<double>& rows, long long n_rows) {
-      copy_tile_rows(ring_rows, ring_count, offset, const_cast<double*>(rows.data()), rq.count, n_rows, sizeof(double), true,
-                     staging, copies);
-      staging += sizeof(double) * static_cast<std::size_t>(rq.count * n_rows);
+      const TileRows layout{ring_count, offset, rq.count, n_rows, sizeof(double)};
+      upload_rows(ring_rows, layout, rows.data(), staging, copies);
+      staging += layout.all();
     };
     upload(y0.get(), y0_host, Model::dimension);
     upload(params.get(), coefficients, NC);
@@ -260,7 +272,7 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     const RingSlot info{rq.count};
     std::memcpy(staging, &info, sizeof info);
     check_cuda(cudaMemcpyAsync(slot_tiles.get() + slot, staging, sizeof info, cudaMemcpyHostToDevice, copies), "tile upload");
-    control.publish(tiles++, RingTile{sequence, rq.count, slot, 0});  // after the inputs on `copies`; synchronises it
+    control.publish(tiles++, RingTile{sequence, rq.count, slot});  // after the inputs on `copies`; synchronises it
     sequence += rq.count;
     flights.push_back(Flight{slot, tag, std::move(rq), std::chrono::steady_clock::now()});
   };
@@ -308,8 +320,8 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
         if (!v.out.pointers[k] || !host.out.pointers[k]) continue;
         const std::size_t bytes = o.element == Element::i32 ? sizeof(int) : sizeof(double);
         const long long rows = static_cast<long long>(r.size(o.output)) / std::max(1LL, it->rq.count);
-        copy_tile_rows(v.out.pointers[k], ring_count, it->slot * capacity, host.out.pointers[k], it->rq.count, rows, bytes, false,
-                       outputs_staging.get(), copies);
+        download_rows(v.out.pointers[k], TileRows{ring_count, it->slot * capacity, it->rq.count, rows, bytes}, host.out.pointers[k],
+                      outputs_staging.get(), copies);
       }
       free_slots.push_back(it->slot);
       ready.push_back(Ready{std::move(*it), std::move(r)});

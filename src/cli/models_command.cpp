@@ -45,7 +45,9 @@ void print_cuda_kernels(std::ostream& out, const ModelSource& src, const ModelIn
     std::string name = expressions[i].substr(expressions[i].find('<'));
     for (const std::string& drop : {std::string("odeatlas::"), type + ", ", ", " + type})
       for (std::size_t at; (at = name.find(drop)) != std::string::npos;) name.erase(at, drop.size());
-    const std::string kind = expressions[i].substr(expressions[i].find("::") + 2, expressions[i].find("_kernel") - expressions[i].find("::") - 2);
+    // "&odeatlas::ring_kernel<...>" -> "ring"
+    const std::size_t from = expressions[i].find("::") + 2, to = expressions[i].find("_kernel<");
+    const std::string kind = expressions[i].substr(from, to - from);
     out << fmt::format("  {:<72} {}\n", kind + name, resources[i]);
   }
 #else

@@ -92,8 +92,10 @@ bool gpu_bound_per_task(int gpus) {
 /// The backends of one rank, one per worker: a GPU per rank by node-local rank (or the one GPU
 /// the launcher bound to the task), or the CPU with this rank's share of the node's cores
 /// split among its workers.
+/// --kernel-tiles, its default filled in.
+int resolved_kernel_tiles(const RunArguments& a) { return a.kernel_tiles < 0 ? default_kernel_tiles : a.kernel_tiles; }
+
 std::vector<std::unique_ptr<Backend>> choose_backends(const std::string& wanted, int workers, int kernel_tiles, const Ranks& r) {
-  if (kernel_tiles < 0) kernel_tiles = default_kernel_tiles;
   std::vector<std::unique_ptr<Backend>> out;
   const int gpus = cuda_device_count();
   if (wanted == "cuda") require_cuda();
@@ -169,7 +171,7 @@ AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& spa
   // Before anything else: the job must fit (nothing is allocated for a job that cannot).
   // Tiles in flight on the host: each worker's, or those a GPU's kernel holds (--kernel-tiles).
   const bool gpu = a.backend == "cuda" || (a.backend == "auto" && cuda_device_count() > 0);
-  const int kernel_tiles = gpu ? (a.kernel_tiles < 0 ? default_kernel_tiles : a.kernel_tiles) : 0;
+  const int kernel_tiles = gpu ? resolved_kernel_tiles(a) : 0;
   const int workers = std::max(a.workers > 0 ? a.workers : (kernel_tiles > 0 ? 1 : 2), kernel_tiles);
   const AtlasBudget budget = atlas_budget(job, space, workers);
   if (space.problem_count() > max_problems || space.tile_count() > max_tiles)
@@ -277,7 +279,7 @@ int scan(const RunArguments& a, const Ranks& r) {
   if (action == static_cast<int>(AtlasAction::refuse)) throw InputError(decision.refusal);
 
   phase = std::chrono::steady_clock::now();
-  auto backends = choose_backends(backend, a.workers, a.kernel_tiles, r);
+  auto backends = choose_backends(backend, a.workers, resolved_kernel_tiles(a), r);
   spdlog::debug("backend ready in {:.3f} s", seconds_since(phase));
 
   if (action == static_cast<int>(AtlasAction::create)) {

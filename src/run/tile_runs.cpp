@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include <algorithm>
 #include <chrono>
 #include <thread>
 
@@ -39,11 +38,8 @@ class TileStream final : public BatchStream {
              long long pending, WorkerTally& tally)
       : backend_(backend), scheduler_(scheduler), writer_(writer), job_(job), space_(space), pending_(pending), tally_(tally) {}
 
-  long long largest_batch() const override {
-    long long largest = 0;
-    for (long long t = 0; t < space_.tile_count(); ++t) largest = std::max(largest, space_.tile_box(t).size());
-    return largest;
-  }
+  /// Tile 0's: every other box is the same tile shape cut at the grid's far edges.
+  long long largest_batch() const override { return space_.tile_box(0).size(); }
 
   long long batch_count() const override { return pending_; }
 

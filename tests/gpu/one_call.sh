@@ -8,9 +8,6 @@
 #   early_short km_campaign_sample with early stop at 256 + 1024 periods, one pair a tile: 32
 #             tiles in one kernel against one kernel a tile on 2 workers (atlases come back)
 #   early_ring the same at the paper's 2048 + 8192 periods, 32 tiles in one kernel
-#   early_campaign  km_campaign_sample at the paper's 2048 + 8192 periods with early stop, 8
-#             tiles on 8 workers (tails overlapped): the campaign's projection with early stop
-#             (item 4), written as it goes
 #   prv       the valve's kernel (bench) at the defaults and with each of the 2026-12-22 changes
 #             set back (the step factor's power in double, every event watched, both), at 1
 #             and 3 event probes (the default 0 here since 2026-12-22), and the variants' builds (VARIANTS: bin/odeatlas_mb*, e.g.
@@ -102,6 +99,16 @@ ring_test() {  # many tiles in one kernel (--kernel-tiles) against one kernel a 
 }
 export -f ring_test
 part ring_test bash -c ring_test >"$R/ring_test.txt" 2>&1
+slice_4_3() {  # tile size, then run's arguments: the paper campaign's (4, 3) slice shortened to 4 + 4 periods
+  local tile=$1
+  shift
+  echo "== the campaign's (4, 3) slice, 4 + 4 periods, tiles of $tile $*"
+  timed timeout 60 odeatlas run jobs/km_paper_campaign.toml --out /tmp/campaign_$tile.h5 --backend cuda --progress-interval 0 \
+    --set 'axes.0.values=[[4, 3]]' --set protocol.transient_periods=4 --set protocol.recorded_periods=4 \
+    --set output.tile_size=$tile "$@" 2>&1 | grep --line-buffered -E "scan complete|wall|error"
+  rm -f /tmp/campaign_$tile.h5*
+}
+export -f slice_4_3
 ring_costs() {  # what kernel tiles cost short work: the valve's one tile, the (4, 3) slice at 4 + 4 periods
   for kt in 0 32; do
     for i in 1 2; do
@@ -109,13 +116,7 @@ ring_costs() {  # what kernel tiles cost short work: the valve's one tile, the (
       timed odeatlas run jobs/bench/prv_grazing_k1.toml --out /tmp/prv_kt$kt.$i.h5 --backend cuda --progress-interval 0 \
         --kernel-tiles $kt --log-level debug 2>&1 | grep --line-buffered -E "computed in|wall|scan complete|error"
     done
-    for tile in 4096 65536; do
-      echo "== the (4, 3) slice, 4 + 4 periods, tiles of $tile, --kernel-tiles $kt"
-      timed timeout 60 odeatlas run jobs/km_paper_campaign.toml --out /tmp/campaign_kt$kt.$tile.h5 --backend cuda \
-        --progress-interval 0 --kernel-tiles $kt --set 'axes.0.values=[[4, 3]]' --set protocol.transient_periods=4 \
-        --set protocol.recorded_periods=4 --set output.tile_size=$tile 2>&1 | grep --line-buffered -E "scan complete|wall|error"
-      rm -f /tmp/campaign_kt$kt.$tile.h5*
-    done
+    for tile in 4096 65536; do slice_4_3 $tile --kernel-tiles $kt; done
   done
 }
 export -f ring_costs
@@ -142,17 +143,6 @@ early_ring() {  # the paper's 2048 + 8192 periods, 61 tiles (one pair each) in o
 }
 export -f early_ring
 part early_ring timeout 420 bash -c early_ring >"$R/early_ring.txt" 2>&1
-early_campaign() {  # 8 tiles of 36,864 (8 pairs each) on 8 workers (streams): one tile's tail (its slowest problem's
-  # serial run) overlaps the other tiles' bulk, as in the campaign's 290 tiles a GPU; the atlas
-  # (accepted_steps: the bulk's steps) comes back in results.tgz
-  timed odeatlas run jobs/bench/km_campaign_sample.toml --out "$R/early_campaign.h5" --backend cuda --log-level debug \
-    --progress-interval 30 --workers 8 --kernel-tiles 0 --set protocol.transient_periods=2048 --set protocol.recorded_periods=8192 \
-    --set protocol.early_stop=true --set output.tile_size=36864 \
-    --set 'output.fields=["status","period","transient_length","accepted_steps","lyapunov"]' 2>&1 |
-    grep --line-buffered -E "tile [0-9]+:|scan complete|progress|wall|error"
-}
-export -f early_campaign
-part early_campaign timeout 420 bash -c early_campaign >"$R/early_campaign.txt" 2>&1
 prv() {
   local job=jobs/bench/prv_grazing_k1.toml
   echo "== HEAD, defaults (step factor in single, turn not watched, no probe: both events affine)"; bench_rows odeatlas $job
@@ -189,13 +179,7 @@ part bench env CHECK=8 timeout 100 bash "$here/bench_run.sh" "$B" jobs/bench/prv
   jobs/bench/km_single_frequency_filled.toml jobs/bench/km_single_frequency.toml \
   jobs/bench/km_single_frequency_equations.toml jobs/bench/km_single_frequency_model_file.toml >"$R/bench_log.txt" 2>&1
 campaign() {
-  for tile in 4096 65536; do
-    echo "== the campaign's (4, 3) slice, 4 + 4 periods, tiles of $tile"
-    timed odeatlas run jobs/km_paper_campaign.toml --out /tmp/campaign_$tile.h5 --backend cuda --progress-interval 0 \
-      --set 'axes.0.values=[[4, 3]]' --set protocol.transient_periods=4 --set protocol.recorded_periods=4 \
-      --set output.tile_size=$tile 2>&1 | grep --line-buffered -E "scan complete|wall|error"
-    rm -f /tmp/campaign_$tile.h5*
-  done
+  for tile in 4096 65536; do slice_4_3 $tile; done
 }
 export -f campaign
 part campaign timeout 120 bash -c campaign >"$R/campaign.txt" 2>&1
