@@ -6,7 +6,8 @@
 #   ring_costs what kernel tiles cost short work: the valve's whole process and the (4, 3)
 #             slice at 4 + 4 periods in tiles of 4,096 and 65,536, --kernel-tiles 0 against 32
 #   early_short km_campaign_sample with early stop at 256 + 1024 periods, one pair a tile: 32
-#             tiles in one kernel against one kernel a tile on 2 workers (atlases come back)
+#             tiles in one kernel (EARLY_TILE_PATH=1: against one kernel a tile on 2 workers;
+#             the atlases come back)
 #   early_ring the same at the paper's 2048 + 8192 periods, 32 tiles in one kernel
 #   prv       the valve's kernel (bench) at the defaults and with each of the 2026-12-22 changes
 #             set back (the step factor's power in double, every event watched, both), at 1
@@ -131,10 +132,12 @@ early_sample() {  # label, then run's arguments: km_campaign_sample with early s
     grep --line-buffered -E "computed in|scan complete|progress|wall|error|warn"
 }
 export -f early_sample
-early_short() {  # 256 + 1024 periods: one kernel a tile (2 workers) against 32 tiles in one kernel
+early_short() {  # 256 + 1024 periods, 32 tiles in one kernel; EARLY_TILE_PATH=1: then one kernel a tile
+  # (2 workers) too (2026-12-22: 4.4x slower, cut at 200 s)
   local short="--set protocol.transient_periods=256 --set protocol.recorded_periods=1024"
   timeout 200 bash -c "early_sample ring32_short --kernel-tiles 32 $short"
-  timeout 200 bash -c "early_sample tile_short --kernel-tiles 0 $short"
+  [ "${EARLY_TILE_PATH:-0}" = 1 ] && timeout 200 bash -c "early_sample tile_short --kernel-tiles 0 $short"
+  return 0
 }
 export -f early_short
 part early_short bash -c early_short >"$R/early_short.txt" 2>&1
