@@ -39,13 +39,23 @@ using BatchObservers = Observers<SectionWriter<Model::dimension>, RunningExtrema
                                  LastEvent<Model::dimension>, MaximumThenMinimum<Model::dimension>,
                                  LyapunovObserver<Model>, SlowestPassage<Model>, TurnCounter<Model::dimension>>;
 
-/// Problem i of the batch, whose transient ends as T says (with_transient); `obs` is fresh
-/// (value-initialised) storage for its observers, which the caller places: on the GPU in shared
-/// memory, where the state of observers a job does not use costs no registers (the time loop's
-/// registers are the kernel's scarcest resource).
+/// What a thread keeps of its problem beside the time loop's own variables: its observers and
+/// the loop's scratch (integrator.hpp). The caller places it: on the GPU in shared memory,
+/// where the state of observers a job does not use, and the loop's state for the few turns
+/// that pass a tangent vector again, cost no registers (the time loop's registers are the
+/// kernel's scarcest resource).
+template <class Model>
+struct ProblemWorkspace {
+  BatchObservers<Model> observers;
+  LoopScratch<Model> loop;
+};
+
+/// Problem i of the batch, whose transient ends as T says (with_transient), in the workspace
+/// `w`, whose observers are fresh (value-initialised).
 template <class Method, class Model, Transient T>
 ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& p,
-                               const SolverSettings<Model::dimension>& cfg, BatchObservers<Model>& obs) {
+                               const SolverSettings<Model::dimension>& cfg, ProblemWorkspace<Model>& w) {
+  BatchObservers<Model>& obs = w.observers;
   constexpr int N = Model::dimension;
   constexpr int NP = coefficient_count_v<Model>;
   constexpr int NE = event_count_v<Model>;
@@ -70,11 +80,11 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
     if constexpr (T == Transient::early_stop) {
       const ConvergenceRing<Model> ring{v.convergence, n, i, protocol.early_stop.window};
       const EarlyStopRun run = integrate_with_early_stop<Method>(model, s, protocol, cfg, obs, ring, v.sample_capacity,
-                                                                 v.get<Output::period>() != nullptr);
+                                                                 v.get<Output::period>() != nullptr, w.loop);
       protocol = run.protocol;
       if (is_finite(run.exponent) && s.status == Status::completed) observer<LyapunovObserver<Model>>(obs).exponent = run.exponent;
     } else {
-      integrate<Method>(model, s, protocol, cfg, obs);
+      integrate<Method>(model, s, protocol, cfg, obs, w.loop);
     }
   }
   obs.store(v, i, s, protocol);
@@ -96,12 +106,12 @@ ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& 
   }
 }
 
-/// Problem i of the batch with its observers on the stack (the CPU backend).
+/// Problem i of the batch with its workspace on the stack (the CPU backend).
 template <class Method, class Model, Transient T>
 ODEATLAS_HD void solve_problem(long long i, const BatchView& v, const Protocol& p,
                                const SolverSettings<Model::dimension>& cfg) {
-  BatchObservers<Model> obs{};
-  solve_problem<Method, Model, T>(i, v, p, cfg, obs);
+  ProblemWorkspace<Model> w{};
+  solve_problem<Method, Model, T>(i, v, p, cfg, w);
 }
 
 /// One trajectory recorded row by row (odeatlas trace), on any backend; `param_values` are the

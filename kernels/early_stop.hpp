@@ -90,11 +90,12 @@ ODEATLAS_HD int shortened_recording(const Protocol& fixed, long long ended, int 
 /// Runs the section protocol `p` on a started problem with the early end of its transient;
 /// returns what it ran. `ring`: the problem's last p.early_stop.window transient points (its
 /// capacity is that window); `kept`: section points the recording keeps; `period_needed`: the
-/// period field is recorded.
+/// period field is recorded; `scratch`: the time loop's (integrator.hpp).
 template <class Method, class Model, class Observer>
 ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<Model>& s, const Protocol& p,
                                                const SolverSettings<Model::dimension>& cfg, Observer& obs,
-                                               const ConvergenceRing<Model>& ring, int kept, bool period_needed) {
+                                               const ConvergenceRing<Model>& ring, int kept, bool period_needed,
+                                               LoopScratch<Model>& scratch) {
   constexpr int M = system_dimension<Model>();
   constexpr bool variational = is_tangent<Model>::value;
   const EarlyStop& e = p.early_stop;
@@ -113,7 +114,7 @@ ODEATLAS_HD EarlyStopRun integrate_with_early_stop(const Model& m, ProblemState<
     const long long end = static_cast<long long>(leg.transient_periods) + leg.recorded_periods;
     if (!deciding && s.samples >= end) break;
     leg.t_end = leg.section_time(s.samples + 1);
-    integrate<Method>(m, s, leg, cfg, obs);
+    integrate<Method>(m, s, leg, cfg, obs, scratch);
     if (s.status != Status::completed) return result;  // failed: as the fixed protocol
     if (!deciding) continue;
     const int count = static_cast<int>(s.samples), k = count - 1;

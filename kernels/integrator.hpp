@@ -139,6 +139,18 @@ struct Landing {
   FixedArray<bool, NE> fires;  ///< the events that happen together
 };
 
+/// What the time loop carries from turn to turn only while it passes w again over a
+/// variational step (TangentPass): few turns use it, but held in the loop's own variables it
+/// held registers through every turn (ptxas, the Keller-Miksis variational kernel: 172
+/// registers uncapped against 194 with the pass and the stages held across turns). The caller
+/// places it: on the GPU in shared memory, beside the observers. (An event landing's state
+/// stays in the loop: in shared memory the valve's kernel spilled more.) Each call of
+/// integrate starts it afresh.
+template <class Model>
+struct LoopScratch {
+  TangentPassOf<Model> pass;
+};
+
 /// Integrates a started problem until it ends: at p.t_end (completed, or time_limit when a
 /// stopping event was asked for), at the stopping event, or with a failure status. A problem
 /// that completed one phase continues from where it stopped, with its step size, when called
@@ -146,7 +158,7 @@ struct Landing {
 /// the problem, an event landing's, or a substep of a variational run's TangentPass.
 template <class Method, class Model, class Observer>
 ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protocol& p,
-                           const SolverSettings<Model::dimension>& cfg, Observer& obs) {
+                           const SolverSettings<Model::dimension>& cfg, Observer& obs, LoopScratch<Model>& scratch) {
   constexpr int N = Model::dimension;
   constexpr int NE = ProblemState<Model>::NE;
   constexpr bool variational = is_tangent<Model>::value;
@@ -155,21 +167,25 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
   const StepControl& ctl = cfg.control;
   if (s.status == Status::completed) s.status = Status::running;
 
-  Stages<Method, N> st{};  // k[0] of a TangentPass's substeps carries over from turn to turn
+  scratch = LoopScratch<Model>{};
   Landing<NE> landing;
-  TangentPassOf<Model> pass;
+  TangentPassOf<Model>& pass = scratch.pass;
   while (s.status == Status::running) {
-    const bool substep = pass.active;
+    const bool substep = adaptive_method && pass.active;  // a fixed-step method never passes w again
     const bool landing_now = NE > 0 && landing.phase != Landing<NE>::none;
     double target = p.t_end;
     bool sample_target = false;
     const double h_proposed = s.h;
     double h = h_proposed, t_attempt = s.t;
     bool clipped = false;
+    // The stages live for one turn: no register holds them across turns (a TangentPass's first
+    // stage of its next substep waits in w's part of s.f: TangentPass::first_stage).
+    Stages<Method, N> st;
     if (substep) {
       if constexpr (variational) {
         h = pass.next_substep();
-        t_attempt = s.t + pass.tau;  // from s.y, where w has reached t + tau; k[0] set by the last
+        t_attempt = s.t + pass.tau;  // from s.y, where w has reached t + tau
+        st.k[0] = pass.first_stage(s.f);
       }
     } else {
       if (!landing_now) {
@@ -258,7 +274,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     if constexpr (variational) {
       if (substep) {
         if (!pass.last) {
-          st.k[0] = f_new;
+          pass.keep_first_stage(f_new, s.f);
           continue;
         }
         f_new = pass.end_derivative(f_new);
@@ -269,7 +285,7 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
       } else if (adaptive) {
         const double e = tangent_error<Model>(s.y, y_new, err, tangent_tolerance<Model>(cfg.tolerances));
         if (e > 1.0) {  // w alone over this step again, in substeps taking turns with the loop's
-          pass.template begin<Method>(h, s.f, y_new, f_new, clipped, sample_target, e, ctl, st);
+          pass.template begin<Method>(h, y_new, f_new, clipped, sample_target, e, ctl);
           s.h = h_next;
           continue;
         }
@@ -346,6 +362,14 @@ ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protoco
     if (sample_reached) detail::take_sample(s, p, obs);
   }
   obs.on_end(s.status, s.t, s.y);
+}
+
+/// The same with the loop's scratch in the caller's frame (the CPU's, a trace's).
+template <class Method, class Model, class Observer>
+ODEATLAS_HD void integrate(const Model& m, ProblemState<Model>& s, const Protocol& p,
+                           const SolverSettings<Model::dimension>& cfg, Observer& obs) {
+  LoopScratch<Model> scratch;
+  integrate<Method>(m, s, p, cfg, obs, scratch);
 }
 
 }  // namespace odeatlas

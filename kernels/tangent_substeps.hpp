@@ -14,7 +14,6 @@
 
 #include "kernels/hd.hpp"
 #include "kernels/problem_state.hpp"
-#include "kernels/rk_engine.hpp"
 #include "kernels/settings.hpp"
 #include "kernels/step_control.hpp"
 #include "kernels/tangent.hpp"
@@ -83,11 +82,11 @@ struct TangentPass {
   Vec<N> y1{}, f1{};           ///< the state part of the step's end and of its derivative
 
   /// Starts the pass over the accepted step (t, y, f) -> (., y_end, f_end) of size `step`,
-  /// whose w failed its test with ratio e; k[0] becomes the first substep's first stage: f with
-  /// its state part zero (along the step at its start, the model's right-hand side is f).
+  /// whose w failed its test with ratio e. The first substep's first stage is f with its state
+  /// part zero (along the step at its start, the model's right-hand side is f): first_stage.
   template <class Method>
-  ODEATLAS_HD void begin(double step, const Vec<D>& f, const Vec<D>& y_end, const Vec<D>& f_end, bool was_clipped,
-                         bool to_sample, double e, const StepControl& ctl, Stages<Method, D>& st) {
+  ODEATLAS_HD void begin(double step, const Vec<D>& y_end, const Vec<D>& f_end, bool was_clipped, bool to_sample,
+                         double e, const StepControl& ctl) {
     active = true;
     h = step;
     tau = 0.0;
@@ -96,9 +95,22 @@ struct TangentPass {
     sample_target = to_sample;
     y1 = system_part<Model>(y_end);
     f1 = system_part<Model>(f_end);
-    st.k[0] = f;
+  }
+
+  /// The first stage of the substep in hand from the problem's f: during the pass its state
+  /// part is the step's start derivative (which place_on_step needs) and its w part w's
+  /// derivative where w has reached (the step's start's, then keep_first_stage's).
+  ODEATLAS_HD static Vec<D> first_stage(const Vec<D>& f) {
+    Vec<D> k0 = f;
     ODEATLAS_UNROLL
-    for (int i = 0; i < N; ++i) st.k[0][i] = 0.0;
+    for (int i = 0; i < N; ++i) k0[i] = 0.0;
+    return k0;
+  }
+  /// A substep taken short of the step's end: w's derivative there, g (evaluated along the
+  /// step), becomes w's part of the problem's f for the next substep's first stage.
+  ODEATLAS_HD static void keep_first_stage(const Vec<D>& g, Vec<D>& f) {
+    ODEATLAS_UNROLL
+    for (int i = N; i < D; ++i) f[i] = g[i];
   }
 
   /// The substep to attempt from t + tau: sigma, or the rest of the step when sigma would reach

@@ -11,12 +11,14 @@
 
 namespace odeatlas {
 
-/// Each thread's observers live in shared memory (27-37 KB a block): their state, most of it
-/// unused by any one job, would otherwise hold registers through the whole time loop
-/// (docs/performance.md).
-#define ODEATLAS_THREAD_OBSERVERS(Model, obs)                                                       \
-  __shared__ __align__(16) unsigned char observer_storage[threads_per_block * sizeof(BatchObservers<Model>)]; \
-  BatchObservers<Model>& obs = reinterpret_cast<BatchObservers<Model>*>(observer_storage)[threadIdx.x]
+/// Each thread's workspace (its observers and the time loop's scratch: kernels/batch.hpp) lives
+/// in shared memory (27-37 KB a block): its state, most of it unused by any one job or on most
+/// steps, would otherwise hold registers through the whole time loop (docs/performance.md).
+#define ODEATLAS_THREAD_WORKSPACE(Model, w)                                                          \
+  static_assert(threads_per_block * sizeof(ProblemWorkspace<Model>) <= 48 * 1024,                   \
+                "a block's static shared memory is at most 48 KB");                                 \
+  __shared__ __align__(16) unsigned char workspace_storage[threads_per_block * sizeof(ProblemWorkspace<Model>)]; \
+  ProblemWorkspace<Model>& w = reinterpret_cast<ProblemWorkspace<Model>*>(workspace_storage)[threadIdx.x]
 
 /// One thread per problem. With a queue (`next` not null), a thread that finishes takes the next
 /// problem not yet started, so lanes whose problems end early (early stop, short transients,
@@ -24,12 +26,12 @@ namespace odeatlas {
 template <class Method, class Model, int MinBlocks, Transient T>
 __global__ void __launch_bounds__(threads_per_block, MinBlocks)
     batch_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, unsigned long long* next) {
-  ODEATLAS_THREAD_OBSERVERS(Model, obs);
+  ODEATLAS_THREAD_WORKSPACE(Model, w);
   long long i = static_cast<long long>(blockIdx.x) * blockDim.x + threadIdx.x;
   const long long resident = static_cast<long long>(gridDim.x) * blockDim.x;
   while (i < v.count) {
-    obs = BatchObservers<Model>{};
-    solve_problem<Method, Model, T>(i, v, p, cfg, obs);
+    w.observers = BatchObservers<Model>{};
+    solve_problem<Method, Model, T>(i, v, p, cfg, w);
     if (!next) break;
     i = resident + static_cast<long long>(atomicAdd(next, 1ULL));
   }
@@ -43,10 +45,10 @@ __global__ void __launch_bounds__(threads_per_block, MinBlocks)
 template <class Method, class Model, int MinBlocks, Transient T>
 __global__ void __launch_bounds__(threads_per_block, MinBlocks)
     ring_kernel(BatchView v, Protocol p, SolverSettings<Model::dimension> cfg, TileRing ring) {
-  ODEATLAS_THREAD_OBSERVERS(Model, obs);
+  ODEATLAS_THREAD_WORKSPACE(Model, w);
   for (long long i = ring_take(ring); i >= 0; i = ring_take(ring)) {
-    obs = BatchObservers<Model>{};
-    solve_problem<Method, Model, T>(i, v, p, cfg, obs);
+    w.observers = BatchObservers<Model>{};
+    solve_problem<Method, Model, T>(i, v, p, cfg, w);
     ring_finish(ring, i);
   }
 }
