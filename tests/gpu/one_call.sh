@@ -172,8 +172,11 @@ part tangent timeout 200 bash -c tangent >"$R/tangent.txt" 2>&1
 ncu_parts() {
   bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_single_frequency_filled.toml \
     --set protocol.transient_periods=16 --set protocol.recorded_periods=8
-  bash "$here/ncu_fp64.sh" "$B" odeatlas jobs/bench/km_dual_4_3.toml \
-    --set protocol.transient_periods=8 --set protocol.recorded_periods=4
+  local exe
+  for exe in odeatlas ${NCU_VARIANTS:-}; do  # NCU_VARIANTS: variants' tangent kernels too (e.g. odeatlas_mb4_var4)
+    bash "$here/ncu_fp64.sh" "$B" "$exe" jobs/bench/km_dual_4_3.toml \
+      --set protocol.transient_periods=8 --set protocol.recorded_periods=4
+  done
 }
 export -f ncu_parts
 export here B
