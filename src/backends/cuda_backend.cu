@@ -83,7 +83,9 @@ class CudaBackend final : public Backend {
   }
 
   void run_stream(BatchStream& stream) override {
-    if (ctx_.kernel_tiles <= 0) return Backend::run_stream(stream);
+    // One tile has no tail for the next tiles to overlap: the ring would only add its set-up
+    // (on an H100 the valve's one tile: 0.22 s of scan against 0.125 s, docs/performance.md).
+    if (ctx_.kernel_tiles <= 0 || stream.batch_count() <= 1) return Backend::run_stream(stream);
     BatchRequest first;
     long long tag = 0;
     if (!stream.next(first, tag)) return;

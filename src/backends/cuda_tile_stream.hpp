@@ -253,7 +253,7 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
   long long tiles = 0, sequence = 0;
   std::vector<double> y0_storage, coefficient_storage;
   const std::atomic<bool>* cancel = first.cancel;
-  bool closed = false, cancelled = false;
+  bool closed = false, cancelled = false, kernel_ended = false;
   auto publish = [&](BatchRequest&& rq, long long tag) {
     const long long slot = free_slots.back();
     free_slots.pop_back();
@@ -338,6 +338,13 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     const cudaError_t state = cudaStreamQuery(ctx.stream);
     if (state != cudaErrorNotReady) {
       check_cuda(state, "batch kernel (tile ring)");
+      // Tiles that completed after the sweep above, as the kernel ended: their flags are all
+      // set now, so one more sweep takes them (without it, on an H100 the (4, 3) slice in tiles
+      // of 4,096 through 32 slots ended "with 2 tiles incomplete").
+      if (!kernel_ended) {
+        kernel_ended = true;
+        continue;
+      }
       if (!cancelled) throw std::runtime_error("tile ring: the kernel ended with " + std::to_string(flights.size()) + " tile(s) incomplete");
       break;  // cancelled: the tiles in flight are abandoned
     }
