@@ -11,6 +11,7 @@
 
 #include "src/backends/backend.hpp"
 #include "src/backends/cuda_context.hpp"
+#include "src/backends/cuda_tile_ring.hpp"
 #include "src/backends/model_entry.hpp"
 
 namespace odeatlas {
@@ -84,8 +85,11 @@ class CudaBackend final : public Backend {
 
   void run_stream(BatchStream& stream) override {
     // One tile has no tail for the next tiles to overlap: the ring would only add its set-up
-    // (on an H100 the valve's one tile: 0.22 s of scan against 0.125 s, docs/performance.md).
-    if (ctx_.kernel_tiles <= 0 || stream.batch_count() <= 1) return Backend::run_stream(stream);
+    // (on an H100 the valve's one tile: 0.22 s of scan against 0.125 s, docs/performance.md);
+    // and a slot's range word holds tiles up to 2^24 - 1 problems.
+    if (ctx_.kernel_tiles <= 0 || stream.batch_count() <= 1 ||
+        !ring_range_fits(stream.batch_count() * stream.largest_batch(), stream.largest_batch()))
+      return Backend::run_stream(stream);
     BatchRequest first;
     long long tag = 0;
     if (!stream.next(first, tag)) return;

@@ -40,20 +40,21 @@ class PinnedBytes {
   std::size_t bytes_;
 };
 
-/// What the host tells the kernel and hears back: the word and the tile table, kept here and
+/// What the host tells the kernel and hears back: the word and the slots' ranges, kept here and
 /// copied to their device mirrors in stream order; each slot's completion flag in mapped host
 /// memory. Destroyed only once the kernel ended (the destructor cancels and waits for it).
 class RingControl {
  public:
-  RingControl(int slots, int table_size, cudaStream_t kernel_stream, cudaStream_t copies)
-      : table_size_(table_size), kernel_stream_(kernel_stream), copies_(copies),
-        host_(sizeof(Word) + sizeof(RingTile) * static_cast<std::size_t>(table_size)),
+  RingControl(int slots, cudaStream_t kernel_stream, cudaStream_t copies)
+      : slots_(slots), kernel_stream_(kernel_stream), copies_(copies),
+        host_(sizeof(Word) * (1 + static_cast<std::size_t>(slots))),
         flags_(sizeof(int) * static_cast<std::size_t>(slots), cudaHostAllocMapped),
-        device_word_(1, copies), device_table_(static_cast<std::size_t>(table_size), copies) {
+        device_word_(1, copies), device_ranges_(static_cast<std::size_t>(slots), copies) {
     std::memset(host_.get(), 0, host_.size());
     std::memset(flags_.get(), 0, flags_.size());
     check_cuda(cudaHostGetDevicePointer(&device_flags_, flags_.get(), 0), "cudaHostGetDevicePointer");
     check_cuda(cudaMemsetAsync(device_word_.get(), 0, sizeof(Word), copies_), "cudaMemsetAsync");
+    check_cuda(cudaMemsetAsync(device_ranges_.get(), 0, sizeof(Word) * static_cast<std::size_t>(slots), copies_), "cudaMemsetAsync");
     check_cuda(cudaStreamSynchronize(copies_), "tile ring set-up");
   }
   RingControl(const RingControl&) = delete;
@@ -68,16 +69,16 @@ class RingControl {
   /// The device's view of it.
   void point(TileRing& r) const {
     r.state = device_word_.get();
-    r.table = device_table_.get();
+    r.ranges = device_ranges_.get();
     r.complete = static_cast<int*>(device_flags_);
-    r.table_size = table_size_;
+    r.slots = slots_;
   }
-  /// Publishes tile q: its entry, then the word (copied in this order, after its inputs).
-  void publish(long long q, const RingTile& tile) {
-    const std::size_t at = static_cast<std::size_t>(q % table_size_);
-    table()[at] = tile;
-    check_cuda(cudaMemcpyAsync(device_table_.get() + at, table() + at, sizeof(RingTile), cudaMemcpyHostToDevice, copies_),
-               "tile ring table");
+  /// Publishes tile q into `slot` (free: its last tile complete): its range of sequence indices,
+  /// then the word (copied in this order, after its inputs on `copies`; synchronises it).
+  void publish(long long q, long long slot, long long start, long long count) {
+    ranges()[slot] = ring_range(start, count);
+    check_cuda(cudaMemcpyAsync(device_ranges_.get() + slot, ranges() + slot, sizeof(Word), cudaMemcpyHostToDevice, copies_),
+               "tile ring range");
     word() = static_cast<Word>(q + 1) << 2 | (word() & 3);
     send_word();
   }
@@ -100,17 +101,17 @@ class RingControl {
  private:
   using Word = unsigned long long;
   Word& word() const { return *reinterpret_cast<Word*>(host_.get()); }
-  RingTile* table() const { return reinterpret_cast<RingTile*>(host_.get() + sizeof(Word)); }
+  Word* ranges() const { return reinterpret_cast<Word*>(host_.get()) + 1; }
   void send_word() {
     check_cuda(cudaMemcpyAsync(device_word_.get(), &word(), sizeof(Word), cudaMemcpyHostToDevice, copies_), "tile ring word");
     check_cuda(cudaStreamSynchronize(copies_), "tile ring word");
   }
-  int table_size_;
+  int slots_;
   cudaStream_t kernel_stream_, copies_;
   PinnedBytes host_, flags_;
   void* device_flags_ = nullptr;
   DeviceArray<Word> device_word_;
-  DeviceArray<RingTile> device_table_;
+  DeviceArray<Word> device_ranges_;
 };
 
 /// The byte layout of `rows` rows of `count` elements of `bytes` each, in a tile's own layout
@@ -193,7 +194,6 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
   const int slots = std::max(1, std::min(wanted, static_cast<int>(0.75 * static_cast<double>(free_bytes) / per_tile)));
   if (slots < wanted)
     spdlog::warn("--kernel-tiles {}: {} tiles of {} problems fit this GPU's free memory; holding {}", ctx.kernel_tiles, slots, capacity, slots);
-  const int table_size = 2 * slots;
   const long long ring_count = capacity * slots;
 
   // The ring's storage: one BatchView over slots x capacity problems.
@@ -209,7 +209,6 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
   v.params = params.get();
   v.section_periods = first.section_periods.empty() ? nullptr : periods.get();
   DeviceArray<unsigned long long> next(1, ctx.stream), finished(static_cast<std::size_t>(slots), ctx.stream);
-  DeviceArray<RingSlot> slot_tiles(static_cast<std::size_t>(slots), ctx.stream);
   check_cuda(cudaMemsetAsync(next.get(), 0, sizeof(unsigned long long), ctx.stream), "cudaMemsetAsync");
   check_cuda(cudaMemsetAsync(finished.get(), 0, sizeof(unsigned long long) * static_cast<std::size_t>(slots), ctx.stream), "cudaMemsetAsync");
   check_cuda(cudaStreamSynchronize(ctx.stream), "tile ring set-up");
@@ -221,16 +220,14 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     ~StreamGuard() { cudaStreamDestroy(s); }
   } copies_guard{copies};
   // One tile's inputs and outputs at a time, staged in pinned memory.
-  PinnedBytes inputs_staging(sizeof(double) * static_cast<std::size_t>(capacity) * (Model::dimension + NC + 1) + sizeof(RingSlot)),
+  PinnedBytes inputs_staging(sizeof(double) * static_cast<std::size_t>(capacity) * (Model::dimension + NC + 1)),
       outputs_staging(per_problem * static_cast<std::size_t>(capacity));
-  RingControl control(slots, table_size, ctx.stream, copies);  // declared after the storage: destroyed (kernel awaited) first
+  RingControl control(slots, ctx.stream, copies);  // declared after the storage: destroyed (kernel awaited) first
   TileRing ring;
   control.point(ring);
   ring.next = next.get();
   ring.finished = finished.get();
-  ring.slot_tiles = slot_tiles.get();
   ring.slot_capacity = capacity;
-  ring.slots = slots;
 
   // One kernel for the whole stream: as many blocks as the GPU holds.
   const Transient transient = v.convergence ? Transient::early_stop : Transient::fixed;
@@ -269,10 +266,7 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     upload(y0.get(), y0_host, Model::dimension);
     upload(params.get(), coefficients, NC);
     if (v.section_periods) upload(periods.get(), rq.section_periods, 1);
-    const RingSlot info{rq.count};
-    std::memcpy(staging, &info, sizeof info);
-    check_cuda(cudaMemcpyAsync(slot_tiles.get() + slot, staging, sizeof info, cudaMemcpyHostToDevice, copies), "tile upload");
-    control.publish(tiles++, RingTile{sequence, rq.count, slot});  // after the inputs on `copies`; synchronises it
+    control.publish(tiles++, slot, sequence, rq.count);  // after the inputs on `copies`; synchronises it
     sequence += rq.count;
     flights.push_back(Flight{slot, tag, std::move(rq), std::chrono::steady_clock::now()});
   };

@@ -99,18 +99,18 @@ BatchRequest duffing_tiles(long long n, bool lyapunov) {
   return rq;
 }
 
-void check_ring(bool lyapunov) {
+/// n problems in tiles of `size` through `slots` slots against one kernel over all of them.
+void check_ring(bool lyapunov, long long n, long long size, int slots) {
   std::string why;
   if (!cuda_usable(&why)) GTEST_SKIP() << why;
   setenv("ODEATLAS_CUDA_VARIANT", "occupancy", 1);  // the same register budget both ways
-  const long long n = 90000, size = 7000;  // 13 tiles through 4 slots
   const BatchRequest whole = duffing_tiles(n, lyapunov);
   BatchResult one;
   make_cuda_backend(0)->run(whole, one);
   Slices tiles(whole, size);
-  make_cuda_backend(0, 4)->run_stream(tiles);
+  make_cuda_backend(0, slots)->run_stream(tiles);
   unsetenv("ODEATLAS_CUDA_VARIANT");
-  ASSERT_EQ(tiles.results.size(), 13u);
+  ASSERT_EQ(static_cast<long long>(tiles.results.size()), (n + size - 1) / size);
   for (const auto& [tag, r] : tiles.results) {
     const long long a = tag * size, count = std::min(size, n - a);
     for (const OutputSpec& o : output_table) {
@@ -125,13 +125,18 @@ void check_ring(bool lyapunov) {
     }
   }
   std::string order;
-  for (const long long t : tiles.order) order += std::to_string(t) + " ";
-  std::printf("tiles came back in the order %s\n", order.c_str());
+  for (std::size_t k = 0; k < tiles.order.size() && k < 40; ++k) order += std::to_string(tiles.order[k]) + " ";
+  std::printf("tiles came back in the order %s%s\n", order.c_str(), tiles.order.size() > 40 ? "..." : "");
 }
 
-TEST(CudaTileRing, TilesOfOneKernelEqualOneKernelATile) { check_ring(false); }
+TEST(CudaTileRing, TilesOfOneKernelEqualOneKernelATile) { check_ring(false, 90000, 7000, 4); }  // 13 tiles, 4 slots
 
-TEST(CudaTileRing, VariationalTilesOfOneKernelEqualOneKernelATile) { check_ring(true); }
+TEST(CudaTileRing, VariationalTilesOfOneKernelEqualOneKernelATile) { check_ring(true, 90000, 7000, 4); }
+
+// Far more threads than the ring's problems: most threads draw indices of tiles not yet
+// published and wait, while the slots' short tiles are replaced many times over; a table of
+// the newest tiles lost such indices (the kernel ended with tiles never complete).
+TEST(CudaTileRing, ManyShortTilesThroughFewSlots) { check_ring(false, 60000, 40, 4); }  // 1,500 tiles, 4 slots
 
 }  // namespace
 }  // namespace odeatlas
