@@ -128,6 +128,7 @@ add_library(odeatlas_core STATIC
   src/atlas/atlas.cpp
   src/atlas/atlas_budget.cpp
   src/atlas/atlas_check.cpp
+  src/atlas/atlas_journal.cpp
   src/atlas/atlas_coordinates.cpp
   src/atlas/atlas_lock.cpp
   src/atlas/atlas_upgrade.cpp

@@ -22,6 +22,7 @@ gtest_discover_tests(test_kernels TEST_PREFIX "kernels.")
 
 add_executable(test_host
   src/test_atlas_guards.cpp
+  src/test_atlas_journal.cpp
   src/test_axis_ticks.cpp
   src/test_backends.cpp
   src/test_diagnostics.cpp

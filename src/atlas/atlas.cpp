@@ -19,6 +19,7 @@
 
 #include "src/atlas/atlas_budget.hpp"
 #include "src/atlas/atlas_coordinates.hpp"
+#include "src/atlas/atlas_journal.hpp"
 #include "src/atlas/cf_attributes.hpp"
 #include "src/atlas/field_layout.hpp"
 #include "src/atlas/field_values.hpp"
@@ -52,6 +53,11 @@ AtlasIdentity inspect_atlas(const std::string& path) {
   struct stat st;
   if (stat(path.c_str(), &st) != 0) return id;
   id.exists = true;
+  if (journal_pending(path)) {  // half changed: reading it could mislead (roll_back restores it)
+    id.problem = path + " has a batch addition that did not finish (" + journal_path(path) +
+                 "): `odeatlas status " + path + "` or the next `odeatlas run` rolls it back";
+    return id;
+  }
   h5::quiet_errors();
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     id.problem = path + " exists and is not an HDF5 file";
@@ -348,55 +354,93 @@ void create_atlas(const std::string& path, const Job& job, const ScanSpace& spac
 
 std::string level_group(int level) { return "/levels/" + std::to_string(level); }
 
+namespace {
+
+/// Batch `space.plane()->batch`'s group in the open atlas `file`: its level, coordinates, fields
+/// (fill values), progress tables and the cells of the level before that made it.
+void write_level_group(hid_t file, const Job& job, const ScanSpace& space, const std::vector<refine::LatticeIndex>& refined_cells,
+                       const std::atomic<bool>* cancel) {
+  const LevelPlane& plane = *space.plane();
+  if (H5Lexists(file, "levels", H5P_DEFAULT) <= 0) {
+    h5::Handle levels(H5Gcreate2(file, "levels", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /levels");
+    const Axis &a = job.axes[static_cast<std::size_t>(plane.axis_a)], &b = job.axes[static_cast<std::size_t>(plane.axis_b)];
+    h5::write_attribute(levels, "refined_axes", std::vector<std::string>{a.label, b.label});
+    h5::write_attribute(levels, "factor", static_cast<long long>(job.refine.factor));
+    h5::write_attribute(levels, "refine_rules", job.refine.rules_text);
+  }
+  const std::string name = level_group(plane.batch);
+  h5::Handle group(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create " + name);
+  h5::write_attribute(group, "level", static_cast<long long>(plane.level));
+  h5::write_attribute(group, "scale", plane.scale);
+  h5::write_attribute(group, "lattice_shape",
+                      std::vector<long long>{(job.axes[static_cast<std::size_t>(plane.axis_a)].size() - 1) * plane.scale + 1,
+                                             (job.axes[static_cast<std::size_t>(plane.axis_b)].size() - 1) * plane.scale + 1});
+  write_scan_group(group, job, space, cancel);
+  // The cells of the level before whose refinement made this level (its lattice indices).
+  std::vector<long long> cells;
+  for (const refine::LatticeIndex& c : refined_cells) {
+    cells.push_back(c.i);
+    cells.push_back(c.j);
+  }
+  h5::Handle cell_dim = h5::netcdf_dimension(group, "refined_cell", static_cast<hsize_t>(refined_cells.size()));
+  h5::Handle corner_dim = h5::netcdf_dimension(group, "lattice_axis", 2);
+  h5::Handle d = h5::write_dataset(group, "refined_cells", cells, {static_cast<hsize_t>(refined_cells.size()), 2});
+  h5::write_attribute(d, "long_name", std::string("cells of the level before (their corner of lowest lattice indices i, j) "
+                                                  "refined into this level"));
+  h5::check(H5DSattach_scale(d, cell_dim, 0), "attach refined_cell");
+  h5::check(H5DSattach_scale(d, corner_dim, 1), "attach lattice_axis");
+}
+
+/// Room the journal of a batch's addition may take beyond the batch itself.
+constexpr double journal_allowance = 1024.0 * 1024;
+
+}  // namespace
+
 void add_level(const std::string& path, const Job& job, const ScanSpace& space, const std::vector<refine::LatticeIndex>& refined_cells,
                const std::atomic<bool>* cancel) {
   const LevelPlane& plane = *space.plane();
-  // The batch goes into a copy of the whole atlas (renamed over it once complete): the disk
-  // needs room for both, checked before any file work.
-  std::error_code ec;
-  const double atlas = static_cast<double>(std::filesystem::file_size(path, ec));
-  const double needed = (ec ? 0.0 : atlas) + atlas_budget(job, space, 1).atlas_bytes;
+  // The batch goes into the atlas in place, through a rollback journal (atlas_journal.hpp): the
+  // disk needs room for the batch and the journal (the old bytes of the metadata HDF5
+  // rewrites: kilobytes), checked before any file work.
+  const double needed = atlas_budget(job, space, 1).atlas_bytes + journal_allowance;
   const FileSystemSpace fs = file_system_of(path);
   if (fs.known && fs.free_bytes < needed)
-    throw std::runtime_error(fmt::format("no space left on {} to add batch {} to {}: it is written into a copy of the atlas "
-                                         "(about {} with the batch, {} free); nothing was written",
+    throw std::runtime_error(fmt::format("no space left on {} to add batch {} to {} (about {} needed, {} free); nothing was written",
                                          describe_file_system(fs, path), plane.batch, path, format_bytes(needed),
                                          format_bytes(fs.free_bytes)));
-  write_then_rename(path, job, space, [&](const std::string& tmp) {
-    std::filesystem::copy_file(path, tmp, std::filesystem::copy_options::overwrite_existing);
-    h5::Handle file(H5Fopen(tmp.c_str(), H5F_ACC_RDWR, H5P_DEFAULT), "open " + tmp);
-    if (H5Lexists(file, "levels", H5P_DEFAULT) <= 0) {
-      h5::Handle levels(H5Gcreate2(file, "levels", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create /levels");
-      const Axis &a = job.axes[static_cast<std::size_t>(plane.axis_a)], &b = job.axes[static_cast<std::size_t>(plane.axis_b)];
-      h5::write_attribute(levels, "refined_axes", std::vector<std::string>{a.label, b.label});
-      h5::write_attribute(levels, "factor", static_cast<long long>(job.refine.factor));
-      h5::write_attribute(levels, "refine_rules", job.refine.rules_text);
+  h5::quiet_errors();
+  std::string failure;  // what the journal's driver met (HDF5 only hears that a write failed)
+  int failure_errno = 0;
+  const auto started = std::chrono::steady_clock::now();
+  try {
+    JournaledChange change(path);
+    try {
+      {
+        h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, change.fapl()), "open " + path + " to add a batch");
+        write_level_group(file, job, space, refined_cells, cancel);
+        h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
+      }
+      change.commit();
+    } catch (...) {
+      failure = change.failure();
+      failure_errno = change.failure_errno();
+      throw;  // the change's destructor rolls it back
     }
-    const std::string name = level_group(plane.batch);
-    h5::Handle group(H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), "create " + name);
-    h5::write_attribute(group, "level", static_cast<long long>(plane.level));
-    h5::write_attribute(group, "scale", plane.scale);
-    h5::write_attribute(group, "lattice_shape",
-                        std::vector<long long>{(job.axes[static_cast<std::size_t>(plane.axis_a)].size() - 1) * plane.scale + 1,
-                                               (job.axes[static_cast<std::size_t>(plane.axis_b)].size() - 1) * plane.scale + 1});
-    write_scan_group(group, job, space, cancel);
-    // The cells of the level before whose refinement made this level (its lattice indices).
-    std::vector<long long> cells;
-    for (const refine::LatticeIndex& c : refined_cells) {
-      cells.push_back(c.i);
-      cells.push_back(c.j);
-    }
-    h5::Handle cell_dim = h5::netcdf_dimension(group, "refined_cell", static_cast<hsize_t>(refined_cells.size()));
-    h5::Handle corner_dim = h5::netcdf_dimension(group, "lattice_axis", 2);
-    h5::Handle d = h5::write_dataset(group, "refined_cells", cells, {static_cast<hsize_t>(refined_cells.size()), 2});
-    h5::write_attribute(d, "long_name", std::string("cells of the level before (their corner of lowest lattice indices i, j) "
-                                                    "refined into this level"));
-    h5::check(H5DSattach_scale(d, cell_dim, 0), "attach refined_cell");
-    h5::check(H5DSattach_scale(d, corner_dim, 1), "attach lattice_axis");
-    h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
-    file.reset();
-    sync_file(tmp);
-  });
+    spdlog::debug("{}: batch {} written in place in {:.3f} s: {} writes, {} ({} of old bytes journaled)", path, plane.batch,
+                  std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), change.counts().writes,
+                  format_bytes(static_cast<double>(change.counts().bytes_written)),
+                  format_bytes(static_cast<double>(change.counts().bytes_journaled)));
+  } catch (const CreationStopped&) {
+    throw;  // rolled back: the atlas as it was
+  } catch (const std::exception& e) {
+    const std::string what = failure.empty() ? e.what() : failure;
+    const FileSystemSpace now = file_system_of(path);
+    if (failure_errno == ENOSPC || (now.known && now.free_bytes < needed))
+      throw std::runtime_error(fmt::format("no space left on {} while adding batch {} to {} ({}; about {} needed, {} free): the "
+                                           "atlas is as it was", describe_file_system(now, path), plane.batch, path, what,
+                                           format_bytes(needed), format_bytes(now.known ? now.free_bytes : 0.0)));
+    throw std::runtime_error(what + " while adding batch " + std::to_string(plane.batch) + " to " + path + " (the atlas is as it was)");
+  }
 }
 
 ParallelAtlas::ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& job, const ScanSpace& space, const std::string& group,

@@ -15,6 +15,7 @@
 #include "kernels/status.hpp"
 #include "src/atlas/atlas.hpp"
 #include "src/atlas/atlas_check.hpp"
+#include "src/atlas/atlas_journal.hpp"
 #include "src/atlas/atlas_lock.hpp"
 #include "src/atlas/rank_load.hpp"
 #include "src/atlas/run_log.hpp"
@@ -53,6 +54,22 @@ namespace {
 std::string writer_line(const std::string& path, std::ostream& out) {
   const LockState lock = inspect_lock(path);
   const bool live = lock.present && !lock.stale;
+  if (journal_pending(path)) {
+    if (live) {
+      out << fmt::format("adding:     a batch, in place ({})\n", journal_path(path));
+    } else {
+      // Under the atlas's lock, so that no run starting now meets it half done.
+      try {
+        const std::unique_ptr<AtlasLock> held = AtlasLock::acquire(path);
+        const long long restored = roll_back(path);
+        if (restored >= 0)
+          out << fmt::format("rolled back: a batch addition that did not finish ({} of old bytes restored): the atlas is as it "
+                             "was before it\n", format_bytes(static_cast<double>(restored)));
+      } catch (const InputError&) {
+        // a run took the lock just now: it rolls the change back itself
+      }
+    }
+  }
   for (const std::string& f : leftover_creations(path)) {
     std::error_code ec;
     const double bytes = static_cast<double>(std::filesystem::file_size(f, ec));

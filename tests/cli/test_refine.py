@@ -249,16 +249,16 @@ class Refine(unittest.TestCase):
         self.assertEqual(sorted(before), sorted(after))
         self.assertTrue(all(np.array_equal(before[k], after[k]) for k in before))
 
-    def test_a_disk_without_room_for_the_batch_copy_is_said_before_any_write(self):
-        """A batch is written into a copy of the atlas, renamed over it once complete: with room
-        for level 0 but not for the copy, the run says so before any file work and level 0 stays
-        as it was."""
+    def test_a_disk_without_room_for_the_batch_is_said_before_any_write(self):
+        """A batch is written into the atlas in place (through a rollback journal): with room for
+        level 0 and the journal's allowance but not for the batch, the run says so before any
+        file work and level 0 stays as it was."""
         plain = self.out("size_probe")
         odeatlas("run", self.job("size_probe", refine=False), "--out", plain)
         size = os.path.getsize(plain)
         where = os.path.join(self.dir, "small_disk")
         os.makedirs(where, exist_ok=True)
-        m = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={int(1.5 * size) // 4096 * 4096 + 8192}", "tmpfs", where],
+        m = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={(size + (1 << 20)) // 4096 * 4096 + 8192}", "tmpfs", where],
                            capture_output=True, text=True)
         if m.returncode != 0:
             self.skipTest("cannot mount a tmpfs here (not root?): " + m.stderr.strip())
@@ -277,6 +277,59 @@ class Refine(unittest.TestCase):
                 self.assertTrue(np.array_equal(a["event_state"][()], b["event_state"][()]))
         finally:
             subprocess.run(["umount", where])
+
+    def fault_trials(self, name, variable, steps):
+        """Runs the refined job with the fault hook `variable` (src/atlas/atlas_journal.hpp) at
+        each of `steps` (the durable steps of the batches' additions, counted over the run), then
+        resumes: the atlas each fault leaves holds whole batches only (each as the uninterrupted
+        run has it, but for the tiles not yet computed), and the resumed one is that run's."""
+        import h5py
+        whole = self.out(name + "_whole")
+        job = self.job(name, n=17, tile=64, levels=3)
+        odeatlas("run", job, "--out", whole)
+        reference = contents(whole)
+        outcomes = []
+        for step in steps:
+            atlas = self.out(name)
+            env = dict(ENV, **{variable: str(step)})
+            p = subprocess.run([BIN, "run", job, "--out", atlas, "--progress-interval", "0"], capture_output=True, text=True,
+                               timeout=120, env=env)
+            outcomes.append(p.returncode)
+            if p.returncode == 0:
+                continue  # the step lies beyond the run's last
+            if variable == "ODEATLAS_FAULT_ENOSPC_AT":
+                self.assertNotIn(p.returncode, (0, -signal.SIGKILL), p.stderr)
+                self.assertIn("no space left on", p.stderr)
+                self.assertIn("the atlas is as it was", p.stderr)
+                self.assertFalse(os.path.exists(atlas + ".journal"))
+            else:
+                self.assertEqual(p.returncode, -signal.SIGKILL, p.stderr)
+                self.assertTrue(os.path.exists(atlas + ".journal"), f"step {step}")  # killed inside a batch's addition
+                s = odeatlas("status", atlas).stdout
+                self.assertIn("rolled back: a batch addition that did not finish", s)
+                self.assertFalse(os.path.exists(atlas + ".journal"))
+            with h5py.File(atlas) as f:  # whole batches: every dataset of each there, as big as the reference's
+                for batch in f.get("levels", {}):
+                    group = f"levels/{batch}"
+                    names = sorted(k for k in reference if k.startswith(group + "/"))
+                    have = []
+                    f[group].visititems(lambda n, o: have.append(f"{group}/{n}") if isinstance(o, h5py.Dataset) else None)
+                    have = sorted(k for k in have if not k.split("/")[-1].startswith(("tile_backend", "tile_build", "tile_host")))
+                    self.assertEqual(have, names, f"step {step}: batch {batch}")
+            r = odeatlas("run", job, "--out", atlas)
+            self.assertSameAtlas(whole, atlas, progress=False)
+        return outcomes
+
+    def test_killed_while_adding_a_batch_the_atlas_is_as_it_was(self):
+        """kill -9 at 24 durable steps of the batches' additions (the journal's records, the
+        atlas's writes, the commit), spread over the whole run's additions."""
+        outcomes = self.fault_trials("journal_kill", "ODEATLAS_FAULT_KILL_AT", [1, 2, 3, 5, 8, 13, 21, 34, 40, 47, 55, 62, 70, 89,
+                                                                                  100, 120, 144, 160, 200, 233, 260, 300, 377, 420])
+        self.assertGreaterEqual(outcomes.count(-signal.SIGKILL), 20, outcomes)
+
+    def test_a_disk_that_fills_while_adding_a_batch_names_it_and_loses_nothing(self):
+        outcomes = self.fault_trials("journal_full", "ODEATLAS_FAULT_ENOSPC_AT", [1, 4, 30, 90])
+        self.assertGreaterEqual(len([c for c in outcomes if c != 0]), 3, outcomes)
 
     def test_ceiling(self):
         import h5py
