@@ -10,12 +10,12 @@ class App;
 
 namespace odeatlas {
 
-/// Tiles one kernel holds on a GPU unless --kernel-tiles says otherwise: none (one kernel a tile)
-/// for now. On an H100 32 ran the paper campaign's early-stop sample 4.4x faster, the same atlas
-/// bit for bit, but short tiles slower (the valve's one tile 0.55 s against 0.04 s; the (4, 3)
-/// slice at 4 + 4 periods in tiles of 4,096 4x slower): each problem's reads of the ring's table
-/// in mapped host memory and each tile's host work (docs/performance.md, 2026-12-22).
-constexpr int default_kernel_tiles = 0;
+/// Tiles one kernel holds on a GPU unless --kernel-tiles says otherwise. On an H100 32 ran the
+/// paper campaign's early-stop sample 4.4x faster than one kernel a tile and its fixed-protocol
+/// sample in 61 tiles 3.1x faster (4.6 s against 14.3 s), the (4, 3) slice in tiles of 4,096 3.9x
+/// (2.2 s against 8.7 s) and in tiles of 65,536 within 7 %, every atlas the same bit for bit; a
+/// stream of one tile runs one kernel a tile anyway (docs/performance.md, 2026-12-24).
+constexpr int default_kernel_tiles = 32;
 
 struct RunArguments {
   std::string job;

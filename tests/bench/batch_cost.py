@@ -95,6 +95,7 @@ def pad(path, gigabytes):
                              fillvalue=0.0, track_times=False)
         d[-1] = 1.0
         d[0] = 1.0
+    os.sync()  # its bytes on the disk now: the batches' own syncs do not pay for them
 
 
 def main():
