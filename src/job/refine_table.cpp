@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
 #include "src/job/job_limits.hpp"
@@ -65,7 +66,7 @@ RefineDriver read_driver(const Reader& r, const toml::table& t, const std::strin
   const toml::node& rule_node = t.get("rule") ? *t.get("rule") : static_cast<const toml::node&>(t);
   const toml::node* threshold = t.get("threshold");
   if (rule.empty())
-    r.fail(t, key + ".rule", "is required for the continuous field '" + name + "': jump or relative_jump, with a threshold");
+    r.fail(t, key + ".rule", "is required for the continuous field '" + name + "': jump or relative_jump, with a threshold, or sign");
   if (rule == "change") {
     if (!categorical(*spec))
       r.fail(rule_node, key + ".rule", "'change' marks any difference, for a categorical field (status, period, attractor_count, "
@@ -77,8 +78,12 @@ RefineDriver read_driver(const Reader& r, const toml::table& t, const std::strin
     d.rule.threshold = r.number(*threshold, key + ".threshold");
     if (!(d.rule.threshold > 0)) r.fail(*threshold, key + ".threshold", "must be > 0");
     d.rule.kind = rule == "jump" ? refine::MarkRule::Kind::absolute : refine::MarkRule::Kind::relative;
+  } else if (rule == "sign") {
+    d.rule.threshold = threshold ? r.number(*threshold, key + ".threshold") : 0.0;
+    if (!std::isfinite(d.rule.threshold)) r.fail(*threshold, key + ".threshold", "must be a finite number");
+    d.rule.kind = refine::MarkRule::Kind::side;
   } else {
-    r.fail(rule_node, key + ".rule", "'" + rule + "' is not a rule (change, jump or relative_jump)");
+    r.fail(rule_node, key + ".rule", "'" + rule + "' is not a rule (change, jump, relative_jump or sign)");
   }
   return d;
 }

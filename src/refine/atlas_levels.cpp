@@ -3,6 +3,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstdlib>
+
 #include "src/atlas/atlas.hpp"
 #include "src/atlas/h5.hpp"
 #include "src/refine/refinement_marks.hpp"
@@ -22,28 +25,6 @@ long long other_count(const Job& job) {
   for (std::size_t a = 0; a < job.axes.size(); ++a)
     if (static_cast<int>(a) != job.refine.axis_a && static_cast<int>(a) != job.refine.axis_b) n *= job.axes[a].size();
   return n;
-}
-
-/// One driving field's values on one level, in the order of its dataset without the trailing
-/// dimension: for a field with one (components, events, the collapse pair), only the driver's
-/// entry along it is read (a hyperslab), not the whole field.
-std::vector<double> driver_values(hid_t file, const std::string& group, const RefineDriver& d) {
-  const std::string path = group + "/" + field_name(d.field);
-  if (d.trailing_index < 0) return h5::read_all<double>(file, path, H5T_NATIVE_DOUBLE);
-  h5::Handle set(H5Dopen2(file, path.c_str(), H5P_DEFAULT), "open " + path);
-  h5::Handle space(H5Dget_space(set), "dataspace of " + path);
-  std::vector<hsize_t> dims(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
-  H5Sget_simple_extent_dims(space, dims.data(), nullptr);
-  std::vector<hsize_t> start(dims.size(), 0), count = dims;
-  start.back() = static_cast<hsize_t>(d.trailing_index);
-  count.back() = 1;
-  h5::check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select " + path);
-  hsize_t n = 1;
-  for (std::size_t k = 0; k + 1 < dims.size(); ++k) n *= dims[k];
-  std::vector<double> out(static_cast<std::size_t>(n));
-  h5::Handle memory = h5::simple_space({n});
-  h5::check(H5Dread(set, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, out.data()), "read " + path);
-  return out;
 }
 
 }  // namespace
@@ -141,16 +122,99 @@ DriverValues::DriverValues(const Job& job)
     : job_(job),
       members_(job.ensemble.present ? job.ensemble.count : 1),
       nb_(job.axes[static_cast<std::size_t>(job.refine.axis_b)].size()),
-      stride_(job.axes.size(), 1) {
+      stride_(job.axes.size(), 1),
+      cache_bytes_(std::size_t{256} << 20),
+      block_values_(hsize_t{1} << 20) {
   for (std::size_t a = job.axes.size(); a-- > 1;) stride_[a - 1] = stride_[a] * job.axes[a].size();
   for (const RefineDriver& d : job.refine.drivers) per_grid_point_.push_back(field_spec(d.field).per_grid_point);
+  if (const char* v = std::getenv("ODEATLAS_MARKING_CACHE_BYTES"); v && *v) cache_bytes_ = static_cast<std::size_t>(std::atoll(v));
+  if (const char* v = std::getenv("ODEATLAS_MARKING_BLOCK_VALUES"); v && std::atoll(v) > 0) block_values_ = static_cast<hsize_t>(std::atoll(v));
+}
+
+DriverValues::Source DriverValues::source(hid_t file, const std::string& group, const RefineDriver& d) const {
+  Source s;
+  s.path = group + "/" + field_name(d.field);
+  s.trailing_index = d.trailing_index;
+  h5::Handle set(H5Dopen2(file, s.path.c_str(), H5P_DEFAULT), "open " + s.path);
+  h5::Handle space(H5Dget_space(set), "dataspace of " + s.path);
+  s.dims.resize(static_cast<std::size_t>(H5Sget_simple_extent_ndims(space)));
+  H5Sget_simple_extent_dims(space, s.dims.data(), nullptr);
+  if (d.trailing_index >= 0) s.dims.pop_back();
+  // The outermost dimension whose inner dimensions fit a block is cut into pieces that do.
+  const hsize_t limit = block_values_;
+  s.split = s.dims.size();
+  s.inner = 1;
+  while (s.split > 0 && s.inner * s.dims[s.split - 1] <= limit) s.inner *= s.dims[--s.split];
+  if (s.split == 0) {  // the whole dataset is one block
+    s.whole = true;
+    return s;
+  }
+  --s.split;  // cut this one
+  s.piece = std::max<hsize_t>(1, limit / s.inner);
+  s.pieces = (s.dims[s.split] + s.piece - 1) / s.piece;
+  return s;
 }
 
 void DriverValues::read(hid_t file, const Levels& levels, int batch) {
-  if (batch != static_cast<int>(values_.size())) throw std::logic_error("the batches' values are read in turn");
-  values_.emplace_back();
-  for (const RefineDriver& d : job_.refine.drivers) values_.back().push_back(driver_values(file, batch ? level_group(batch) : "", d));
+  if (batch != static_cast<int>(sources_.size())) throw std::logic_error("the batches' values are read in turn");
+  file_ = file;
+  std::vector<Source> batch_sources;
+  for (const RefineDriver& d : job_.refine.drivers) batch_sources.push_back(source(file, batch ? level_group(batch) : "", d));
+  sources_.push_back(std::move(batch_sources));
   points_.push_back(levels.point_count(batch));
+}
+
+const std::vector<double>& DriverValues::block(std::size_t source_index, long long key, long long block_index) const {
+  if (key == last_key_) return *last_;
+  auto it = blocks_.find(key);
+  if (it != blocks_.end()) {
+    ages_.splice(ages_.begin(), ages_, it->second.age);
+  } else {
+    const std::size_t batch = source_index / job_.refine.drivers.size(), rule = source_index % job_.refine.drivers.size();
+    const Source& s = sources_[batch][rule];
+    // The block's hyperslab: its piece of the cut dimension, the dimensions before it at the
+    // block's indices, the ones after it whole (and the trailing one at the driver's entry).
+    std::vector<hsize_t> start(s.dims.size(), 0), count = s.dims;
+    hsize_t n = 1;
+    if (!s.whole) {
+      long long rest = block_index;
+      const hsize_t piece = static_cast<hsize_t>(rest % static_cast<long long>(s.pieces));
+      rest /= static_cast<long long>(s.pieces);
+      start[s.split] = piece * s.piece;
+      count[s.split] = std::min(s.piece, s.dims[s.split] - start[s.split]);
+      for (std::size_t a = s.split; a-- > 0;) {
+        start[a] = static_cast<hsize_t>(rest % static_cast<long long>(s.dims[a]));
+        count[a] = 1;
+        rest /= static_cast<long long>(s.dims[a]);
+      }
+    }
+    for (hsize_t c : count) n *= c;
+    if (s.trailing_index >= 0) {
+      start.push_back(static_cast<hsize_t>(s.trailing_index));
+      count.push_back(1);
+    }
+    h5::Handle set(H5Dopen2(file_, s.path.c_str(), H5P_DEFAULT), "open " + s.path);
+    h5::Handle space(H5Dget_space(set), "dataspace of " + s.path);
+    h5::check(H5Sselect_hyperslab(space, H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), "select " + s.path);
+    Block b;
+    b.values.resize(static_cast<std::size_t>(n));
+    h5::Handle memory = h5::simple_space({n});
+    h5::check(H5Dread(set, H5T_NATIVE_DOUBLE, memory, space, H5P_DEFAULT, b.values.data()), "read " + s.path);
+    held_ += b.values.size() * sizeof(double);
+    ages_.push_front(key);
+    b.age = ages_.begin();
+    it = blocks_.emplace(key, std::move(b)).first;
+    // The least recently used blocks go while the cache is over its size (never the new one).
+    while (held_ > cache_bytes_ && ages_.size() > 1) {
+      const auto old = blocks_.find(ages_.back());
+      held_ -= old->second.values.size() * sizeof(double);
+      blocks_.erase(old);
+      ages_.pop_back();
+    }
+  }
+  last_key_ = key;
+  last_ = &it->second.values;
+  return it->second.values;
 }
 
 double DriverValues::operator()(std::size_t rule, const PointAt& at, long long slice) const {
@@ -172,7 +236,18 @@ double DriverValues::operator()(std::size_t rule, const PointAt& at, long long s
     flat = other * points_[static_cast<std::size_t>(at.batch)] + at.index;
   }
   if (with_member) flat = flat * members_ + member;
-  return values_[static_cast<std::size_t>(at.batch)][rule][static_cast<std::size_t>(flat)];
+  const Source& s = sources_[static_cast<std::size_t>(at.batch)][rule];
+  // The block of the flat index: its index over the dimensions up to the cut one's piece.
+  long long block_index = 0, offset = flat;
+  if (!s.whole) {
+    const long long inner = static_cast<long long>(s.inner), q = flat / inner, along = q % static_cast<long long>(s.dims[s.split]);
+    const long long piece = along / static_cast<long long>(s.piece);
+    block_index = (q / static_cast<long long>(s.dims[s.split])) * static_cast<long long>(s.pieces) + piece;
+    offset = (along - piece * static_cast<long long>(s.piece)) * inner + flat % inner;
+  }
+  const std::size_t source_index = static_cast<std::size_t>(at.batch) * r.drivers.size() + rule;
+  const long long key = static_cast<long long>(source_index) << 32 | block_index;
+  return block(source_index, key, block_index)[static_cast<std::size_t>(offset)];
 }
 
 }  // namespace odeatlas::refine

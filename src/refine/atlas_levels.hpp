@@ -6,8 +6,10 @@
 
 #include <hdf5.h>
 
+#include <list>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "src/job/job.hpp"
@@ -52,24 +54,58 @@ LevelPlane next_plane(const Job& job, const Levels& levels, const NextBatch& nex
 /// The marking rules of the job's [refine] table.
 MarkRules mark_rules(const Job& job);
 
-/// The job's driving fields' values in an atlas's batches, read batch by batch (refine::Marker
-/// takes each in after it is read).
+/// The job's driving fields' values in an atlas's batches, read as the marks ask for them, in
+/// blocks of a dataset (a contiguous hyperslab of at most 2^20 values, 8 MiB: one frequency
+/// pair's level-0 plane of the campaign, say) kept in a cache of at most 256 MiB (the least
+/// recently used block goes first). Rank 0's memory for the marks is so bounded by the
+/// cache and one block, whatever the atlas's size (docs/jobs.md, "Adaptive scans").
 class DriverValues {
  public:
+  /// 256 MiB of cache and blocks of 2^20 values unless ODEATLAS_MARKING_CACHE_BYTES and
+  /// ODEATLAS_MARKING_BLOCK_VALUES say otherwise (tests make both tiny).
   explicit DriverValues(const Job& job);
-  /// Reads batch `batch` of `levels` (0: level 0's grid; every batch in turn), complete in the
-  /// atlas at `file`.
+  /// Batch `batch` of `levels` (0: level 0's grid; every batch in turn), complete in the atlas
+  /// `file`, whose values the lookups below read from then on (`file` stays open while they do:
+  /// a later read() names the file for every batch's values).
   void read(hid_t file, const Levels& levels, int batch);
   /// The value of driver `rule` at `at`, in slice `slice` of the other axes and members.
   double operator()(std::size_t rule, const PointAt& at, long long slice) const;
+  /// Bytes of values held now (at most the cache's size plus one block).
+  std::size_t held_bytes() const { return held_; }
+
 
  private:
+  /// One driver's dataset in one batch: its leading dimensions (the trailing one, if any, read
+  /// at the driver's entry) and how its flat index splits into blocks.
+  struct Source {
+    std::string path;
+    int trailing_index = -1;
+    std::vector<hsize_t> dims;  ///< leading
+    bool whole = false;         ///< the whole dataset is one block
+    std::size_t split = 0;      ///< else: the dimension cut into pieces of `piece` (dims after it whole)
+    hsize_t piece = 1, inner = 1, pieces = 1;
+  };
+  struct Block {
+    std::vector<double> values;
+    std::list<long long>::iterator age;
+  };
+  Source source(hid_t file, const std::string& group, const RefineDriver& d) const;
+  const std::vector<double>& block(std::size_t source, long long key, long long block_index) const;
+
   const Job& job_;
   long long members_, nb_;
   std::vector<long long> stride_;      ///< level 0's, per job axis
   std::vector<bool> per_grid_point_;   ///< per driver: without a member dimension
   std::vector<long long> points_;      ///< per batch
-  std::vector<std::vector<std::vector<double>>> values_;  ///< [batch][driver], in the batch's dataset order
+  std::vector<std::vector<Source>> sources_;  ///< [batch][driver]
+  hid_t file_ = -1;
+  std::size_t cache_bytes_;
+  hsize_t block_values_;
+  mutable std::unordered_map<long long, Block> blocks_;  ///< by (batch, driver, block) key
+  mutable std::list<long long> ages_;                    ///< most recently used first
+  mutable std::size_t held_ = 0;
+  mutable long long last_key_ = -1;
+  mutable const std::vector<double>* last_ = nullptr;
 };
 
 }  // namespace odeatlas::refine

@@ -144,6 +144,7 @@ bool marks(const MarkRule& rule, const double* values, std::size_t n) {
     case MarkRule::Kind::categorical: return low != high;
     case MarkRule::Kind::absolute: return high - low > rule.threshold;
     case MarkRule::Kind::relative: return high - low > rule.threshold * largest;
+    case MarkRule::Kind::side: return high > rule.threshold && !(low > rule.threshold);
   }
   return false;
 }

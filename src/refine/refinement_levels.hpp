@@ -101,9 +101,10 @@ class Levels {
 /// How a field marks a cell from its points' values (a cell's corners; the points along an
 /// edge): any difference (a categorical field: period, status, attractor count), or a spread
 /// above an absolute threshold, or above a relative one (times the largest magnitude among the
-/// values). NaN differs from every number and not from NaN.
+/// values), or values on both sides of the threshold (`side`: the largest Lyapunov exponent's
+/// sign, chaos against order, at threshold 0). NaN differs from every number and not from NaN.
 struct MarkRule {
-  enum class Kind { categorical, absolute, relative };
+  enum class Kind { categorical, absolute, relative, side };
   Kind kind = Kind::categorical;
   double threshold = 0;
 };

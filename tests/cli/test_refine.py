@@ -320,6 +320,21 @@ class Refine(unittest.TestCase):
             self.assertSameAtlas(whole, atlas, progress=False)
         return outcomes
 
+    def test_marks_read_in_blocks_through_a_tiny_cache_are_the_same(self):
+        """Rank 0 reads the driving values in blocks through a bounded cache
+        (ODEATLAS_MARKING_CACHE_BYTES, ODEATLAS_MARKING_BLOCK_VALUES; 256 MiB and 2^20 values by
+        default): blocks of 40 values (level 0's planes cut into pieces, each batch's points too)
+        through a cache of three, gives the same batches, an ensemble's members and a component's
+        entry included."""
+        job = self.job("tiny_cache", n=33, tile=64, levels=3, components='["y1", "y2"]',
+                       extra='[ensemble]\ncount = 3\nseed = 5\n[ensemble.ranges]\ny1 = [0.0, 0.001]\n')
+        default, tiny = self.out("cache_default"), self.out("cache_tiny")
+        odeatlas("run", job, "--out", default)
+        env = dict(ENV, ODEATLAS_MARKING_CACHE_BYTES=str(3 * 40 * 8), ODEATLAS_MARKING_BLOCK_VALUES="40")
+        p = subprocess.run([BIN, "run", job, "--out", tiny], capture_output=True, text=True, timeout=300, env=env)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        self.assertSameAtlas(default, tiny, progress=False)
+
     def test_killed_while_adding_a_batch_the_atlas_is_as_it_was(self):
         """kill -9 at 24 durable steps of the batches' additions (the journal's records, the
         atlas's writes, the commit), spread over the whole run's additions."""

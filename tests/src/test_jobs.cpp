@@ -333,6 +333,16 @@ TEST(ShippedJobs, TheCampaignJobsParseWithTheirSizes) {
   EXPECT_EQ(ScanSpace(km).problem_count(), 61LL * 501 * 501 * 10);
   EXPECT_EQ(km.protocol.transient_periods, 2048);
   EXPECT_EQ(km.protocol.recorded_periods, 8192);
+  // The adaptive campaign: level 0 of 126 x 126, two levels of 2 to the paper's 501 x 501.
+  const Job adaptive = load_job(dir + "km_paper_campaign_adaptive.toml");
+  EXPECT_EQ(ScanSpace(adaptive).problem_count(), 61LL * 126 * 126 * 10);
+  ASSERT_TRUE(adaptive.refine.present);
+  EXPECT_EQ((adaptive.axes[1].size() - 1) * 4 + 1, 501);
+  EXPECT_EQ(adaptive.refine.levels, 2);
+  EXPECT_EQ(adaptive.refine.factor, 2);
+  EXPECT_EQ(adaptive.refine.drivers.size(), 4u);
+  EXPECT_GT(adaptive.protocol.early_stop.window, 0);  // early stop on
+  EXPECT_EQ(adaptive.protocol.transient_periods, 2048);
   for (int k : {1, 2, 5}) {
     const Job prv = load_job(dir + "prv_grazing_k" + std::to_string(k) + ".toml");
     EXPECT_EQ(ScanSpace(prv).problem_count(), 1024LL * 1024);

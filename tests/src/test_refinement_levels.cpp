@@ -134,6 +134,15 @@ TEST(RefinementLevels, MarkRules) {
   const MarkRule relative{MarkRule::Kind::relative, 0.1};
   EXPECT_FALSE(marks4(relative, 10.0, 10.5, 10.9, 10.2));
   EXPECT_TRUE(marks4(relative, 10.0, 10.5, 11.2, 10.2));
+  const MarkRule sign{MarkRule::Kind::side, 0.0};  // the largest Lyapunov exponent's sign
+  EXPECT_FALSE(marks4(sign, -0.3, -0.01, -2.0, -0.5));
+  EXPECT_FALSE(marks4(sign, 0.02, 0.4, 0.1, 0.03));  // chaotic throughout, however much it varies
+  EXPECT_TRUE(marks4(sign, -0.3, 0.01, -0.2, -0.5));
+  EXPECT_TRUE(marks4(sign, 0.0, 0.01, 0.2, 0.5));   // 0 is on the lower side
+  EXPECT_TRUE(marks4(sign, NAN, -0.1, -0.2, -0.5));
+  const MarkRule side{MarkRule::Kind::side, 0.05};
+  EXPECT_FALSE(marks4(side, 0.01, 0.04, -0.2, 0.05));
+  EXPECT_TRUE(marks4(side, 0.01, 0.06, -0.2, 0.05));
   const double edge[3] = {1.0, 2.0, 1.0};  // an edge's points: any count
   EXPECT_TRUE(marks(absolute, edge, 3));
   EXPECT_FALSE(marks(absolute, edge, 1));
