@@ -180,20 +180,30 @@ herr_t driver_read(H5FD_t* f, H5FD_mem_t, hid_t, haddr_t addr, size_t size, void
   return 0;
 }
 
-herr_t driver_write(H5FD_t* f, H5FD_mem_t, hid_t, haddr_t addr, size_t size, const void* buffer) {
-  JournalFile* file = as_file(f);
+/// Runs a write's steps; a failure is told to the change (HDF5 hears only that the write
+/// failed) and makes it false.
+template <class Steps>
+bool reported(JournalFile* file, Steps&& steps) {
   try {
-    file->change->before_write(file->fd, addr, size);
-    journal_fault_point();
-    write_all(file->fd, buffer, size, addr, "the atlas");
-    file->change->wrote(size);
+    steps();
+    return true;
   } catch (const JournalIoError& e) {
     file->change->failed(e.what(), e.error);
-    return -1;
   } catch (const std::exception& e) {
     file->change->failed(e.what(), 0);
-    return -1;
   }
+  return false;
+}
+
+herr_t driver_write(H5FD_t* f, H5FD_mem_t, hid_t, haddr_t addr, size_t size, const void* buffer) {
+  JournalFile* file = as_file(f);
+  if (!reported(file, [&] {
+        file->change->before_write(file->fd, addr, size);
+        journal_fault_point();
+        write_all(file->fd, buffer, size, addr, "the atlas");
+        file->change->wrote(size);
+      }))
+    return -1;
   file->eof = std::max<haddr_t>(file->eof, addr + size);
   return 0;
 }
@@ -201,16 +211,11 @@ herr_t driver_write(H5FD_t* f, H5FD_mem_t, hid_t, haddr_t addr, size_t size, con
 herr_t driver_truncate(H5FD_t* f, hid_t, hbool_t) {
   JournalFile* file = as_file(f);
   if (file->eoa == file->eof) return 0;
-  try {
-    file->change->before_truncate(file->fd, file->eoa);
-    if (::ftruncate(file->fd, static_cast<off_t>(file->eoa)) != 0) throw system_error("cannot set the size of", "the atlas");
-  } catch (const JournalIoError& e) {
-    file->change->failed(e.what(), e.error);
+  if (!reported(file, [&] {
+        file->change->before_truncate(file->fd, file->eoa);
+        if (::ftruncate(file->fd, static_cast<off_t>(file->eoa)) != 0) throw system_error("cannot set the size of", "the atlas");
+      }))
     return -1;
-  } catch (const std::exception& e) {
-    file->change->failed(e.what(), 0);
-    return -1;
-  }
   file->eof = file->eoa;
   return 0;
 }

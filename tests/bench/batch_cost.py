@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """What adding a batch of refined points costs against the atlas's size (issue 42, "batches
-without copies"): the same refined job's level-2 batches added to its atlas as it is (tens of
+without copies"): the same refined job's (jobs/examples/prv_refined.toml over 129^2) level-2 batches added to its atlas as it is (tens of
 MB) and to the same atlas padded to SIZE_GB with one more dataset (its bytes allocated, as a
 campaign's fields are). Prints, per build and atlas size, the batches' wall time (from the log's
 timestamps: the batch's addition, not its computation) and the bytes the run wrote (from
@@ -18,44 +18,18 @@ import tempfile
 import time
 from datetime import datetime
 
-JOB = """title = "batch cost: the valve refined"
-model = "pressure_relief_valve"
-[initial_state]
-y1 = 0.0
-[[axes]]
-name = "y3"
-linspace = [7.5, 10.0, 129]
-[[axes]]
-name = "y2"
-linspace = [0.0, 1.0, 129]
-[solver]
-method = "rkck45"
-rtol = 1e-10
-atol = 1e-10
-[protocol]
-t_end = 200.0
-stop_event = "impact"
-stop_count = 2
-[output]
-fields = ["status", "event_time", "event_state", "event_counts", "min_speed", "y0"]
-components = ["y2"]
-tile_size = 1024
-[refine]
-levels = {levels}
-[[refine.fields]]
-field = "event_state"
-component = "y2"
-rule = "jump"
-threshold = 0.1
-"""
+HERE = os.path.dirname(os.path.abspath(__file__))
+JOB = os.path.join(HERE, "..", "..", "jobs", "examples", "prv_refined.toml")  # the valve refined, over 129^2 here
+GRID = ["--set", "axes.0.linspace=[7.5, 10.0, 129]", "--set", "axes.1.linspace=[0.0, 1.0, 129]"]
 
 ENV = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
 STAMP = re.compile(r"^\[(\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d+)\]")
 
 
-def run(exe, job, out):
-    """Runs odeatlas; returns its log lines and the bytes it wrote (write_bytes of /proc/PID/io)."""
-    p = subprocess.Popen([exe, "run", job, "--out", out, "--backend", "cpu", "--progress-interval", "0", "--log-level", "debug"],
+def run(exe, levels, out):
+    """Runs the job to `levels` levels; returns its log lines and the bytes it wrote (write_bytes of /proc/PID/io)."""
+    p = subprocess.Popen([exe, "run", JOB, "--out", out, "--backend", "cpu", "--progress-interval", "0", "--log-level", "debug",
+                          *GRID, "--set", f"refine.levels={levels}"],
                          stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, env=ENV)
     written = 0
     lines = []
@@ -68,7 +42,7 @@ def run(exe, job, out):
             pass
     p.wait()
     if p.returncode != 0:
-        sys.exit(f"{exe} run {job}: exit {p.returncode}:\n{''.join(lines[-5:])}")
+        sys.exit(f"{exe} run {JOB}: exit {p.returncode}:\n{''.join(lines[-5:])}")
     return lines, written
 
 
@@ -106,11 +80,6 @@ def main():
     a = ap.parse_args()
     root = tempfile.mkdtemp(prefix="odeatlas-batch-cost-", dir=a.dir)
     try:
-        jobs = {}
-        for levels in (1, 2):
-            jobs[levels] = os.path.join(root, f"levels{levels}.toml")
-            with open(jobs[levels], "w") as f:
-                f.write(JOB.format(levels=levels))
         print(f"{'build':<28} {'atlas':>10} {'batches':>7} {'s/batch (median)':>16} {'s/batch (max)':>13} "
               f"{'MB written':>10} {'new MB':>8}")
         for exe in a.exes:
@@ -120,11 +89,11 @@ def main():
                 for p in (atlas, atlas + ".runlog"):
                     if os.path.exists(p):
                         os.remove(p)
-                run(exe, jobs[1], atlas)  # level 0 and level 1's batches
+                run(exe, 1, atlas)  # level 0 and level 1's batches
                 if padded:
                     pad(atlas, a.size_gb)
                 before = os.path.getsize(atlas)
-                lines, written = run(exe, jobs[2], atlas)  # level 2's batches, added to this atlas
+                lines, written = run(exe, 2, atlas)  # level 2's batches, added to this atlas
                 grown = os.path.getsize(atlas) - before
                 secs = sorted(batch_seconds(lines))
                 median = secs[len(secs) // 2] if secs else float("nan")
