@@ -8,6 +8,7 @@
 #   early_short km_campaign_sample with early stop at 256 + 1024 periods, one pair a tile: 32
 #             tiles in one kernel (EARLY_TILE_PATH=1: against one kernel a tile on 2 workers;
 #             the atlases come back)
+#   crash_hunt the (4, 3) slice through kernel tiles CRASH_RUNS times (30), the whole output of any run that fails
 #   early_ring the same at the paper's 2048 + 8192 periods, 32 tiles in one kernel
 #   prv       the valve's kernel (bench) at the defaults and with each of the 2026-12-22 changes
 #             set back (the step factor's power in double, every event watched, both), at 1
@@ -141,6 +142,20 @@ early_short() {  # 256 + 1024 periods, 32 tiles in one kernel; EARLY_TILE_PATH=1
 }
 export -f early_short
 part early_short bash -c early_short >"$R/early_short.txt" 2>&1
+crash_hunt() {  # 2026-12-24: 2 of some 60 kernel-tile runs ended in a segfault (Open MPI's handler); keep their whole output
+  local job=$(pwd)/jobs/km_paper_campaign.toml n rc
+  for n in $(seq 1 ${CRASH_RUNS:-30}); do
+    timeout 60 odeatlas run "$job" --out /tmp/crash.h5 --backend cuda --progress-interval 0 --set 'axes.0.values=[[4, 3]]' \
+      --set protocol.transient_periods=4 --set protocol.recorded_periods=4 --set output.tile_size=$((n % 2 ? 4096 : 1024)) \
+      --kernel-tiles $((32 << (n % 3))) >/tmp/crash_out.txt 2>&1
+    rc=$?
+    echo "run $n: exit $rc"
+    [ $rc -eq 0 ] || cp /tmp/crash_out.txt "$R/crash_$n.txt"
+    rm -f /tmp/crash.h5*
+  done
+}
+export -f crash_hunt
+part crash_hunt timeout 240 bash -c crash_hunt >"$R/crash_hunt.txt" 2>&1
 early_ring() {  # the paper's 2048 + 8192 periods, 61 tiles (one pair each) in one kernel of 32
   early_sample ring32_paper --kernel-tiles 32 --set protocol.transient_periods=2048 --set protocol.recorded_periods=8192
 }
