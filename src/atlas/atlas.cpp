@@ -409,38 +409,31 @@ void add_level(const std::string& path, const Job& job, const ScanSpace& space, 
                                          describe_file_system(fs, path), plane.batch, path, format_bytes(needed),
                                          format_bytes(fs.free_bytes)));
   h5::quiet_errors();
-  std::string failure;  // what the journal's driver met (HDF5 only hears that a write failed)
-  int failure_errno = 0;
   const auto started = std::chrono::steady_clock::now();
+  JournaledChange change(path);  // nothing written yet if this fails; past here its destructor rolls back
   try {
-    JournaledChange change(path);
-    try {
-      {
-        h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, change.fapl()), "open " + path + " to add a batch");
-        write_level_group(file, job, space, refined_cells, cancel);
-        h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
-      }
-      change.commit();
-    } catch (...) {
-      failure = change.failure();
-      failure_errno = change.failure_errno();
-      throw;  // the change's destructor rolls it back
+    {
+      h5::Handle file(H5Fopen(path.c_str(), H5F_ACC_RDWR, change.fapl()), "open " + path + " to add a batch");
+      write_level_group(file, job, space, refined_cells, cancel);
+      h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), "flush");
     }
-    spdlog::debug("{}: batch {} written in place in {:.3f} s: {} writes, {} ({} of old bytes journaled)", path, plane.batch,
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), change.counts().writes,
-                  format_bytes(static_cast<double>(change.counts().bytes_written)),
-                  format_bytes(static_cast<double>(change.counts().bytes_journaled)));
+    change.commit();
   } catch (const CreationStopped&) {
     throw;  // rolled back: the atlas as it was
   } catch (const std::exception& e) {
-    const std::string what = failure.empty() ? e.what() : failure;
+    // What the journal's driver met, if anything: HDF5 only hears that a write failed.
+    const std::string what = change.failure().empty() ? e.what() : change.failure();
     const FileSystemSpace now = file_system_of(path);
-    if (failure_errno == ENOSPC || (now.known && now.free_bytes < needed))
+    if (change.failure_errno() == ENOSPC || (now.known && now.free_bytes < needed))
       throw std::runtime_error(fmt::format("no space left on {} while adding batch {} to {} ({}; about {} needed, {} free): the "
                                            "atlas is as it was", describe_file_system(now, path), plane.batch, path, what,
                                            format_bytes(needed), format_bytes(now.known ? now.free_bytes : 0.0)));
     throw std::runtime_error(what + " while adding batch " + std::to_string(plane.batch) + " to " + path + " (the atlas is as it was)");
   }
+  spdlog::debug("{}: batch {} written in place in {:.3f} s: {} writes, {} ({} of old bytes journaled)", path, plane.batch,
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count(), change.counts().writes,
+                format_bytes(static_cast<double>(change.counts().bytes_written)),
+                format_bytes(static_cast<double>(change.counts().bytes_journaled)));
 }
 
 ParallelAtlas::ParallelAtlas(const std::string& path, MPI_Comm comm, const Job& job, const ScanSpace& space, const std::string& group,

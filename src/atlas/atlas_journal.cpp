@@ -313,10 +313,11 @@ long long roll_back(const std::string& atlas) {
     bytes.resize(got);
   }
   long long restored = 0;
-  std::uint64_t head[3];
-  // A header cut short was being written: no byte of the atlas had been touched.
-  if (bytes.size() >= header_bytes && (std::memcpy(head, bytes.data(), header_bytes), std::memcmp(head, journal_magic, 8) == 0) &&
-      head[2] == checksum_of(head[0], head[1])) {
+  std::uint64_t head[3] = {};
+  if (bytes.size() >= header_bytes) std::memcpy(head, bytes.data(), header_bytes);
+  // A header cut short (or none) was being written: no byte of the atlas had been touched.
+  const bool started = bytes.size() >= header_bytes && std::memcmp(head, journal_magic, 8) == 0 && head[2] == checksum_of(head[0], head[1]);
+  if (started) {
     const unsigned long long old_size = head[1];
     const int fd = ::open(atlas.c_str(), O_RDWR);
     if (fd < 0) throw system_error("cannot open", atlas + " to roll back its unfinished change (journal " + journal + ")");
@@ -360,6 +361,7 @@ JournaledChange::JournaledChange(const std::string& atlas) : atlas_(atlas), jour
     head[1] = old_size_;
     head[2] = checksum_of(head[0], head[1]);
     write_all(journal_fd_, head, header_bytes, 0, journal_);
+    journal_end_ = header_bytes;
     sync_fd(journal_fd_, journal_);
     sync_folder_of(journal_);
     fapl_ = H5Pcreate(H5P_FILE_ACCESS);
@@ -391,9 +393,8 @@ void JournaledChange::save(int fd, unsigned long long from, unsigned long long t
   if (got != to - from) throw std::runtime_error("cannot read " + atlas_ + " to journal it");
   const std::uint64_t rec[3] = {from, to - from, checksum(old, to - from, checksum_of(from, to - from))};
   std::memcpy(record.data(), rec, record_header_bytes);
-  struct stat st;
-  if (::fstat(journal_fd_, &st) != 0) throw system_error("cannot append to", journal_);
-  write_all(journal_fd_, record.data(), record.size(), static_cast<unsigned long long>(st.st_size), journal_);
+  write_all(journal_fd_, record.data(), record.size(), journal_end_, journal_);
+  journal_end_ += record.size();
   saved_[from] = to;
   counts_.bytes_journaled += static_cast<long long>(to - from);
 }

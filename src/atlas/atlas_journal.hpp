@@ -70,6 +70,7 @@ class JournaledChange {
   std::string atlas_, journal_;
   unsigned long long old_size_ = 0;
   int journal_fd_ = -1;
+  unsigned long long journal_end_ = 0;  ///< the journal's size: where the next record goes
   hid_t fapl_ = -1;
   bool committed_ = false;
   std::map<unsigned long long, unsigned long long> saved_;  ///< journaled ranges [first, second)

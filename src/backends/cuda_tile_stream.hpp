@@ -333,8 +333,7 @@ void cuda_stream_with(const Kernels& kernels, BatchRequest& first, long long fir
     if (state != cudaErrorNotReady) {
       check_cuda(state, "batch kernel (tile ring)");
       // Tiles that completed after the sweep above, as the kernel ended: their flags are all
-      // set now, so one more sweep takes them (without it, on an H100 the (4, 3) slice in tiles
-      // of 4,096 through 32 slots ended "with 2 tiles incomplete").
+      // set now, so one more sweep takes them before any tile is called incomplete.
       if (!kernel_ended) {
         kernel_ended = true;
         continue;

@@ -164,14 +164,12 @@ void DriverValues::read(hid_t file, const Levels& levels, int batch) {
   points_.push_back(levels.point_count(batch));
 }
 
-const std::vector<double>& DriverValues::block(std::size_t source_index, long long key, long long block_index) const {
+const std::vector<double>& DriverValues::block(const Source& s, long long key, long long block_index) const {
   if (key == last_key_) return *last_;
   auto it = blocks_.find(key);
   if (it != blocks_.end()) {
     ages_.splice(ages_.begin(), ages_, it->second.age);
   } else {
-    const std::size_t batch = source_index / job_.refine.drivers.size(), rule = source_index % job_.refine.drivers.size();
-    const Source& s = sources_[batch][rule];
     // The block's hyperslab: its piece of the cut dimension, the dimensions before it at the
     // block's indices, the ones after it whole (and the trailing one at the driver's entry).
     std::vector<hsize_t> start(s.dims.size(), 0), count = s.dims;
@@ -245,9 +243,8 @@ double DriverValues::operator()(std::size_t rule, const PointAt& at, long long s
     block_index = (q / static_cast<long long>(s.dims[s.split])) * static_cast<long long>(s.pieces) + piece;
     offset = (along - piece * static_cast<long long>(s.piece)) * inner + flat % inner;
   }
-  const std::size_t source_index = static_cast<std::size_t>(at.batch) * r.drivers.size() + rule;
-  const long long key = static_cast<long long>(source_index) << 32 | block_index;
-  return block(source_index, key, block_index)[static_cast<std::size_t>(offset)];
+  const long long key = static_cast<long long>(static_cast<std::size_t>(at.batch) * r.drivers.size() + rule) << 32 | block_index;
+  return block(s, key, block_index)[static_cast<std::size_t>(offset)];
 }
 
 }  // namespace odeatlas::refine

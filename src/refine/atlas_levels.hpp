@@ -70,9 +70,6 @@ class DriverValues {
   void read(hid_t file, const Levels& levels, int batch);
   /// The value of driver `rule` at `at`, in slice `slice` of the other axes and members.
   double operator()(std::size_t rule, const PointAt& at, long long slice) const;
-  /// Bytes of values held now (at most the cache's size plus one block).
-  std::size_t held_bytes() const { return held_; }
-
 
  private:
   /// One driver's dataset in one batch: its leading dimensions (the trailing one, if any, read
@@ -90,7 +87,8 @@ class DriverValues {
     std::list<long long>::iterator age;
   };
   Source source(hid_t file, const std::string& group, const RefineDriver& d) const;
-  const std::vector<double>& block(std::size_t source, long long key, long long block_index) const;
+  /// Block `block_index` of `s`, cached under `key` (its batch, driver and block).
+  const std::vector<double>& block(const Source& s, long long key, long long block_index) const;
 
   const Job& job_;
   long long members_, nb_;

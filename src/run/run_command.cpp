@@ -182,11 +182,9 @@ AtlasDecision decide(const RunArguments& a, const Job& job, const ScanSpace& spa
   held.lock = AtlasLock::acquire(a.out, [] { stop_requested() = true; });  // InputError names the holder
   remove_on_forced_stop(held.lock->path());
   remove_leftover_creations(a.out);
-  if (journal_pending(a.out)) {
-    const long long restored = roll_back(a.out);
+  if (const long long restored = roll_back(a.out); restored >= 0)
     spdlog::warn("{}: rolled back a batch addition that did not finish ({} of old bytes restored): the atlas is as it was before it",
-                 a.out, format_bytes(static_cast<double>(std::max(0LL, restored))));
-  }
+                 a.out, format_bytes(static_cast<double>(restored)));
   const AtlasIdentity id = inspect_atlas(a.out);
   if (id.exists && !id.is_atlas && id.format.empty()) return refuse(id.problem + ": left as it is (choose another --out)");
   if (id.exists && !id.is_atlas && !a.restart)  // an atlas of another layout
